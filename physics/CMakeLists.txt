@@ -1,0 +1,14 @@
+# Engine-neutral physics: the interface, the stepping loop, the probes (gaitlab_physics_core),
+# then one library per engine, then the registry that ties them together (gaitlab_physics).
+add_library(gaitlab_physics_core
+  backend.cc
+  settings.cc
+  simulation.cc
+  state.cc
+)
+target_link_libraries(gaitlab_physics_core PUBLIC gaitlab_robots)
+
+add_subdirectory(box2d)
+
+add_library(gaitlab_physics registry.cc)
+target_link_libraries(gaitlab_physics PUBLIC gaitlab_physics_core PRIVATE gaitlab_box2d)

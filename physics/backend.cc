@@ -1,0 +1,93 @@
+#include "physics/backend.h"
+
+#include <cmath>
+#include <string>
+
+#include "physics/error.h"
+
+namespace gaitlab {
+
+namespace {
+std::string where(std::string_view backend, const char* what) {
+  return "backend " + std::string(backend) + ": " + what;
+}
+}  // namespace
+
+void PhysicsBackend::reset(const RobotDescription& robot, const WorldSettings& settings,
+                           std::span<const BodyState> initial) {
+  if (!initial.empty() && initial.size() != robot.bodies.size()) {
+    throw SimulationError(where(name(), "reset: initial pose has ") +
+                          std::to_string(initial.size()) + " bodies, the robot has " +
+                          std::to_string(robot.bodies.size()));
+  }
+  if (!(settings.control_dt > 0.0) || settings.substeps < 1) {
+    throw SimulationError(where(name(), "reset: control_dt must be > 0 and substeps >= 1"));
+  }
+  body_count_ = static_cast<int>(robot.bodies.size());
+  joint_count_ = static_cast<int>(robot.joints.size());
+  time_ = 0.0;
+  DoReset(robot, settings, initial);
+  built_ = true;
+}
+
+void PhysicsBackend::read_joints(std::span<JointState> out) const {
+  require_world("read_joints");
+  if (static_cast<int>(out.size()) != joint_count_) {
+    throw SimulationError(where(name(), "read_joints: wrong number of joints"));
+  }
+  DoReadJoints(out);
+}
+
+void PhysicsBackend::step(std::span<const double> torques, double dt) {
+  require_world("step");
+  if (static_cast<int>(torques.size()) != joint_count_) {
+    throw SimulationError(where(name(), "step: ") + std::to_string(torques.size()) +
+                          " torques for " + std::to_string(joint_count_) + " joints");
+  }
+  if (!(dt > 0.0)) throw SimulationError(where(name(), "step: dt must be > 0"));
+  DoStep(torques, dt);
+  time_ += dt;
+}
+
+void PhysicsBackend::read_state(State& out) const {
+  require_world("read_state");
+  DoReadState(out);
+  out.time = time_;
+}
+
+void PhysicsBackend::set_external_force(int body, Vec2 force) {
+  require_body(body, "set_external_force");
+  DoSetExternalForce(body, force);
+}
+
+void PhysicsBackend::add_anchor(int body, Vec2 ground_point) {
+  require_body(body, "add_anchor");
+  if (!capabilities().foot_anchoring) {
+    throw SimulationError(where(name(), "add_anchor: this backend has no foot anchoring"));
+  }
+  DoAddAnchor(body, ground_point);
+}
+
+void PhysicsBackend::remove_anchor(int body) {
+  require_body(body, "remove_anchor");
+  if (!capabilities().foot_anchoring) {
+    throw SimulationError(where(name(), "remove_anchor: this backend has no foot anchoring"));
+  }
+  DoRemoveAnchor(body);
+}
+
+void PhysicsBackend::DoAddAnchor(int, Vec2) {}
+void PhysicsBackend::DoRemoveAnchor(int) {}
+
+void PhysicsBackend::require_world(const char* what) const {
+  if (!built_) throw SimulationError(where(name(), what) + ": no world (call reset first)");
+}
+
+void PhysicsBackend::require_body(int body, const char* what) const {
+  require_world(what);
+  if (body < 0 || body >= body_count_) {
+    throw SimulationError(where(name(), what) + ": no body " + std::to_string(body));
+  }
+}
+
+}  // namespace gaitlab

@@ -1,0 +1,83 @@
+// PhysicsBackend: what every engine must do, behind one interface. Each engine is one subclass
+// in its own folder (physics/box2d/, physics/ode/, physics/bullet/), registered by name in
+// physics/registry.cc. The public methods are non-virtual: they check their inputs once, here,
+// and call the private Do* overrides, so every backend gets the same checks for free.
+#pragma once
+
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "physics/settings.h"
+#include "physics/state.h"
+#include "robots/description.h"
+
+namespace gaitlab {
+
+// What a backend supports, so that a test can skip with a reason instead of failing.
+struct Capabilities {
+  bool foot_anchoring = false;     // can make and remove a ground anchor on a foot
+  bool three_dimensional = false;  // a 3D engine held to the plane: z and tilt may leak
+};
+
+class PhysicsBackend {
+ public:
+  virtual ~PhysicsBackend() = default;
+  PhysicsBackend(const PhysicsBackend&) = delete;
+  PhysicsBackend& operator=(const PhysicsBackend&) = delete;
+
+  // The registry name: "box2d", "ode", "bullet".
+  std::string_view name() const { return DoName(); }
+  Capabilities capabilities() const { return DoCapabilities(); }
+
+  // Builds a fresh world for one episode from the description and the settings, throwing away
+  // any previous one. `initial`, when not empty, holds one BodyState per body and replaces the
+  // description's pose and its zero velocities. The description must outlive the episode.
+  void reset(const RobotDescription& robot, const WorldSettings& settings,
+             std::span<const BodyState> initial = {});
+
+  // Joint angles and rates; cheap, called at every physics substep. out.size() == joints.
+  void read_joints(std::span<JointState> out) const;
+  // Applies one torque per joint (positive accelerates the child counter-clockwise relative to
+  // the parent; the parent gets the reaction) for one substep of dt seconds, and advances.
+  void step(std::span<const double> torques, double dt);
+  // Fills the whole engine-neutral State; read once per control step.
+  void read_state(State& out) const;
+
+  // A force (N) at the body's centre of mass, held over every following step until changed.
+  void set_external_force(int body, Vec2 force);
+
+  // Foot anchoring primitives. When to anchor is decided in physics/ (FootAnchoring); the
+  // backend only makes and removes its engine's joint. Requires capabilities().foot_anchoring.
+  void add_anchor(int body, Vec2 ground_point);
+  void remove_anchor(int body);
+
+  int body_count() const { return body_count_; }
+  int joint_count() const { return joint_count_; }
+  double time() const { return time_; }
+
+ protected:
+  PhysicsBackend() = default;
+
+ private:
+  virtual std::string_view DoName() const = 0;
+  virtual Capabilities DoCapabilities() const = 0;
+  virtual void DoReset(const RobotDescription& robot, const WorldSettings& settings,
+                       std::span<const BodyState> initial) = 0;
+  virtual void DoReadJoints(std::span<JointState> out) const = 0;
+  virtual void DoStep(std::span<const double> torques, double dt) = 0;
+  virtual void DoReadState(State& out) const = 0;
+  virtual void DoSetExternalForce(int body, Vec2 force) = 0;
+  virtual void DoAddAnchor(int body, Vec2 ground_point);
+  virtual void DoRemoveAnchor(int body);
+
+  void require_world(const char* what) const;
+  void require_body(int body, const char* what) const;
+
+  int body_count_ = 0;
+  int joint_count_ = 0;
+  double time_ = 0.0;
+  bool built_ = false;
+};
+
+}  // namespace gaitlab

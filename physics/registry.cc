@@ -1,0 +1,43 @@
+#include "physics/registry.h"
+
+#include <stdexcept>
+
+#include "physics/box2d/box2d_backend.h"
+
+namespace gaitlab {
+
+namespace {
+struct Entry {
+  std::string name;
+  std::unique_ptr<PhysicsBackend> (*make)();
+};
+
+// One line per engine.
+const std::vector<Entry>& entries() {
+  static const std::vector<Entry> all = {
+      {"box2d", &make_box2d_backend},
+  };
+  return all;
+}
+}  // namespace
+
+const std::vector<std::string>& backend_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const Entry& e : entries()) out.push_back(e.name);
+    return out;
+  }();
+  return names;
+}
+
+std::unique_ptr<PhysicsBackend> make_backend(std::string_view name) {
+  for (const Entry& e : entries()) {
+    if (e.name == name) return e.make();
+  }
+  std::string known;
+  for (const Entry& e : entries()) known += (known.empty() ? "" : ", ") + e.name;
+  throw std::invalid_argument("unknown backend '" + std::string(name) + "' (known: " + known +
+                              ")");
+}
+
+}  // namespace gaitlab

@@ -1,0 +1,21 @@
+// The backend registry: every engine by name, so that `--backend NAME` works in every program
+// and the conformance suite can loop over all of them.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "physics/backend.h"
+
+namespace gaitlab {
+
+// Names of the registered backends, in a fixed order ("box2d", "ode", "bullet").
+const std::vector<std::string>& backend_names();
+
+// A new, empty backend (call reset() to build a world). Throws std::invalid_argument naming
+// the known backends if `name` is not one of them.
+std::unique_ptr<PhysicsBackend> make_backend(std::string_view name);
+
+}  // namespace gaitlab

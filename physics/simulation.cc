@@ -1,0 +1,61 @@
+#include "physics/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "physics/error.h"
+
+namespace gaitlab {
+
+Simulation::Simulation(std::unique_ptr<PhysicsBackend> backend) : backend_(std::move(backend)) {}
+
+void Simulation::reset(const RobotDescription& robot, const WorldSettings& settings,
+                       std::span<const BodyState> initial) {
+  robot_ = &robot;
+  settings_ = settings;
+  backend_->reset(robot, settings, initial);
+  const std::size_t joints = robot.joints.size();
+  springs_.assign(joints, SpringCommand{});
+  extra_torques_.assign(joints, 0.0);
+  joints_.assign(joints, JointState{});
+  torques_.assign(joints, 0.0);
+  backend_->read_state(state_);
+}
+
+void Simulation::substep(double dt) {
+  backend_->read_joints(joints_);
+  const std::vector<JointDesc>& descs = robot_->joints;
+  for (std::size_t j = 0; j < descs.size(); ++j) {
+    const SpringCommand& s = springs_[j];
+    const double spring = s.stiffness * (s.rest - joints_[j].angle) -
+                          settings_.spring_damping * joints_[j].rate;
+    const double limit = descs[j].max_torque;
+    torques_[j] = std::clamp(spring, -limit, limit) + extra_torques_[j];
+  }
+  backend_->step(torques_, dt);
+}
+
+void Simulation::step() {
+  if (robot_ == nullptr) throw SimulationError("simulation: step before reset");
+  const double dt = settings_.physics_dt();
+  for (int i = 0; i < settings_.substeps; ++i) substep(dt);
+  backend_->read_state(state_);
+  check_finite();
+}
+
+void Simulation::check_finite() const {
+  for (std::size_t b = 0; b < state_.bodies.size(); ++b) {
+    const BodyState& s = state_.bodies[b];
+    for (double v : {s.x, s.y, s.angle, s.vx, s.vy, s.omega}) {
+      if (!std::isfinite(v)) {
+        std::ostringstream msg;
+        msg << "backend " << backend_->name() << ": body '" << robot_->bodies[b].name
+            << "' has a non-finite state at t = " << state_.time << " s";
+        throw SimulationError(msg.str());
+      }
+    }
+  }
+}
+
+}  // namespace gaitlab

@@ -1,0 +1,59 @@
+// Simulation: the engine-neutral stepping loop. The controller chooses, at the control rate, a
+// spring (stiffness k, rest angle r) per joint; the spring torque k (r - a) - c w, clamped to
+// the joint's strength, is re-evaluated from the current joint angle and rate at every physics
+// substep, here and only here, over the backend's primitive "apply torques, advance dt". Why:
+// an explicit spring on a light segment is unstable when k dt^2 / I is large (ENGINES.md: at
+// 1/60 s the humanoid blows apart; at 8 substeps of 1/480 s it stands).
+#pragma once
+
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "physics/backend.h"
+
+namespace gaitlab {
+
+struct SpringCommand {
+  double stiffness = 0.0;  // k, N m/rad
+  double rest = 0.0;       // r, radians (joint angle convention)
+};
+
+class Simulation {
+ public:
+  explicit Simulation(std::unique_ptr<PhysicsBackend> backend);
+
+  // Builds a fresh episode. Springs start at zero stiffness (a passive robot).
+  void reset(const RobotDescription& robot, const WorldSettings& settings,
+             std::span<const BodyState> initial = {});
+
+  // One spring per joint, held until changed; write them between control steps.
+  std::span<SpringCommand> springs() { return springs_; }
+  // Extra torque per joint, added after the spring's clamp (tests, scripted pushes).
+  std::span<double> extra_torques() { return extra_torques_; }
+
+  // Advances one control step (settings.substeps physics substeps), then reads the State and
+  // checks it: a non-finite value throws SimulationError naming backend, body and time.
+  void step();
+
+  const State& state() const { return state_; }
+  const WorldSettings& settings() const { return settings_; }
+  const RobotDescription& robot() const { return *robot_; }
+  PhysicsBackend& backend() { return *backend_; }
+  const PhysicsBackend& backend() const { return *backend_; }
+
+ private:
+  void substep(double dt);
+  void check_finite() const;
+
+  std::unique_ptr<PhysicsBackend> backend_;
+  const RobotDescription* robot_ = nullptr;
+  WorldSettings settings_;
+  std::vector<SpringCommand> springs_;
+  std::vector<double> extra_torques_;
+  std::vector<JointState> joints_;  // scratch, reused every substep
+  std::vector<double> torques_;     // scratch, reused every substep
+  State state_;
+};
+
+}  // namespace gaitlab

@@ -1,0 +1,42 @@
+// State: the engine-neutral picture of a world at one instant, filled by every backend in the
+// same conventions (SI, x forward, y up, angles counter-clockwise about +z).
+#pragma once
+
+#include <vector>
+
+#include "robots/description.h"
+
+namespace gaitlab {
+
+struct BodyState {
+  double x = 0.0, y = 0.0, angle = 0.0;  // position of the body origin, world angle
+  double vx = 0.0, vy = 0.0, omega = 0.0;  // velocity of the body origin, angular velocity
+  // What a 3D engine lets leak out of the plane: z of the body origin and the tilt, the angle
+  // between the body's z axis and the world's. Zero in 2D engines.
+  double z = 0.0, tilt = 0.0;
+};
+
+struct JointState {
+  double angle = 0.0;  // child angle - parent angle - reference angle
+  double rate = 0.0;   // its time derivative
+};
+
+struct ContactPoint {
+  int body = 0;      // index of the robot body touching the ground
+  Vec2 point;        // world position
+  double normal_force = 0.0;  // N, the ground's push on the body (>= 0)
+};
+
+struct State {
+  double time = 0.0;
+  std::vector<BodyState> bodies;
+  std::vector<JointState> joints;
+  std::vector<ContactPoint> contacts;
+  std::vector<Vec2> anchors;  // ground points of the foot anchors in force now
+
+  // Sum of the normal forces on one body.
+  double normal_force(int body) const;
+  bool in_contact(int body) const;
+};
+
+}  // namespace gaitlab

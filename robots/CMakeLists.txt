@@ -1,0 +1,7 @@
+add_library(gaitlab_robots
+  anthropometry.cc
+  description.cc
+  loader.cc
+  mass_properties.cc
+)
+target_link_libraries(gaitlab_robots PUBLIC tomlplusplus::tomlplusplus)

@@ -1,0 +1,25 @@
+// Loading robot (and scene) files. Loading never crashes and never returns a half-built robot:
+// any problem throws LoadError whose message names the file, the line and column, the key, and
+// what was expected, e.g.
+//   robots/models/humanoid.toml:42:10: joints[3] 'knee_l': parent 'thigh_x' is not a body
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+#include <string_view>
+
+#include "robots/description.h"
+
+namespace gaitlab {
+
+class LoadError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Reads and validates a robot file.
+RobotDescription load_robot(const std::filesystem::path& path);
+// The same from text; `source` is the name used in messages.
+RobotDescription parse_robot(std::string_view text, std::string_view source);
+
+}  // namespace gaitlab
