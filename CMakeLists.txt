@@ -35,6 +35,7 @@ find_package(benchmark REQUIRED)
 
 include_directories(${CMAKE_SOURCE_DIR})
 
+add_subdirectory(util)
 add_subdirectory(robots)
 add_subdirectory(physics)
 

@@ -2,11 +2,13 @@
 # then one library per engine, then the registry that ties them together (gaitlab_physics).
 add_library(gaitlab_physics_core
   backend.cc
+  geometry.cc
+  probes.cc
   settings.cc
   simulation.cc
   state.cc
 )
-target_link_libraries(gaitlab_physics_core PUBLIC gaitlab_robots)
+target_link_libraries(gaitlab_physics_core PUBLIC gaitlab_robots gaitlab_util)
 
 add_subdirectory(box2d)
 

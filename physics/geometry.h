@@ -1,0 +1,24 @@
+// Engine-neutral geometry of the description's shapes at a body pose: what the anchoring
+// logic, the probes and the programs need to know about where a body is, computed once here
+// rather than in every backend.
+#pragma once
+
+#include "physics/state.h"
+#include "robots/description.h"
+
+namespace gaitlab {
+
+// The world point of the body's shape with the smallest y (for a circle or capsule, the
+// bottom of the arc). For a flat side resting level, the middle of the two lowest corners.
+Vec2 lowest_point(const BodyDesc& body, const BodyState& pose);
+
+// The world position and velocity of the body's centre of mass.
+Vec2 center_of_mass(const BodyDesc& body, const BodyState& pose);
+Vec2 center_of_mass_velocity(const BodyDesc& body, const BodyState& pose);
+
+// Where each of the two bodies of a joint has the joint's anchor now; they coincide when the
+// joint holds perfectly. For a joint to the ground, the parent copy is the fixed world anchor.
+Vec2 parent_anchor(const JointDesc& joint, const State& state);
+Vec2 child_anchor(const JointDesc& joint, const State& state);
+
+}  // namespace gaitlab

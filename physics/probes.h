@@ -1,0 +1,73 @@
+// Artefact probes: what an engine does to a walker, measured from the State stream alone, so
+// that every backend is measured by the same code. Feed every control step's State to
+// observe(); read metrics() at the end. A metric that does not apply (no feet in a box scene,
+// energy in a driven scene) is empty.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "physics/settings.h"
+#include "physics/state.h"
+#include "robots/description.h"
+
+namespace gaitlab {
+
+struct ArtefactMetrics {
+  std::optional<double> foot_bounce_mps;       // largest vertical speed of a loaded foot
+  std::optional<double> contact_events_per_s;  // feet's contact make + break events per second
+  std::optional<double> max_stance_gap_m;      // largest lift of a foot during a brief break
+  std::optional<double> foot_slip_m;           // horizontal travel of loaded feet, summed
+  double max_penetration_m = 0.0;  // deepest point of any body below the ground surface
+  double out_of_plane_m = 0.0;     // largest |z| of any body (3D engines)
+  double out_of_plane_tilt = 0.0;  // largest tilt of any body, radians
+  double joint_separation_m = 0.0;  // largest distance between a joint's two anchor copies
+  std::optional<double> energy_drift;  // (E_end - E_start) / |E_start|, passive scenes only
+};
+
+struct ProbeOptions {
+  bool passive = false;  // no actuation: mechanical energy should be conserved
+  // A foot is "loaded" when its normal force exceeds this fraction of the robot's weight.
+  double load_fraction = 0.05;
+  // A contact break shorter than this counts as a bounce within a stance.
+  double stance_break_s = 0.1;
+};
+
+class ArtefactProbes {
+ public:
+  ArtefactProbes(const RobotDescription& robot, const WorldSettings& settings,
+                 ProbeOptions options = {});
+  void observe(const State& state);
+  ArtefactMetrics metrics() const;
+
+  // Mechanical energy (kinetic + potential relative to the ground height) of a State.
+  double energy(const State& state) const;
+
+ private:
+  struct Foot {
+    int body = -1;
+    bool in_contact = false;
+    bool loaded = false;
+    double last_contact_time = -1e9;
+    double last_x = 0.0;
+    int events = 0;
+    double slip = 0.0;
+    double max_speed = 0.0;
+    double max_gap = 0.0;
+  };
+  void observe_foot(Foot& foot, const State& state);
+
+  const RobotDescription& robot_;
+  WorldSettings settings_;
+  ProbeOptions options_;
+  double weight_ = 0.0;
+  std::vector<Foot> feet_;
+  ArtefactMetrics m_;
+  bool first_ = true;
+  double start_time_ = 0.0;
+  double last_time_ = 0.0;
+  double start_energy_ = 0.0;
+  double last_energy_ = 0.0;
+};
+
+}  // namespace gaitlab
