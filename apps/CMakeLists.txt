@@ -1,1 +1,6 @@
-# (being written)
+# The shared command-line policy, then one thin main() per program.
+add_library(gaitlab_cli cli.cc)
+target_link_libraries(gaitlab_cli PUBLIC gaitlab_physics CLI11::CLI11)
+
+add_executable(simulate simulate.cc)
+target_link_libraries(simulate PRIVATE gaitlab_cli gaitlab_control tomlplusplus::tomlplusplus)

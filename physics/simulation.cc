@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "physics/error.h"
 
@@ -12,6 +13,10 @@ Simulation::Simulation(std::unique_ptr<PhysicsBackend> backend) : backend_(std::
 
 void Simulation::reset(const RobotDescription& robot, const WorldSettings& settings,
                        std::span<const BodyState> initial) {
+  if (settings.anchoring.enabled && !backend_->capabilities().foot_anchoring) {
+    throw SimulationError("backend " + std::string(backend_->name()) +
+                          ": foot anchoring is not supported by this backend");
+  }
   robot_ = &robot;
   settings_ = settings;
   backend_->reset(robot, settings, initial);

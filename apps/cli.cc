@@ -1,0 +1,47 @@
+#include "apps/cli.h"
+
+#include <iostream>
+#include <map>
+
+#include "physics/registry.h"
+
+namespace gaitlab {
+
+int run_program(CLI::App& app, int argc, char** argv, const std::function<void()>& body) {
+  const std::string program = app.get_name();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::cerr << program << ": " << e.what() << " (see --help)\n";
+    return 2;
+  }
+  try {
+    body();
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+CLI::Option* add_backend_option(CLI::App& app, std::string& backend, bool allow_all) {
+  std::vector<std::string> names = backend_names();
+  if (allow_all) names.push_back("all");
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : "|") + n;
+  return app.add_option("--backend", backend, "Physics engine: " + list)
+      ->required()
+      ->check(CLI::IsMember(names));
+}
+
+CLI::Option* add_anchoring_option(CLI::App& app, bool& anchoring) {
+  const std::map<std::string, bool> values{{"on", true}, {"off", false}};
+  return app.add_option("--anchoring", anchoring, "Foot anchoring: on|off (default off)")
+      ->transform(CLI::CheckedTransformer(values, CLI::ignore_case))
+      ->default_str("off");
+}
+
+}  // namespace gaitlab

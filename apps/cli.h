@@ -1,0 +1,24 @@
+// What every gaitlab program shares on its command line: the error policy (--help exits 0;
+// a bad flag or any error prints one line "PROGRAM: message" on stderr and exits non-zero,
+// without a stack trace) and the options that mean the same thing everywhere.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+#include "physics/settings.h"
+
+namespace gaitlab {
+
+// Parses argv into `app`, then runs `body`. Returns the process exit code: 0 on success, 2
+// for a usage error, 1 for any other error.
+int run_program(CLI::App& app, int argc, char** argv, const std::function<void()>& body);
+
+// --backend NAME, checked against the registry (with "all" allowed when `allow_all`).
+CLI::Option* add_backend_option(CLI::App& app, std::string& backend, bool allow_all);
+
+// --anchoring on|off: foot anchoring, off by default.
+CLI::Option* add_anchoring_option(CLI::App& app, bool& anchoring);
+
+}  // namespace gaitlab

@@ -1,0 +1,151 @@
+// simulate: runs any robot or scene on any backend, passive or driven by a controller file,
+// and reports where every body ended up (a table, or one JSON object with --json).
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <toml++/toml.hpp>
+
+#include "apps/cli.h"
+#include "control/controller.h"
+#include "control/controller_file.h"
+#include "physics/registry.h"
+#include "physics/simulation.h"
+#include "robots/loader.h"
+#include "util/atomic_file.h"
+
+namespace gaitlab {
+namespace {
+
+struct Options {
+  std::string robot;
+  std::string backend;
+  double seconds = 5.0;
+  std::string controller;
+  bool anchoring = false;
+  std::string trajectory;
+  bool json = false;
+};
+
+void write_trajectory_header(std::ostringstream& out, const RobotDescription& robot) {
+  out << "t";
+  for (const BodyDesc& b : robot.bodies) {
+    for (const char* field : {"x", "y", "angle", "vx", "vy", "omega"}) {
+      out << ',' << b.name << '.' << field;
+    }
+  }
+  out << '\n';
+}
+
+void write_trajectory_row(std::ostringstream& out, const State& state) {
+  out << state.time;
+  for (const BodyState& s : state.bodies) {
+    out << ',' << s.x << ',' << s.y << ',' << s.angle << ',' << s.vx << ',' << s.vy << ','
+        << s.omega;
+  }
+  out << '\n';
+}
+
+void print_json(const Options& o, const RobotDescription& robot, const Simulation& sim,
+                long steps, double wall_s) {
+  toml::array bodies;
+  for (std::size_t i = 0; i < robot.bodies.size(); ++i) {
+    const BodyState& s = sim.state().bodies[i];
+    bodies.push_back(toml::table{{"name", robot.bodies[i].name}, {"x", s.x},   {"y", s.y},
+                                 {"angle", s.angle},          {"vx", s.vx}, {"vy", s.vy},
+                                 {"omega", s.omega}});
+  }
+  const toml::table out{{"robot", robot.name},
+                        {"backend", o.backend},
+                        {"seconds", sim.state().time},
+                        {"steps", steps},
+                        {"substeps", sim.settings().substeps},
+                        {"anchoring", o.anchoring},
+                        {"wall_s", wall_s},
+                        {"bodies", bodies}};
+  std::cout << toml::json_formatter{out} << "\n";
+}
+
+void print_table(const Options& o, const RobotDescription& robot, const Simulation& sim,
+                 long steps, double wall_s) {
+  std::cout << robot.name << " on " << o.backend << ": " << std::fixed << std::setprecision(2)
+            << sim.state().time << " s simulated in " << steps << " control steps of "
+            << sim.settings().substeps << " substeps, " << std::setprecision(3) << wall_s
+            << " s wall\n";
+  std::cout << std::left << std::setw(14) << "body" << std::right << std::setw(9) << "x"
+            << std::setw(9) << "y" << std::setw(9) << "angle" << std::setw(9) << "vx"
+            << std::setw(9) << "vy" << std::setw(9) << "omega" << "\n";
+  for (std::size_t i = 0; i < robot.bodies.size(); ++i) {
+    const BodyState& s = sim.state().bodies[i];
+    std::cout << std::left << std::setw(14) << robot.bodies[i].name << std::right
+              << std::setprecision(3) << std::setw(9) << s.x << std::setw(9) << s.y
+              << std::setw(9) << s.angle << std::setw(9) << s.vx << std::setw(9) << s.vy
+              << std::setw(9) << s.omega << "\n";
+  }
+}
+
+void run(const Options& o) {
+  const RobotDescription robot = load_robot(o.robot);
+  WorldSettings settings = with_defaults(WorldSettings{}, robot.world);
+  settings.anchoring.enabled = o.anchoring;
+
+  std::optional<Controller> controller;
+  if (!o.controller.empty()) {
+    const ControllerFile file = load_controller(o.controller, robot);
+    controller.emplace(robot, file.spec);
+    controller->set_parameters(file.weights);
+  }
+
+  Simulation sim(make_backend(o.backend));
+  sim.reset(robot, settings);
+  const long steps = std::lround(o.seconds / settings.control_dt);
+  std::ostringstream trajectory;
+  trajectory << std::setprecision(9);
+  if (!o.trajectory.empty()) {
+    write_trajectory_header(trajectory, robot);
+    write_trajectory_row(trajectory, sim.state());
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  for (long i = 0; i < steps; ++i) {
+    if (controller) controller->act(sim.state(), sim.springs());
+    sim.step();
+    if (!o.trajectory.empty()) write_trajectory_row(trajectory, sim.state());
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  if (!o.trajectory.empty()) write_file_atomically(o.trajectory, trajectory.str());
+  if (o.json) {
+    print_json(o, robot, sim, steps, wall_s);
+  } else {
+    print_table(o, robot, sim, steps, wall_s);
+  }
+}
+
+}  // namespace
+}  // namespace gaitlab
+
+int main(int argc, char** argv) {
+  using namespace gaitlab;
+  Options o;
+  CLI::App app{"Simulate a robot or scene on one physics backend, passive or driven by a "
+               "controller, and report the final state of every body.",
+               "simulate"};
+  app.add_option("--robot", o.robot, "Robot or scene file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  add_backend_option(app, o.backend, false);
+  app.add_option("--seconds", o.seconds, "Simulated time in seconds")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--controller", o.controller,
+                 "Controller file (from evolve); without it the robot is passive")
+      ->check(CLI::ExistingFile);
+  add_anchoring_option(app, o.anchoring);
+  app.add_option("--trajectory", o.trajectory,
+                 "Write every control step's body states to this CSV file");
+  app.add_flag("--json", o.json, "Print one JSON object instead of a table");
+  return run_program(app, argc, argv, [&] { run(o); });
+}
