@@ -23,9 +23,20 @@ void PhysicsBackend::reset(const RobotDescription& robot, const WorldSettings& s
   if (!(settings.control_dt > 0.0) || settings.substeps < 1) {
     throw SimulationError(where(name(), "reset: control_dt must be > 0 and substeps >= 1"));
   }
+  for (std::size_t b = 0; b < initial.size(); ++b) {
+    const BodyState& s = initial[b];
+    for (double v : {s.x, s.y, s.angle, s.vx, s.vy, s.omega}) {
+      if (!std::isfinite(v)) {
+        throw SimulationError(where(name(), "reset: body '") + robot.bodies[b].name +
+                              "' has a non-finite initial state");
+      }
+    }
+  }
+  robot_ = &robot;
   body_count_ = static_cast<int>(robot.bodies.size());
   joint_count_ = static_cast<int>(robot.joints.size());
   time_ = 0.0;
+  built_ = false;  // a reset that throws leaves no world, not half of one
   DoReset(robot, settings, initial);
   built_ = true;
 }
@@ -45,6 +56,14 @@ void PhysicsBackend::step(std::span<const double> torques, double dt) {
                           " torques for " + std::to_string(joint_count_) + " joints");
   }
   if (!(dt > 0.0)) throw SimulationError(where(name(), "step: dt must be > 0"));
+  for (std::size_t j = 0; j < torques.size(); ++j) {
+    if (!std::isfinite(torques[j])) {
+      const JointDesc& joint = robot_->joints[j];
+      throw SimulationError(where(name(), "step: joint '") + joint.name + "' (child body '" +
+                            robot_->bodies[joint.child].name + "') has a non-finite torque " +
+                            std::to_string(torques[j]) + " at t = " + std::to_string(time_) + " s");
+    }
+  }
   DoStep(torques, dt);
   time_ += dt;
 }
@@ -57,6 +76,10 @@ void PhysicsBackend::read_state(State& out) const {
 
 void PhysicsBackend::set_external_force(int body, Vec2 force) {
   require_body(body, "set_external_force");
+  if (!std::isfinite(force.x) || !std::isfinite(force.y)) {
+    throw SimulationError(where(name(), "set_external_force: body '") + robot_->bodies[body].name +
+                          "' gets a non-finite force");
+  }
   DoSetExternalForce(body, force);
 }
 

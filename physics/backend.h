@@ -32,7 +32,8 @@ class PhysicsBackend {
 
   // Builds a fresh world for one episode from the description and the settings, throwing away
   // any previous one. `initial`, when not empty, holds one BodyState per body and replaces the
-  // description's pose and its zero velocities. The description must outlive the episode.
+  // description's pose and its zero velocities (a non-finite value in it throws
+  // SimulationError naming the body). The description must outlive the episode.
   void reset(const RobotDescription& robot, const WorldSettings& settings,
              std::span<const BodyState> initial = {});
 
@@ -40,6 +41,8 @@ class PhysicsBackend {
   void read_joints(std::span<JointState> out) const;
   // Applies one torque per joint (positive accelerates the child counter-clockwise relative to
   // the parent; the parent gets the reaction) for one substep of dt seconds, and advances.
+  // A non-finite torque throws SimulationError naming the joint and its child body; it never
+  // reaches the engine.
   void step(std::span<const double> torques, double dt);
   // Fills the whole engine-neutral State; read once per control step.
   void read_state(State& out) const;
@@ -74,6 +77,7 @@ class PhysicsBackend {
   void require_world(const char* what) const;
   void require_body(int body, const char* what) const;
 
+  const RobotDescription* robot_ = nullptr;  // of the current episode, for messages
   int body_count_ = 0;
   int joint_count_ = 0;
   double time_ = 0.0;

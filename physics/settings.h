@@ -34,6 +34,9 @@ struct WorldSettings {
   int position_iterations = 3;      // Box2D
   OdeStepper ode_stepper = OdeStepper::kWorldStep;
   int ode_quickstep_iterations = 20;
+  // m/s: a contact approaching slower than this does not bounce, whatever its restitution
+  // (Box2D's default; each engine applies it with its own mechanism).
+  double restitution_threshold = 1.0;
   AnchoringSettings anchoring;
 
   double physics_dt() const { return control_dt / substeps; }

@@ -1,0 +1,393 @@
+// The Box2D 2.4.1 backend.
+//
+// Choices made here, and why:
+// - A fresh b2World per reset: Box2D reproduces a run bit for bit only from a fresh world
+//   (contact and proxy order depend on the world's history).
+// - Box2D polygons carry a skin (b2_polygonRadius, 1 cm) outside their vertices. So that the
+//   collision outline is the described shape, every polygon (box, polygon, the capsule's core)
+//   is shrunk inward by its skin: the flat faces sit where the description says, the corners
+//   are rounded by the skin radius. The ground is a wide static box whose outline (core plus
+//   skin) has its top face exactly at ground_height.
+// - Mass, centre of mass and inertia come from BodyDesc::mass, never from fixture density
+//   (b2MassData.I is about the body origin, hence the m |c|^2 term).
+// - Friction and restitution of a contact are set when it begins from mix_friction and
+//   mix_restitution (physics/settings.h), which are Box2D's own rules; an infinite friction
+//   becomes kMaxFriction, since the solver's friction bound mu * normal_impulse would give
+//   inf * 0 = NaN on a contact that carries no load yet.
+// - Restitution threshold: WorldSettings::restitution_threshold (1 m/s by default, Box2D's
+//   own default): an impact slower than this does not bounce, whatever the restitution.
+// - Bodies of the robot never collide with each other: all their fixtures share the
+//   negative collision group -1 (the seed paper's choice). They collide only with the ground.
+// - Sleeping is off: a sleeping body would hide drift and make results depend on its timer.
+#include "physics/box2d/box2d_backend.h"
+
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "physics/error.h"
+#include "physics/settings.h"
+
+namespace gaitlab {
+
+namespace {
+
+// "Infinite" friction: large enough that no contact in a walker's life reaches the cone, small
+// enough that mu times the impulse stays finite.
+constexpr float kMaxFriction = 1.0e4f;
+// The ground: a static box this wide (half extent, m) and deep.
+constexpr float kGroundHalfWidth = 1000.0f;
+constexpr float kGroundHalfDepth = 10.0f;
+// Marks the ground body in b2BodyUserData::pointer; robot bodies store index + 1.
+constexpr std::uintptr_t kGroundTag = 0;
+
+b2Vec2 to_b2(Vec2 v) {
+  return b2Vec2(static_cast<float>(v.x), static_cast<float>(v.y));
+}
+
+float finite_friction(double mu) {
+  if (!(mu < static_cast<double>(kMaxFriction))) return kMaxFriction;  // inf (or huge)
+  return static_cast<float>(std::max(mu, 0.0));
+}
+
+// The polygon `v` (convex, either winding) shrunk inward by `r`: each edge moves inward by r,
+// and each vertex goes to where its two neighbouring edges meet. Returns false when the result
+// is not a valid Box2D polygon (an edge would flip or become shorter than Box2D welds).
+bool shrink_polygon(const std::vector<Vec2>& v, double r, std::array<b2Vec2, 8>& out) {
+  const int n = static_cast<int>(v.size());
+  if (n < 3 || n > b2_maxPolygonVertices) return false;
+  double area2 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const Vec2 a = v[i], b = v[(i + 1) % n];
+    area2 += a.x * b.y - a.y * b.x;
+  }
+  if (area2 == 0.0) return false;
+  const bool ccw = area2 > 0.0;
+  std::array<Vec2, 8> p{};
+  for (int i = 0; i < n; ++i) p[i] = ccw ? v[i] : v[n - 1 - i];
+  std::array<Vec2, 8> normal{};  // outward normal of edge i (p[i] -> p[i+1])
+  for (int i = 0; i < n; ++i) {
+    const Vec2 e = p[(i + 1) % n] - p[i];
+    const double len = std::hypot(e.x, e.y);
+    if (!(len > 0.0)) return false;
+    normal[i] = {e.y / len, -e.x / len};
+  }
+  std::array<Vec2, 8> q{};
+  for (int i = 0; i < n; ++i) {
+    const Vec2 n0 = normal[(i + n - 1) % n], n1 = normal[i];
+    const double d = 1.0 + n0.x * n1.x + n0.y * n1.y;
+    if (!(d > 1e-6)) return false;
+    q[i] = p[i] - (r / d) * (n0 + n1);
+  }
+  // Every shrunk edge must keep its direction and stay longer than Box2D's weld distance.
+  const double min_len = 2.0 * b2_linearSlop;
+  for (int i = 0; i < n; ++i) {
+    const Vec2 e_old = p[(i + 1) % n] - p[i];
+    const Vec2 e_new = q[(i + 1) % n] - q[i];
+    if (e_old.x * e_new.x + e_old.y * e_new.y <= 0.0) return false;
+    if (std::hypot(e_new.x, e_new.y) < min_len) return false;
+  }
+  for (int i = 0; i < n; ++i) out[i] = to_b2(q[i]);
+  return true;
+}
+
+class Box2dBackend final : public PhysicsBackend, private b2ContactListener {
+ private:
+  std::string_view DoName() const override { return "box2d"; }
+  Capabilities DoCapabilities() const override { return Capabilities{}; }
+
+  void DoReset(const RobotDescription& robot, const WorldSettings& settings,
+               std::span<const BodyState> initial) override;
+  void DoReadJoints(std::span<JointState> out) const override;
+  void DoStep(std::span<const double> torques, double dt) override;
+  void DoReadState(State& out) const override;
+  void DoSetExternalForce(int body, Vec2 force) override { forces_[body] = to_b2(force); }
+
+  // b2ContactListener: a contact between a robot body and the ground begins.
+  void BeginContact(b2Contact* contact) override;
+
+  void build_ground();
+  void build_body(int index, const BodyDesc& desc, const BodyState* start);
+  void add_fixtures(b2Body* body, const Shape& shape);
+  void build_joint(const JointDesc& desc);
+  int robot_index(const b2Body* body) const;
+
+  const RobotDescription* robot_ = nullptr;
+  WorldSettings settings_;
+  std::unique_ptr<b2World> world_;
+  b2Body* ground_ = nullptr;
+  std::vector<b2Body*> bodies_;
+  std::vector<b2RevoluteJoint*> joints_;
+  std::vector<b2Body*> joint_parent_;  // nullptr for a joint to the ground
+  std::vector<b2Body*> joint_child_;
+  std::vector<b2Vec2> forces_;  // held external forces, at the centre of mass
+  double last_dt_ = 0.0;        // of the last step, to turn impulses into forces
+};
+
+void Box2dBackend::DoReset(const RobotDescription& robot, const WorldSettings& settings,
+                           std::span<const BodyState> initial) {
+  world_.reset();  // the old episode's world, before anything of the new one is made
+  robot_ = &robot;
+  settings_ = settings;
+  last_dt_ = 0.0;
+  world_ = std::make_unique<b2World>(to_b2(settings.gravity));
+  world_->SetAllowSleeping(false);
+  world_->SetContactListener(this);
+
+  build_ground();
+  const std::size_t n = robot.bodies.size();
+  bodies_.assign(n, nullptr);
+  forces_.assign(n, b2Vec2(0.0f, 0.0f));
+  for (std::size_t i = 0; i < n; ++i) {
+    build_body(static_cast<int>(i), robot.bodies[i], initial.empty() ? nullptr : &initial[i]);
+  }
+  joints_.clear();
+  joint_parent_.clear();
+  joint_child_.clear();
+  joints_.reserve(robot.joints.size());
+  joint_parent_.reserve(robot.joints.size());
+  joint_child_.reserve(robot.joints.size());
+  for (const JointDesc& j : robot.joints) build_joint(j);
+}
+
+void Box2dBackend::build_ground() {
+  b2BodyDef def;
+  def.type = b2_staticBody;
+  def.position.Set(0.0f, 0.0f);
+  def.userData.pointer = kGroundTag;
+  ground_ = world_->CreateBody(&def);
+  b2PolygonShape box;
+  // The box's outline is its core plus the polygon skin: put the core's top face one skin
+  // below ground_height so that the outline's top face is at ground_height.
+  const float top = static_cast<float>(settings_.ground_height) - b2_polygonRadius;
+  box.SetAsBox(kGroundHalfWidth, kGroundHalfDepth, b2Vec2(0.0f, top - kGroundHalfDepth), 0.0f);
+  b2FixtureDef fd;
+  fd.shape = &box;
+  fd.density = 0.0f;
+  fd.friction = finite_friction(settings_.ground_friction);
+  fd.restitution = static_cast<float>(settings_.ground_restitution);
+  fd.restitutionThreshold = static_cast<float>(settings_.restitution_threshold);
+  ground_->CreateFixture(&fd);
+}
+
+void Box2dBackend::build_body(int index, const BodyDesc& desc, const BodyState* start) {
+  if (!desc.fixed && !(desc.mass.mass > 0.0 && desc.mass.inertia > 0.0)) {
+    throw SimulationError("backend box2d: body '" + desc.name +
+                          "' has no mass or no moment of inertia");
+  }
+  b2BodyDef def;
+  def.type = desc.fixed ? b2_staticBody : b2_dynamicBody;
+  def.userData.pointer = static_cast<std::uintptr_t>(index) + 1;
+  if (start != nullptr) {
+    def.position.Set(static_cast<float>(start->x), static_cast<float>(start->y));
+    def.angle = static_cast<float>(start->angle);
+  } else {
+    def.position = to_b2(desc.position);
+    def.angle = static_cast<float>(desc.angle);
+  }
+  b2Body* body = world_->CreateBody(&def);
+  bodies_[index] = body;
+  add_fixtures(body, desc.shape);
+  if (desc.fixed) return;
+
+  b2MassData md;
+  md.mass = static_cast<float>(desc.mass.mass);
+  md.center = to_b2(desc.mass.center);
+  const double c2 =
+      desc.mass.center.x * desc.mass.center.x + desc.mass.center.y * desc.mass.center.y;
+  md.I = static_cast<float>(desc.mass.inertia + desc.mass.mass * c2);  // about the origin
+  body->SetMassData(&md);
+
+  if (start != nullptr) {
+    // BodyState's velocity is the origin's; Box2D's is the centre of mass's.
+    const float w = static_cast<float>(start->omega);
+    const b2Vec2 r = body->GetWorldCenter() - body->GetPosition();
+    const b2Vec2 v_origin(static_cast<float>(start->vx), static_cast<float>(start->vy));
+    body->SetLinearVelocity(v_origin + b2Cross(w, r));
+    body->SetAngularVelocity(w);
+  }
+}
+
+void Box2dBackend::add_fixtures(b2Body* body, const Shape& shape) {
+  b2FixtureDef fd;
+  fd.density = 0.0f;  // mass data is set explicitly
+  // Friction and restitution are set per contact in BeginContact; these are placeholders
+  // that Box2D mixes in the meantime.
+  fd.friction = 0.0f;
+  fd.restitution = 0.0f;
+  fd.restitutionThreshold = static_cast<float>(settings_.restitution_threshold);
+  fd.filter.groupIndex = -1;  // never collide with another body of the robot
+
+  const auto add_box = [&](double hx, double hy, b2Vec2 center) {
+    const double r = std::min(static_cast<double>(b2_polygonRadius), 0.5 * std::min(hx, hy));
+    b2PolygonShape box;
+    box.SetAsBox(static_cast<float>(hx - r), static_cast<float>(hy - r), center, 0.0f);
+    box.m_radius = static_cast<float>(r);
+    fd.shape = &box;
+    body->CreateFixture(&fd);
+  };
+  const auto add_circle = [&](double radius, b2Vec2 center) {
+    b2CircleShape circle;
+    circle.m_radius = static_cast<float>(radius);
+    circle.m_p = center;
+    fd.shape = &circle;
+    body->CreateFixture(&fd);
+  };
+
+  switch (shape.kind) {
+    case ShapeKind::kBox:
+      add_box(shape.half_extents.x, shape.half_extents.y, b2Vec2(0.0f, 0.0f));
+      break;
+    case ShapeKind::kCircle:
+      add_circle(shape.radius, b2Vec2(0.0f, 0.0f));
+      break;
+    case ShapeKind::kCapsule: {
+      const float h = static_cast<float>(shape.half_length);
+      add_circle(shape.radius, b2Vec2(-h, 0.0f));
+      if (shape.half_length > b2_linearSlop) {
+        add_circle(shape.radius, b2Vec2(h, 0.0f));
+        // The straight part: a box between the cap centres, as thick as the capsule.
+        add_box(shape.half_length, shape.radius, b2Vec2(0.0f, 0.0f));
+      }
+      break;
+    }
+    case ShapeKind::kPolygon: {
+      std::array<b2Vec2, 8> pts{};
+      double r = b2_polygonRadius;
+      // Halve the skin until the shrunk polygon is valid; a tiny polygon gets no skin.
+      while (r > 1e-4 && !shrink_polygon(shape.vertices, r, pts)) r *= 0.5;
+      if (r <= 1e-4) {
+        r = 0.0;
+        if (!shrink_polygon(shape.vertices, 0.0, pts)) {
+          throw SimulationError("backend box2d: a polygon is degenerate or has more than " +
+                                std::to_string(b2_maxPolygonVertices) + " vertices");
+        }
+      }
+      b2PolygonShape poly;
+      poly.Set(pts.data(), static_cast<int32>(shape.vertices.size()));
+      poly.m_radius = static_cast<float>(r);
+      fd.shape = &poly;
+      body->CreateFixture(&fd);
+      break;
+    }
+  }
+}
+
+void Box2dBackend::build_joint(const JointDesc& desc) {
+  b2Body* parent = desc.parent == kGround ? ground_ : bodies_[desc.parent];
+  b2Body* child = bodies_[desc.child];
+  b2RevoluteJointDef def;
+  // bodyA = parent, bodyB = child: GetJointAngle() is then child - parent - reference.
+  def.bodyA = parent;
+  def.bodyB = child;
+  def.localAnchorA = to_b2(desc.local_anchor_parent);  // ground frame = world frame
+  def.localAnchorB = to_b2(desc.local_anchor_child);
+  def.referenceAngle = static_cast<float>(desc.reference_angle);
+  def.enableLimit = desc.limited;
+  def.lowerAngle = static_cast<float>(desc.lower);
+  def.upperAngle = static_cast<float>(desc.upper);
+  def.collideConnected = false;
+  joints_.push_back(static_cast<b2RevoluteJoint*>(world_->CreateJoint(&def)));
+  joint_parent_.push_back(parent->GetType() == b2_dynamicBody ? parent : nullptr);
+  joint_child_.push_back(child->GetType() == b2_dynamicBody ? child : nullptr);
+}
+
+int Box2dBackend::robot_index(const b2Body* body) const {
+  const std::uintptr_t tag =
+      const_cast<b2Body*>(body)->GetUserData().pointer;  // 2.4.1 has no const getter
+  return tag == kGroundTag ? -1 : static_cast<int>(tag - 1);
+}
+
+void Box2dBackend::BeginContact(b2Contact* contact) {
+  const b2Body* a = contact->GetFixtureA()->GetBody();
+  const b2Body* b = contact->GetFixtureB()->GetBody();
+  const int ia = robot_index(a), ib = robot_index(b);
+  const int index = ia >= 0 ? ia : ib;
+  if (index < 0 || (ia >= 0 && ib >= 0)) return;  // not robot-ground (cannot happen)
+  const BodyDesc& desc = robot_->bodies[index];
+  contact->SetFriction(finite_friction(mix_friction(desc.friction, settings_.ground_friction)));
+  contact->SetRestitution(
+      static_cast<float>(mix_restitution(desc.restitution, settings_.ground_restitution)));
+  contact->SetRestitutionThreshold(static_cast<float>(settings_.restitution_threshold));
+}
+
+void Box2dBackend::DoReadJoints(std::span<JointState> out) const {
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    out[j].angle = joints_[j]->GetJointAngle();
+    out[j].rate = joints_[j]->GetJointSpeed();
+  }
+}
+
+void Box2dBackend::DoStep(std::span<const double> torques, double dt) {
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    if (forces_[i].x != 0.0f || forces_[i].y != 0.0f) {
+      bodies_[i]->ApplyForceToCenter(forces_[i], true);
+    }
+  }
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    const float tau = static_cast<float>(torques[j]);
+    if (tau == 0.0f) continue;
+    if (joint_child_[j] != nullptr) joint_child_[j]->ApplyTorque(tau, true);
+    if (joint_parent_[j] != nullptr) joint_parent_[j]->ApplyTorque(-tau, true);
+  }
+  // Forces and torques are cleared by Step (auto clear forces): they act for this step only.
+  world_->Step(static_cast<float>(dt), settings_.velocity_iterations,
+               settings_.position_iterations);
+  last_dt_ = dt;
+}
+
+void Box2dBackend::DoReadState(State& out) const {
+  out.bodies.resize(bodies_.size());
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    const b2Body* body = bodies_[i];
+    const b2Vec2 p = body->GetPosition();
+    const b2Vec2 v = body->GetLinearVelocityFromLocalPoint(b2Vec2(0.0f, 0.0f));
+    BodyState& s = out.bodies[i];
+    s.x = p.x;
+    s.y = p.y;
+    s.angle = body->GetAngle();
+    s.vx = v.x;
+    s.vy = v.y;
+    s.omega = body->GetAngularVelocity();
+    s.z = 0.0;
+    s.tilt = 0.0;
+  }
+  out.joints.resize(joints_.size());
+  DoReadJoints(out.joints);
+
+  out.contacts.clear();
+  out.anchors.clear();
+  for (const b2Contact* c = world_->GetContactList(); c != nullptr; c = c->GetNext()) {
+    if (!c->IsTouching()) continue;
+    const b2Body* a = c->GetFixtureA()->GetBody();
+    const b2Body* b = c->GetFixtureB()->GetBody();
+    const int ia = robot_index(a), ib = robot_index(b);
+    if ((ia >= 0) == (ib >= 0)) continue;  // only robot-ground contacts
+    const int index = ia >= 0 ? ia : ib;
+    const b2Manifold* m = c->GetManifold();
+    b2WorldManifold wm;
+    wm.Initialize(m, a->GetTransform(), c->GetFixtureA()->GetShape()->m_radius, b->GetTransform(),
+                  c->GetFixtureB()->GetShape()->m_radius);
+    for (int k = 0; k < m->pointCount; ++k) {
+      ContactPoint cp;
+      cp.body = index;
+      cp.point = {wm.points[k].x, wm.points[k].y};
+      cp.normal_force = last_dt_ > 0.0 ? m->points[k].normalImpulse / last_dt_ : 0.0;
+      out.contacts.push_back(cp);
+    }
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<PhysicsBackend> make_box2d_backend() {
+  return std::make_unique<Box2dBackend>();
+}
+
+}  // namespace gaitlab
