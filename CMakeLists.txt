@@ -32,6 +32,7 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # tests read the programs' JSON with it
 
 include_directories(${CMAKE_SOURCE_DIR})
 

@@ -2,5 +2,7 @@ include(GoogleTest)
 # Tests find their scene files through this.
 add_compile_definitions(GAITLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+add_subdirectory(support)
 add_subdirectory(robots)
 add_subdirectory(physics)
+add_subdirectory(apps)

@@ -1,0 +1,129 @@
+// The simulate program as a user runs it: its JSON contract, its errors, its files.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "physics/geometry.h"
+#include "physics/registry.h"
+#include "robots/loader.h"
+#include "tests/support/subprocess.h"
+
+namespace gaitlab {
+namespace {
+
+using testing::run_program;
+
+const std::string kSimulate = GAITLAB_SIMULATE;
+const std::string kHumanoid = std::string(GAITLAB_SOURCE_DIR) + "/robots/models/humanoid.toml";
+
+std::string one_line(const std::string& text) {
+  return text.substr(0, text.find('\n'));
+}
+
+class SimulateOnBackend : public ::testing::TestWithParam<std::string> {};
+
+// The check: a passive humanoid for 5 s collapses onto the ground, every value finite,
+// no body more than 2 cm below the ground, none faster than 0.5 m/s at the end.
+TEST_P(SimulateOnBackend, PassiveHumanoidCollapsesOntoTheGround) {
+  const auto r = run_program({kSimulate, "--robot", kHumanoid, "--backend", GetParam(),
+                              "--seconds", "5", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["backend"], GetParam());
+  EXPECT_NEAR(j["seconds"].get<double>(), 5.0, 1e-9);
+  EXPECT_EQ(j["steps"].get<int>(), 300);
+  EXPECT_GE(j["wall_s"].get<double>(), 0.0);
+  const RobotDescription robot = load_robot(kHumanoid);
+  ASSERT_EQ(j["bodies"].size(), 14u);
+  double head_y = 0.0;
+  for (std::size_t i = 0; i < robot.bodies.size(); ++i) {
+    const nlohmann::json& b = j["bodies"][i];
+    EXPECT_EQ(b["name"], robot.bodies[i].name);
+    BodyState s;
+    s.x = b["x"];
+    s.y = b["y"];
+    s.angle = b["angle"];
+    s.vx = b["vx"];
+    s.vy = b["vy"];
+    s.omega = b["omega"];
+    for (double v : {s.x, s.y, s.angle, s.vx, s.vy, s.omega}) EXPECT_TRUE(std::isfinite(v));
+    EXPECT_GT(lowest_point(robot.bodies[i], s).y, -0.02) << robot.bodies[i].name;
+    EXPECT_LT(std::hypot(s.vx, s.vy), 0.5) << robot.bodies[i].name;
+    if (robot.bodies[i].role == BodyRole::kHead) head_y = s.y;
+  }
+  // Collapsed: the head of a 1.75 m standing adult ends up near the ground.
+  EXPECT_LT(head_y, 0.6);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, SimulateOnBackend, ::testing::ValuesIn(backend_names()),
+                         [](const auto& info) { return info.param; });
+
+TEST(Simulate, WritesTheTrajectoryOfEveryControlStep) {
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / "gaitlab_simulate_trajectory.csv";
+  std::filesystem::remove(out);
+  const auto r = run_program({kSimulate, "--robot", kHumanoid, "--backend", "box2d",
+                              "--seconds", "0.5", "--trajectory", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(out);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("t,", 0), 0u);
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 14 * 6);
+  int rows = 0;
+  for (std::string line; std::getline(in, line);) ++rows;
+  EXPECT_EQ(rows, 31);  // the initial state and 30 control steps of 1/60 s
+  std::filesystem::remove(out);
+}
+
+TEST(Simulate, MalformedRobotFileIsOneLineNamingFileAndLine) {
+  const std::filesystem::path bad =
+      std::filesystem::temp_directory_path() / "gaitlab_bad_robot.toml";
+  std::ofstream(bad) << "[robot]\nname = \"x\"\n[[body]]\nname = 3\n";
+  const auto r = run_program({kSimulate, "--robot", bad.string(), "--backend", "box2d",
+                              "--seconds", "1"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(bad.string() + ":4:"), std::string::npos) << r.err;
+  std::filesystem::remove(bad);
+}
+
+TEST(Simulate, UnknownBackendIsAUsageError) {
+  const auto r = run_program({kSimulate, "--robot", kHumanoid, "--backend", "havok",
+                              "--seconds", "1"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(one_line(r.err).find("--backend"), std::string::npos) << r.err;
+}
+
+TEST(Simulate, MissingRequiredFlagIsAUsageError) {
+  const auto r = run_program({kSimulate, "--backend", "box2d", "--seconds", "1"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--robot is required"), std::string::npos) << r.err;
+}
+
+TEST(Simulate, HelpExplainsEveryOption) {
+  const auto r = run_program({kSimulate, "--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* flag : {"--robot", "--backend", "--seconds", "--controller", "--anchoring",
+                           "--trajectory", "--json"}) {
+    EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+  }
+}
+
+TEST(Simulate, SameCommandGivesSameBits) {
+  const std::vector<std::string> cmd = {kSimulate, "--robot", kHumanoid, "--backend", "box2d",
+                                        "--seconds", "2", "--json"};
+  auto a = nlohmann::json::parse(run_program(cmd).out);
+  auto b = nlohmann::json::parse(run_program(cmd).out);
+  a.erase("wall_s");
+  b.erase("wall_s");
+  EXPECT_EQ(a, b);
+}
+
+}  // namespace
+}  // namespace gaitlab

@@ -1,0 +1,1 @@
+add_library(gaitlab_test_support subprocess.cc)
