@@ -1,1 +1,2 @@
-# (being written)
+add_library(gaitlab_bullet bullet_backend.cc)
+target_link_libraries(gaitlab_bullet PUBLIC gaitlab_physics_core PRIVATE PkgConfig::BULLET)

@@ -1,0 +1,520 @@
+// The Bullet 3.24 backend: a planar robot in btDiscreteDynamicsWorld.
+//
+// Precision: the float64 build (bullet-float64.pc, whose Cflags define BT_USE_DOUBLE_PRECISION;
+// BT_USE_DOUBLE_PRECISION must be defined identically here and in the library, which the
+// pkg-config target guarantees). Why double: every other backend and the State are double, and
+// the study compares engines at residuals of 1e-6 and below (out-of-plane z and tilt, joint
+// separation, energy drift in passive scenes, bit-exact determinism). In float a body 1 m from
+// the origin is resolved to 6e-8 m, a 1/480 s step adds g dt^2 = 4e-5 m, and the hinge rows'
+// error terms (differences of nearly equal positions) lose most of their digits; that would
+// measure float round-off, not Bullet. Float would be faster (ENGINES.md's 31k steps/s is the
+// float build); the cost of double is measured in tests/physics/bullet_test.cc.
+//
+// Planarity: every body has linear factor (1,1,0) and angular factor (0,0,1); Bullet multiplies
+// every force, torque and impulse by them, so z, vz, tilt and the x/y angular velocity stay
+// exactly 0 (measured, bullet_test.cc). The rigid body's frame is the body's centre of mass with
+// the description's mass and inertia about z; the shape is offset from it (shifted hull points,
+// or a compound child for a shape whose centre is not the centre of mass). Read-out converts
+// back to the body origin as the description defines it.
+//
+// Shapes: box -> btBoxShape and polygon -> btConvexHullShape, both extruded to slab_depth along
+// z; circle -> btSphereShape and capsule -> btCapsuleShapeX. The ground is flat along z and the
+// bodies never tilt, so the lowest point of a sphere or an x-capsule lies in the plane z = 0 and
+// its ground contact is exactly the 2D circle's or stadium's (one analytic contact point, like
+// Box2D), whereas an extruded cylinder (btCylinderShapeZ) would touch along its rim with
+// margin-rounded edges and a contact point wandering along z. Slab depth is irrelevant for them.
+//
+// Margins: Bullet's default 4 cm margin is taken inside a btBoxShape (its outer size stays
+// right but its corners are rounded by the margin: on an 8 cm foot that is half the foot) and
+// added outside a btConvexHullShape. We use 2 mm (BulletOptions::margin): large enough for GJK
+// to stay robust at these sizes, small enough that feet keep their corners (Box2D's skin is
+// 1 cm). Hull vertices are inset by the margin so that the hull plus its margin has the
+// polygon's outline again, up to corners rounded by 2 mm.
+//
+// Contacts: only robot vs ground (collision groups). The ground is a thick static box: the
+// box-box detector and the polyhedral clipping of convex hulls give a full contact manifold in
+// one step. Against a btStaticPlaneShape Bullet's convex-plane algorithm adds only ONE point per
+// step (the support vertex; perturbation is off by default), so a flat foot stands on a single
+// corner until it rocks onto another; see bullet_test.cc for what that does to the feet.
+// Friction and restitution of each contact are set to mix_friction / mix_restitution (Bullet
+// would multiply the two bodies' values and clamp the product at 10) in the solver, just before
+// Bullet converts the contacts into constraint rows. Infinite friction becomes kLargeFriction.
+// Restitution applies only above WorldSettings::restitution_threshold of approach speed (1 m/s
+// by default, Box2D's; set as btContactSolverInfo::m_restitutionVelocityThreshold, whose own
+// default is 0.2 m/s).
+//
+// Joints: btHingeConstraint about z with rbA = the child and rbB = the parent (or the ground
+// body), frames chosen so that its hinge angle is the DESIGN.md joint angle (child angle -
+// parent angle - reference angle): with rbA = parent Bullet's angle has the opposite sign, as
+// ENGINES.md measured. Limits are hinge limits with relaxation 0 (no bounce at the stop). The
+// joint angle and rate that read_joints reports are computed from the bodies' (unwrapped)
+// angles, so they do not wrap at +-pi.
+//
+// Determinism: a fresh world (collision configuration, dispatcher, broadphase, solver) per
+// reset, SOLVER_RANDMIZE_ORDER off, no sleeping, one thread per world.
+#include "physics/bullet/bullet_backend.h"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <vector>
+
+#include "physics/bullet/bullet_options.h"
+#include "physics/error.h"
+
+#ifndef BT_USE_DOUBLE_PRECISION
+#error "gaitlab's Bullet backend is built against the float64 Bullet (bullet-float64.pc)"
+#endif
+
+namespace gaitlab {
+
+namespace {
+
+// Stands in for infinite friction: the friction limit is mu times the normal impulse, so any
+// value far above the largest ratio of tangential to normal force in the scene is "infinite".
+constexpr double kLargeFriction = 1.0e4;
+
+// Collision groups: the robot's bodies collide with the ground only, never with each other.
+constexpr int kGroundGroup = 1 << 0;
+constexpr int kRobotGroup = 1 << 1;
+
+// Half thickness of the ground box and its half length along x (m).
+constexpr double kGroundHalfThickness = 1.0;
+constexpr double kGroundHalfLength = 1000.0;
+
+btVector3 bt(Vec2 v) {
+  return btVector3(v.x, v.y, 0.0);
+}
+
+btTransform planar_transform(Vec2 position, double angle) {
+  btTransform t;
+  t.setIdentity();
+  t.setOrigin(bt(position));
+  t.setRotation(btQuaternion(btVector3(0.0, 0.0, 1.0), angle));
+  return t;
+}
+
+// The angle about z of a rotation (exact when the rotation is about z only).
+double planar_angle(const btMatrix3x3& r) {
+  return std::atan2(r[1][0], r[0][0]);
+}
+
+// Insets a convex polygon's edges by `d` (for either winding), so that the inset polygon swept
+// by a disc of radius d is the original with rounded corners.
+std::vector<Vec2> inset_polygon(const std::vector<Vec2>& v, double d) {
+  const std::size_t n = v.size();
+  double area2 = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = v[i], b = v[(i + 1) % n];
+    area2 += a.x * b.y - b.x * a.y;
+  }
+  const double side = area2 >= 0.0 ? 1.0 : -1.0;  // +1: counter-clockwise
+  auto inward_normal = [&](std::size_t i) {
+    const Vec2 e = v[(i + 1) % n] - v[i];
+    const double len = std::hypot(e.x, e.y);
+    return Vec2{-side * e.y / len, side * e.x / len};
+  };
+  std::vector<Vec2> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 n1 = inward_normal((i + n - 1) % n);  // edge ending at v[i]
+    const Vec2 n2 = inward_normal(i);                // edge starting at v[i]
+    const double s = d / (1.0 + n1.x * n2.x + n1.y * n2.y);
+    out[i] = v[i] + s * (n1 + n2);
+  }
+  return out;
+}
+
+// Sets each contact's friction and restitution to the mixed values (stored on the robot body's
+// btCollisionObject) just before Bullet turns the contacts into solver rows. Bullet would use
+// the product of the two bodies' values, clamped at 10.
+class MixingSolver final : public btSequentialImpulseConstraintSolver {
+ protected:
+  void convertContacts(btPersistentManifold** manifolds, int count,
+                       const btContactSolverInfo& info) override {
+    for (int i = 0; i < count; ++i) {
+      btPersistentManifold* m = manifolds[i];
+      const btCollisionObject* robot =
+          m->getBody0()->getUserIndex() >= 0 ? m->getBody0() : m->getBody1();
+      for (int p = 0; p < m->getNumContacts(); ++p) {
+        btManifoldPoint& point = m->getContactPoint(p);
+        point.m_combinedFriction = robot->getFriction();
+        point.m_combinedRestitution = robot->getRestitution();
+      }
+    }
+    btSequentialImpulseConstraintSolver::convertContacts(manifolds, count, info);
+  }
+};
+
+// One episode's engine objects. Members are declared in construction order; the destructor
+// takes the bodies and constraints out of the world before anything is freed.
+struct World {
+  std::unique_ptr<btDefaultCollisionConfiguration> config;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btBroadphaseInterface> broadphase;
+  std::unique_ptr<MixingSolver> solver;
+  std::unique_ptr<btDiscreteDynamicsWorld> world;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;  // children before compounds
+  std::unique_ptr<btRigidBody> ground;
+  std::vector<std::unique_ptr<btRigidBody>> bodies;  // one per description body
+  std::vector<std::unique_ptr<btHingeConstraint>> hinges;
+
+  World() = default;
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+  ~World() {
+    if (world) {
+      for (auto& h : hinges) world->removeConstraint(h.get());
+      for (auto& b : bodies) world->removeRigidBody(b.get());
+      if (ground) world->removeRigidBody(ground.get());
+    }
+    world.reset();
+    hinges.clear();
+    bodies.clear();
+    ground.reset();
+    while (!shapes.empty()) shapes.pop_back();  // compounds (added last) first
+  }
+};
+
+class BulletBackend final : public PhysicsBackend {
+ public:
+  explicit BulletBackend(const BulletOptions& options) : options_(options) {}
+
+ private:
+  std::string_view DoName() const override { return "bullet"; }
+  Capabilities DoCapabilities() const override {
+    Capabilities c;
+    c.three_dimensional = true;
+    c.foot_anchoring = false;
+    return c;
+  }
+
+  void DoReset(const RobotDescription& robot, const WorldSettings& settings,
+               std::span<const BodyState> initial) override;
+  void DoReadJoints(std::span<JointState> out) const override;
+  void DoStep(std::span<const double> torques, double dt) override;
+  void DoReadState(State& out) const override;
+  void DoSetExternalForce(int body, Vec2 force) override {
+    external_force_[static_cast<std::size_t>(body)] = bt(force);
+  }
+
+  btCollisionShape* make_shape(const BodyDesc& body, const WorldSettings& settings);
+  void update_angles();
+
+  BulletOptions options_;
+  const RobotDescription* robot_ = nullptr;
+  std::unique_ptr<World> w_;
+  std::vector<btVector3> com_offset_;  // per body: centre of mass in the body frame
+  std::vector<btVector3> external_force_;
+  std::vector<double> angle_;                    // per body: unwrapped world angle
+  std::vector<int> joint_child_, joint_parent_;  // body indices (parent may be kGround)
+  std::vector<double> joint_reference_;
+  double last_dt_ = 0.0;
+};
+
+std::unique_ptr<PhysicsBackend> make(const BulletOptions& options) {
+  return std::make_unique<BulletBackend>(options);
+}
+
+btCollisionShape* BulletBackend::make_shape(const BodyDesc& body, const WorldSettings& settings) {
+  const Shape& s = body.shape;
+  const double half_depth = 0.5 * settings.slab_depth;
+  const Vec2 c = body.mass.center;
+  auto keep = [&](btCollisionShape* shape) {
+    w_->shapes.emplace_back(shape);
+    return shape;
+  };
+  if (s.kind == ShapeKind::kPolygon) {
+    // The hull is given about the centre of mass directly (no compound needed).
+    auto* hull = new btConvexHullShape();
+    keep(hull);
+    const double margin = options_.margin;
+    for (const Vec2& p : inset_polygon(s.vertices, margin)) {
+      hull->addPoint(btVector3(p.x - c.x, p.y - c.y, -(half_depth - margin)), false);
+      hull->addPoint(btVector3(p.x - c.x, p.y - c.y, half_depth - margin), false);
+    }
+    hull->recalcLocalAabb();
+    hull->setMargin(margin);
+    hull->initializePolyhedralFeatures();  // polyhedral clipping against the ground box
+    return hull;
+  }
+  btCollisionShape* shape = nullptr;
+  switch (s.kind) {
+    case ShapeKind::kBox: {
+      auto* box = new btBoxShape(btVector3(s.half_extents.x, s.half_extents.y, half_depth));
+      // The margin lives inside the half extents; keep it below a quarter of the thinnest one.
+      box->setMargin(std::min(options_.margin,
+                              0.25 * std::min({s.half_extents.x, s.half_extents.y, half_depth})));
+      box->initializePolyhedralFeatures();
+      shape = box;
+      break;
+    }
+    case ShapeKind::kCircle:
+      shape = new btSphereShape(s.radius);  // its margin is its radius
+      break;
+    case ShapeKind::kCapsule:
+      shape = new btCapsuleShapeX(s.radius, 2.0 * s.half_length);
+      break;
+    case ShapeKind::kPolygon:
+      break;
+  }
+  keep(shape);
+  if (c.x == 0.0 && c.y == 0.0) return shape;
+  auto* compound = new btCompoundShape(false, 1);
+  btTransform child;
+  child.setIdentity();
+  child.setOrigin(btVector3(-c.x, -c.y, 0.0));
+  compound->addChildShape(child, shape);
+  return keep(compound);
+}
+
+void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& settings,
+                            std::span<const BodyState> initial) {
+  w_.reset();  // a fresh world per episode: Bullet reproduces exactly only from one
+  robot_ = &robot;
+  auto w = std::make_unique<World>();
+  w_ = std::move(w);
+  World& world = *w_;
+
+  world.config = std::make_unique<btDefaultCollisionConfiguration>();
+  if (options_.plane_multipoint_iterations > 0) {
+    world.config->setPlaneConvexMultipointIterations(options_.plane_multipoint_iterations,
+                                                     options_.plane_multipoint_iterations);
+  }
+  world.dispatcher = std::make_unique<btCollisionDispatcher>(world.config.get());
+  world.broadphase = std::make_unique<btDbvtBroadphase>();
+  world.solver = std::make_unique<MixingSolver>();
+  world.world = std::make_unique<btDiscreteDynamicsWorld>(
+      world.dispatcher.get(), world.broadphase.get(), world.solver.get(), world.config.get());
+  btDiscreteDynamicsWorld& dw = *world.world;
+  dw.setGravity(bt(settings.gravity));
+
+  btContactSolverInfo& info = dw.getSolverInfo();
+  info.m_numIterations = options_.solver_iterations;
+  info.m_splitImpulse = options_.split_impulse ? 1 : 0;
+  info.m_splitImpulsePenetrationThreshold = options_.split_impulse_threshold;
+  info.m_erp = options_.joint_erp;     // joints, and contacts resolved without the split
+  info.m_erp2 = options_.contact_erp;  // contacts resolved by the split impulse
+  info.m_linearSlop = options_.linear_slop;
+  info.m_restitutionVelocityThreshold = settings.restitution_threshold;
+  info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD;
+  if (options_.two_friction_directions) info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+  if (options_.friction_direction_caching) {
+    info.m_solverMode |= SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
+  }
+
+  // The ground.
+  {
+    btCollisionShape* shape = nullptr;
+    btTransform t;
+    t.setIdentity();
+    if (options_.box_ground) {
+      auto* box = new btBoxShape(
+          btVector3(kGroundHalfLength, kGroundHalfThickness, std::max(settings.slab_depth, 1.0)));
+      box->initializePolyhedralFeatures();
+      shape = box;
+      t.setOrigin(btVector3(0.0, settings.ground_height - kGroundHalfThickness, 0.0));
+    } else {
+      shape = new btStaticPlaneShape(btVector3(0.0, 1.0, 0.0), settings.ground_height);
+    }
+    world.shapes.emplace_back(shape);
+    btRigidBody::btRigidBodyConstructionInfo ci(0.0, nullptr, shape, btVector3(0, 0, 0));
+    ci.m_startWorldTransform = t;
+    world.ground = std::make_unique<btRigidBody>(ci);
+    world.ground->setUserIndex(-1);
+    // The robot body's collision object carries the contact's mixed values; see MixingSolver.
+    world.ground->setFriction(1.0);
+    world.ground->setRestitution(0.0);
+    dw.addRigidBody(world.ground.get(), kGroundGroup, kRobotGroup);
+  }
+
+  const std::size_t n = robot.bodies.size();
+  com_offset_.assign(n, btVector3(0, 0, 0));
+  external_force_.assign(n, btVector3(0, 0, 0));
+  angle_.assign(n, 0.0);
+  world.bodies.reserve(n);
+  for (std::size_t b = 0; b < n; ++b) {
+    const BodyDesc& desc = robot.bodies[b];
+    BodyState pose;
+    if (initial.empty()) {
+      pose.x = desc.position.x;
+      pose.y = desc.position.y;
+      pose.angle = desc.angle;
+    } else {
+      pose = initial[b];
+    }
+    btCollisionShape* shape = make_shape(desc, settings);
+    const double mass = desc.fixed ? 0.0 : desc.mass.mass;
+    // x and y entries equal to z: sane and positive (the angular factor blocks them anyway),
+    // and an isotropic tensor has no gyroscopic term at all.
+    const double inertia = desc.fixed ? 0.0 : desc.mass.inertia;
+    btRigidBody::btRigidBodyConstructionInfo ci(mass, nullptr, shape,
+                                                btVector3(inertia, inertia, inertia));
+    const Vec2 com = to_world(desc.mass.center, {pose.x, pose.y}, pose.angle);
+    ci.m_startWorldTransform = planar_transform(com, pose.angle);
+    ci.m_friction = std::isinf(mix_friction(desc.friction, settings.ground_friction))
+                        ? kLargeFriction
+                        : mix_friction(desc.friction, settings.ground_friction);
+    ci.m_restitution = mix_restitution(desc.restitution, settings.ground_restitution);
+    ci.m_linearDamping = 0.0;
+    ci.m_angularDamping = 0.0;
+    auto body = std::make_unique<btRigidBody>(ci);
+    body->setUserIndex(static_cast<int>(b));
+    body->setActivationState(DISABLE_DEACTIVATION);
+    body->setFlags(body->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
+    body->setLinearFactor(btVector3(1.0, 1.0, 0.0));
+    body->setAngularFactor(btVector3(0.0, 0.0, 1.0));
+    if (!desc.fixed) {
+      // Velocity of the centre of mass from that of the origin: v + omega x r.
+      const Vec2 r = rotate(desc.mass.center, pose.angle);
+      body->setLinearVelocity(
+          btVector3(pose.vx - pose.omega * r.y, pose.vy + pose.omega * r.x, 0.0));
+      body->setAngularVelocity(btVector3(0.0, 0.0, pose.omega));
+    }
+    dw.addRigidBody(body.get(), kRobotGroup, kGroundGroup);
+    com_offset_[b] = bt(desc.mass.center);
+    angle_[b] = pose.angle;
+    world.bodies.push_back(std::move(body));
+  }
+
+  const std::size_t nj = robot.joints.size();
+  joint_child_.assign(nj, 0);
+  joint_parent_.assign(nj, kGround);
+  joint_reference_.assign(nj, 0.0);
+  world.hinges.reserve(nj);
+  for (std::size_t j = 0; j < nj; ++j) {
+    const JointDesc& desc = robot.joints[j];
+    btRigidBody& child = *world.bodies[static_cast<std::size_t>(desc.child)];
+    const Vec2 child_com = robot.bodies[static_cast<std::size_t>(desc.child)].mass.center;
+    btTransform frame_child;
+    frame_child.setIdentity();
+    frame_child.setOrigin(bt(desc.local_anchor_child - child_com));
+    btRigidBody* parent = world.ground.get();
+    btTransform frame_parent;
+    if (desc.parent == kGround) {
+      // The ground body's frame is not the world's: express the world anchor in it.
+      frame_parent = world.ground->getCenterOfMassTransform().inverse() *
+                     planar_transform(desc.local_anchor_parent, desc.reference_angle);
+    } else {
+      parent = world.bodies[static_cast<std::size_t>(desc.parent)].get();
+      const Vec2 parent_com = robot.bodies[static_cast<std::size_t>(desc.parent)].mass.center;
+      frame_parent = planar_transform(desc.local_anchor_parent - parent_com, desc.reference_angle);
+    }
+    // rbA = child, rbB = parent: Bullet's hinge angle is then child - parent - reference.
+    auto hinge =
+        std::make_unique<btHingeConstraint>(child, *parent, frame_child, frame_parent, false);
+    if (desc.limited) {
+      hinge->setLimit(desc.lower, desc.upper, 0.9, 0.3, 0.0);
+    }
+    dw.addConstraint(hinge.get(), false);
+    world.hinges.push_back(std::move(hinge));
+    joint_child_[j] = desc.child;
+    joint_parent_[j] = desc.parent;
+    joint_reference_[j] = desc.reference_angle;
+  }
+  last_dt_ = settings.physics_dt();
+}
+
+void BulletBackend::update_angles() {
+  for (std::size_t b = 0; b < angle_.size(); ++b) {
+    const double a = planar_angle(w_->bodies[b]->getCenterOfMassTransform().getBasis());
+    angle_[b] += std::remainder(a - angle_[b], 2.0 * std::numbers::pi);
+  }
+}
+
+void BulletBackend::DoStep(std::span<const double> torques, double dt) {
+  World& world = *w_;
+  for (std::size_t j = 0; j < torques.size(); ++j) {
+    const btVector3 tau(0.0, 0.0, torques[j]);
+    btRigidBody& child = *world.bodies[static_cast<std::size_t>(joint_child_[j])];
+    child.applyTorque(tau);
+    if (joint_parent_[j] != kGround) {
+      btRigidBody& parent = *world.bodies[static_cast<std::size_t>(joint_parent_[j])];
+      if (!parent.isStaticObject()) parent.applyTorque(-tau);
+    }
+  }
+  for (std::size_t b = 0; b < external_force_.size(); ++b) {
+    if (!external_force_[b].isZero()) world.bodies[b]->applyCentralForce(external_force_[b]);
+  }
+  // maxSubSteps = 0: exactly one internal step of dt, no interpolation; forces are cleared
+  // after it, so the torques above act for this step only.
+  const int steps = world.world->stepSimulation(dt, 0, dt);
+  if (steps != 1) throw SimulationError("backend bullet: stepSimulation did not take one step");
+  last_dt_ = dt;
+  update_angles();
+}
+
+void BulletBackend::DoReadJoints(std::span<JointState> out) const {
+  const World& world = *w_;
+  for (std::size_t j = 0; j < out.size(); ++j) {
+    const auto c = static_cast<std::size_t>(joint_child_[j]);
+    double parent_angle = 0.0, parent_omega = 0.0;
+    if (joint_parent_[j] != kGround) {
+      const auto p = static_cast<std::size_t>(joint_parent_[j]);
+      parent_angle = angle_[p];
+      parent_omega = world.bodies[p]->getAngularVelocity().z();
+    }
+    out[j].angle = angle_[c] - parent_angle - joint_reference_[j];
+    out[j].rate = world.bodies[c]->getAngularVelocity().z() - parent_omega;
+  }
+}
+
+void BulletBackend::DoReadState(State& out) const {
+  const World& world = *w_;
+  const std::size_t n = world.bodies.size();
+  out.bodies.resize(n);
+  for (std::size_t b = 0; b < n; ++b) {
+    const btRigidBody& body = *world.bodies[b];
+    const btTransform& t = body.getCenterOfMassTransform();
+    const btVector3 origin = t * (-com_offset_[b]);
+    const btVector3 r = origin - t.getOrigin();
+    const btVector3 v = body.getLinearVelocity() + body.getAngularVelocity().cross(r);
+    const btMatrix3x3& basis = t.getBasis();
+    BodyState& s = out.bodies[b];
+    s.x = origin.x();
+    s.y = origin.y();
+    s.z = origin.z();
+    s.angle = angle_[b];
+    s.vx = v.x();
+    s.vy = v.y();
+    s.omega = body.getAngularVelocity().z();
+    // The angle between the body's z axis (basis column 2) and the world's.
+    s.tilt = std::atan2(std::hypot(basis[0][2], basis[1][2]), basis[2][2]);
+  }
+  out.joints.resize(world.hinges.size());
+  DoReadJoints(out.joints);
+
+  out.contacts.clear();
+  out.anchors.clear();
+  const int manifolds = world.dispatcher->getNumManifolds();
+  for (int i = 0; i < manifolds; ++i) {
+    const btPersistentManifold* m = world.dispatcher->getManifoldByIndexInternal(i);
+    const bool robot_is_0 = m->getBody0()->getUserIndex() >= 0;
+    const btCollisionObject* robot = robot_is_0 ? m->getBody0() : m->getBody1();
+    for (int p = 0; p < m->getNumContacts(); ++p) {
+      const btManifoldPoint& point = m->getContactPoint(p);
+      if (point.getDistance() > 0.0 && point.getAppliedImpulse() <= 0.0) continue;
+      const btVector3& on_robot =
+          robot_is_0 ? point.getPositionWorldOnA() : point.getPositionWorldOnB();
+      ContactPoint c;
+      c.body = robot->getUserIndex();
+      c.point = {on_robot.x(), on_robot.y()};
+      c.normal_force = std::max(0.0, point.getAppliedImpulse()) / last_dt_;
+      out.contacts.push_back(c);
+    }
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<PhysicsBackend> make_bullet_backend() {
+  return make(BulletOptions{});
+}
+
+std::unique_ptr<PhysicsBackend> make_bullet_backend(const BulletOptions& options) {
+  return make(options);
+}
+
+}  // namespace gaitlab
