@@ -1,1 +1,7 @@
-# (being written)
+add_executable(robots_test
+  anthropometry_test.cc
+  loader_test.cc
+  mass_properties_test.cc
+)
+target_link_libraries(robots_test PRIVATE gaitlab_robots GTest::gtest_main)
+gtest_discover_tests(robots_test)

@@ -1,0 +1,1022 @@
+// The robot file loader: TOML (toml++) in, a validated RobotDescription out. The format is in
+// robots/FORMAT.md. Every problem is one LoadError line
+//   FILE:LINE:COLUMN: CONTEXT: KEY: what was wrong and what was expected
+// where CONTEXT is `robot`, `world`, `body 'NAME'` or `joint 'NAME'` (`body #N` / `joint #N`,
+// counted from 1, while the name is not known yet). The position is the offending value's, an
+// unknown key's own position, or the enclosing table's when a key is missing.
+#include "robots/loader.h"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "robots/anthropometry.h"
+#include "robots/mass_properties.h"
+
+namespace gaitlab {
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+// An anchor more than this far from both bodies it joins is almost surely a typo.
+constexpr double kAnchorTolerance = 0.05;  // m
+// Polygons with less area than this (m^2) are degenerate: a backend cannot make them.
+constexpr double kMinPolygonArea = 1e-8;
+constexpr int kFormatVersion = 1;
+
+// ---------------------------------------------------------------------------------------------
+// Text helpers for messages.
+
+std::string fmt(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+std::string fmt(Vec2 v) {
+  return "[" + fmt(v.x) + ", " + fmt(v.y) + "]";
+}
+
+std::string in_quotes(std::string_view s) {
+  return "'" + std::string(s) + "'";
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) out += ", ";
+    out += items[i];
+  }
+  return out;
+}
+
+std::string type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    case toml::node_type::none:
+      break;
+  }
+  return "nothing";
+}
+
+// Levenshtein distance, for "did you mean" on unknown keys and names.
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + cost});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// The closest candidate within two edits, or empty.
+std::string closest(std::string_view word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_distance = 3;
+  for (const std::string& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_distance) {
+      best_distance = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Geometry helpers.
+
+double cross(Vec2 a, Vec2 b) {
+  return a.x * b.y - a.y * b.x;
+}
+double length(Vec2 v) {
+  return std::hypot(v.x, v.y);
+}
+
+double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.x * ab.x + ab.y * ab.y;
+  double t = len2 > 0.0 ? ((p.x - a.x) * ab.x + (p.y - a.y) * ab.y) / len2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  return length(p - (a + t * ab));
+}
+
+// Distance from a point in the body frame to the shape (0 inside).
+double distance_to_shape(const Shape& s, Vec2 p) {
+  switch (s.kind) {
+    case ShapeKind::kBox: {
+      const double dx = std::max(std::abs(p.x) - s.half_extents.x, 0.0);
+      const double dy = std::max(std::abs(p.y) - s.half_extents.y, 0.0);
+      return std::hypot(dx, dy);
+    }
+    case ShapeKind::kCircle:
+      return std::max(length(p) - s.radius, 0.0);
+    case ShapeKind::kCapsule: {
+      const Vec2 nearest{std::clamp(p.x, -s.half_length, s.half_length), 0.0};
+      return std::max(length(p - nearest) - s.radius, 0.0);
+    }
+    case ShapeKind::kPolygon: {
+      const std::size_t n = s.vertices.size();
+      bool inside = true;
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < n; ++i) {
+        const Vec2 a = s.vertices[i];
+        const Vec2 b = s.vertices[(i + 1) % n];
+        if (cross(b - a, p - a) < 0.0) inside = false;  // counter-clockwise: inside is left
+        best = std::min(best, distance_to_segment(p, a, b));
+      }
+      return inside ? 0.0 : best;
+    }
+  }
+  return 0.0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The canonical serialization behind RobotDescription::hash: FNV-1a 64 over the loaded values
+// (never the text), so whitespace, comments, key order and degrees-vs-radians spelling of the
+// same number do not change it. Derived values (mass properties, local anchors) are left out:
+// they follow from what is hashed.
+
+class Hasher {
+ public:
+  void bytes(const void* data, std::size_t size) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < size; ++i) {
+      hash_ ^= p[i];
+      hash_ *= 0x100000001b3ULL;
+    }
+  }
+  void u64(std::uint64_t v) {
+    unsigned char b[8];
+    for (int i = 0; i < 8; ++i) b[i] = static_cast<unsigned char>(v >> (8 * i));
+    bytes(b, 8);
+  }
+  void i64(std::int64_t v) { u64(static_cast<std::uint64_t>(v)); }
+  void real(double v) {
+    if (v == 0.0) v = 0.0;  // -0 and +0 are the same value
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    u64(bits);
+  }
+  void vec(Vec2 v) {
+    real(v.x);
+    real(v.y);
+  }
+  void str(std::string_view s) {
+    u64(s.size());
+    bytes(s.data(), s.size());
+  }
+  template <class T>
+  void opt(const std::optional<T>& v) {
+    u64(v.has_value() ? 1 : 0);
+    if (!v) return;
+    if constexpr (std::is_same_v<T, Vec2>) {
+      vec(*v);
+    } else if constexpr (std::is_same_v<T, int>) {
+      i64(*v);
+    } else {
+      real(*v);
+    }
+  }
+  std::uint64_t value() const { return hash_; }
+
+ private:
+  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
+};
+
+std::uint64_t canonical_hash(const RobotDescription& r) {
+  Hasher h;
+  h.str("gaitlab-robot/1");
+  h.str(r.name);
+  h.u64(r.bodies.size());
+  for (const BodyDesc& b : r.bodies) {
+    h.str(b.name);
+    h.i64(static_cast<int>(b.shape.kind));
+    switch (b.shape.kind) {
+      case ShapeKind::kBox:
+        h.vec(b.shape.half_extents);
+        break;
+      case ShapeKind::kPolygon:
+        h.u64(b.shape.vertices.size());
+        for (Vec2 v : b.shape.vertices) h.vec(v);
+        break;
+      case ShapeKind::kCircle:
+        h.real(b.shape.radius);
+        break;
+      case ShapeKind::kCapsule:
+        h.real(b.shape.radius);
+        h.real(b.shape.half_length);
+        break;
+    }
+    h.vec(b.position);
+    h.real(b.angle);
+    h.real(b.mass.mass);
+    h.real(b.friction);
+    h.real(b.restitution);
+    h.i64(static_cast<int>(b.role));
+    h.u64(b.fixed ? 1 : 0);
+  }
+  h.u64(r.joints.size());
+  for (const JointDesc& j : r.joints) {
+    h.str(j.name);
+    h.i64(static_cast<int>(j.type));
+    h.i64(j.parent);
+    h.i64(j.child);
+    h.vec(j.anchor);
+    h.u64(j.limited ? 1 : 0);
+    if (j.limited) {
+      h.real(j.lower);
+      h.real(j.upper);
+    }
+    h.real(j.max_stiffness);
+    h.real(j.max_torque);
+    h.i64(j.mirror);
+  }
+  h.opt(r.world.gravity);
+  h.opt(r.world.control_dt);
+  h.opt(r.world.substeps);
+  h.opt(r.world.ground_friction);
+  h.opt(r.world.ground_restitution);
+  return h.value();
+}
+
+// ---------------------------------------------------------------------------------------------
+// The loader proper.
+
+struct Position {
+  std::uint32_t line = 1;
+  std::uint32_t column = 1;
+};
+
+Position position_of(const toml::source_region& region) {
+  if (region.begin.line == 0) return {};  // the root table has no region: the file's start
+  return {region.begin.line, region.begin.column};
+}
+
+class Loader {
+ public:
+  explicit Loader(std::string_view source) : source_(source) {}
+
+  RobotDescription load(std::string_view text);
+
+ private:
+  // One TOML table being read, with the context its messages start with.
+  class Table {
+   public:
+    Table(Loader& loader, const toml::table& table, std::string context)
+        : loader_(loader), table_(table), context_(std::move(context)) {}
+
+    const std::string& context() const { return context_; }
+    void set_context(std::string context) { context_ = std::move(context); }
+    const toml::table& raw() const { return table_; }
+
+    // Every key must be one of `allowed`; a typo names the key and the closest match.
+    void check_keys(const std::vector<std::string>& allowed) const {
+      for (auto&& [key, value] : table_) {
+        const std::string name(key.str());
+        if (std::find(allowed.begin(), allowed.end(), name) != allowed.end()) continue;
+        const std::string guess = closest(name, allowed);
+        std::string message = "unknown key";
+        if (!guess.empty()) {
+          message += " (did you mean " + in_quotes(guess) + "?)";
+        } else {
+          message += "; expected one of " + join(allowed);
+        }
+        loader_.fail(position_of(key.source()), key_prefix(name) + message);
+      }
+    }
+
+    const toml::node* get(std::string_view key) const { return table_.get(key); }
+
+    // `CONTEXT: KEY: ` (or `KEY: ` without a context).
+    std::string key_prefix(std::string_view key) const {
+      return (context_.empty() ? std::string() : context_ + ": ") + std::string(key) + ": ";
+    }
+
+    [[noreturn]] void fail_at(const toml::node& node, std::string_view key,
+                              const std::string& message) const {
+      loader_.fail(position_of(node.source()), key_prefix(key) + message);
+    }
+    // A problem of the table as a whole (a missing key, a conflict): the table's position.
+    [[noreturn]] void fail_here(const std::string& message) const {
+      loader_.fail(position_of(table_.source()),
+                   (context_.empty() ? std::string() : context_ + ": ") + message);
+    }
+    [[noreturn]] void fail_missing(std::string_view key, const std::string& expected) const {
+      fail_here("missing " + std::string(key) + "; expected " + expected);
+    }
+
+    const toml::node& required(std::string_view key, const std::string& expected) const {
+      const toml::node* n = get(key);
+      if (n == nullptr) fail_missing(key, expected);
+      return *n;
+    }
+
+    std::string string(const toml::node& n, std::string_view key) const {
+      const auto* s = n.as_string();
+      if (s == nullptr) fail_at(n, key, "expected a string, got " + type_name(n));
+      return s->get();
+    }
+
+    std::string name(const toml::node& n, std::string_view key) const {
+      std::string s = string(n, key);
+      if (s.empty()) fail_at(n, key, "expected a non-empty name");
+      return s;
+    }
+
+    bool boolean(const toml::node& n, std::string_view key) const {
+      const auto* b = n.as_boolean();
+      if (b == nullptr) fail_at(n, key, "expected true or false, got " + type_name(n));
+      return b->get();
+    }
+
+    // Any TOML number (integer or float), possibly inf; never nan.
+    double number(const toml::node& n, std::string_view key, const std::string& expected) const {
+      double v = 0.0;
+      if (const auto* f = n.as_floating_point()) {
+        v = f->get();
+      } else if (const auto* i = n.as_integer()) {
+        v = static_cast<double>(i->get());
+      } else {
+        fail_at(n, key, "expected " + expected + ", got " + type_name(n));
+      }
+      if (std::isnan(v)) fail_at(n, key, "expected " + expected + ", got nan");
+      return v;
+    }
+
+    double finite(const toml::node& n, std::string_view key, const std::string& expected) const {
+      const double v = number(n, key, expected);
+      if (!std::isfinite(v)) fail_at(n, key, "expected " + expected + ", got " + fmt(v));
+      return v;
+    }
+
+    double positive(const toml::node& n, std::string_view key, const std::string& unit) const {
+      const std::string expected = "a positive number (" + unit + ")";
+      const double v = finite(n, key, expected);
+      if (!(v > 0.0)) fail_at(n, key, "expected " + expected + ", got " + fmt(v));
+      return v;
+    }
+
+    double non_negative(const toml::node& n, std::string_view key, const std::string& unit) const {
+      const std::string expected = "a number >= 0 (" + unit + ")";
+      const double v = finite(n, key, expected);
+      if (v < 0.0) fail_at(n, key, "expected " + expected + ", got " + fmt(v));
+      return v;
+    }
+
+    double friction(const toml::node& n, std::string_view key) const {
+      const std::string expected = "a friction coefficient >= 0 (inf allowed)";
+      const double v = number(n, key, expected);
+      if (v < 0.0) fail_at(n, key, "expected " + expected + ", got " + fmt(v));
+      return v;
+    }
+
+    double restitution(const toml::node& n, std::string_view key) const {
+      const std::string expected = "a restitution from 0 to 1";
+      const double v = number(n, key, expected);
+      if (!(v >= 0.0 && v <= 1.0)) fail_at(n, key, "expected " + expected + ", got " + fmt(v));
+      return v;
+    }
+
+    // `[x, y]`: exactly two finite numbers.
+    Vec2 vec2(const toml::node& n, std::string_view key, const std::string& what) const {
+      const auto* a = n.as_array();
+      const std::string expected = "an array of 2 numbers " + what;
+      if (a == nullptr) fail_at(n, key, "expected " + expected + ", got " + type_name(n));
+      if (a->size() != 2) {
+        fail_at(n, key,
+                "expected " + expected + ", got " + std::to_string(a->size()) +
+                    (a->size() == 1 ? " element" : " elements"));
+      }
+      double v[2];
+      for (std::size_t i = 0; i < 2; ++i) {
+        const toml::node& e = *a->get(i);
+        if (!e.is_number())
+          fail_at(e, key,
+                  "expected " + expected + ", got " + type_name(e) + " as element " +
+                      std::to_string(i + 1));
+        v[i] = e.is_integer() ? static_cast<double>(e.as_integer()->get())
+                              : e.as_floating_point()->get();
+        if (!std::isfinite(v[i])) {
+          fail_at(e, key, "expected finite numbers " + what + ", got " + fmt(v[i]));
+        }
+      }
+      return {v[0], v[1]};
+    }
+
+    // An angle given as `KEY` (radians) or `KEY_deg` (degrees), not both; nullopt if neither.
+    const toml::node* either(std::string_view radians_key, std::string_view degrees_key,
+                             bool* in_degrees) const {
+      const toml::node* r = get(radians_key);
+      const toml::node* d = get(degrees_key);
+      if (r != nullptr && d != nullptr) {
+        // Point at whichever of the two comes second in the file.
+        const auto at = [](const toml::node* n) {
+          return std::pair(n->source().begin.line, n->source().begin.column);
+        };
+        const bool degrees_later = at(d) > at(r);
+        fail_at(degrees_later ? *d : *r, degrees_later ? degrees_key : radians_key,
+                "give either " + std::string(radians_key) + " (radians) or " +
+                    std::string(degrees_key) + " (degrees), not both");
+      }
+      *in_degrees = d != nullptr;
+      return d != nullptr ? d : r;
+    }
+
+   private:
+    Loader& loader_;
+    const toml::table& table_;
+    std::string context_;
+  };
+
+  [[noreturn]] void fail(Position at, const std::string& message) const {
+    std::string line =
+        source_ + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) + ": " + message;
+    std::replace(line.begin(), line.end(), '\n', ' ');
+    throw LoadError(line);
+  }
+
+  void read_robot(const Table& root);
+  void read_world(const Table& root);
+  void read_body(Table t);
+  void read_shape(const Table& t, BodyDesc& body);
+  void read_mass(const Table& t, BodyDesc& body);
+  void read_joint(Table t, std::size_t index);
+  void check_mirrors();
+  void check_tree();
+  // The tables of `key` ([[key]] or an array of inline tables), in order.
+  std::vector<const toml::table*> array_of_tables(const Table& root, std::string_view key,
+                                                  bool required);
+
+  std::string source_;
+  RobotDescription robot_;
+  std::optional<double> robot_mass_;
+  std::optional<double> robot_height_;
+  std::vector<const toml::table*> joint_tables_;
+  std::vector<std::string> mirror_names_;  // per joint, "" when none
+  std::vector<int> joint_of_child_;        // per body, the joint it hangs from, or -1
+};
+
+RobotDescription Loader::load(std::string_view text) {
+  toml::table doc;
+  try {
+    doc = toml::parse(text, source_);
+  } catch (const toml::parse_error& e) {
+    fail(position_of(e.source()), "TOML syntax error: " + std::string(e.description()));
+  }
+
+  const Table root(*this, doc, "");
+  root.check_keys({"format", "robot", "world", "body", "joint"});
+  if (const toml::node* f = root.get("format")) {
+    const auto* v = f->as_integer();
+    if (v == nullptr) root.fail_at(*f, "format", "expected the integer 1, got " + type_name(*f));
+    if (v->get() != kFormatVersion) {
+      root.fail_at(*f, "format",
+                   "version " + std::to_string(v->get()) + " is not supported; expected 1");
+    }
+  }
+  read_robot(root);
+  read_world(root);
+
+  const std::vector<const toml::table*> bodies = array_of_tables(root, "body", true);
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    read_body(Table(*this, *bodies[i], "body #" + std::to_string(i + 1)));
+  }
+  joint_of_child_.assign(robot_.bodies.size(), -1);
+  joint_tables_ = array_of_tables(root, "joint", false);
+  for (std::size_t i = 0; i < joint_tables_.size(); ++i) {
+    read_joint(Table(*this, *joint_tables_[i], "joint #" + std::to_string(i + 1)), i);
+  }
+  check_mirrors();
+  check_tree();
+
+  robot_.source = source_;
+  robot_.hash = canonical_hash(robot_);
+  return std::move(robot_);
+}
+
+std::vector<const toml::table*> Loader::array_of_tables(const Table& root, std::string_view key,
+                                                        bool required) {
+  std::vector<const toml::table*> out;
+  const toml::node* n = root.get(key);
+  const std::string header = "[[" + std::string(key) + "]]";
+  if (n == nullptr) {
+    if (required) root.fail_missing(key, "at least one " + header + " table");
+    return out;
+  }
+  const auto* a = n->as_array();
+  if (a == nullptr) {
+    root.fail_at(
+        *n, key,
+        "expected " + header + " tables, got " + type_name(*n) +
+            (n->is_table() ? " (write " + header + ", not [" + std::string(key) + "])" : ""));
+  }
+  if (a->empty() && required) root.fail_at(*n, key, "expected at least one " + header + " table");
+  for (const toml::node& e : *a) {
+    const auto* t = e.as_table();
+    if (t == nullptr) root.fail_at(e, key, "expected " + header + " tables, got " + type_name(e));
+    out.push_back(t);
+  }
+  return out;
+}
+
+void Loader::read_robot(const Table& root) {
+  const toml::node* n = root.get("robot");
+  if (n == nullptr) root.fail_missing("[robot]", "a [robot] table with at least name = \"...\"");
+  const auto* t = n->as_table();
+  if (t == nullptr) root.fail_at(*n, "robot", "expected a table [robot], got " + type_name(*n));
+  const Table robot(*this, *t, "robot");
+  robot.check_keys({"name", "mass", "height"});
+  robot_.name = robot.name(robot.required("name", "name = \"...\""), "name");
+  if (const toml::node* m = robot.get("mass")) robot_mass_ = robot.positive(*m, "mass", "kg");
+  if (const toml::node* h = robot.get("height")) robot_height_ = robot.positive(*h, "height", "m");
+}
+
+void Loader::read_world(const Table& root) {
+  const toml::node* n = root.get("world");
+  if (n == nullptr) return;
+  const auto* t = n->as_table();
+  if (t == nullptr) root.fail_at(*n, "world", "expected a table [world], got " + type_name(*n));
+  const Table world(*this, *t, "world");
+  world.check_keys({"gravity", "control_dt", "substeps", "ground_friction", "ground_restitution"});
+  WorldDefaults& w = robot_.world;
+  if (const toml::node* g = world.get("gravity")) {
+    w.gravity = world.vec2(*g, "gravity", "[gx, gy] (m/s^2)");
+  }
+  if (const toml::node* dt = world.get("control_dt")) {
+    w.control_dt = world.positive(*dt, "control_dt", "s");
+  }
+  if (const toml::node* s = world.get("substeps")) {
+    const auto* i = s->as_integer();
+    if (i == nullptr)
+      world.fail_at(*s, "substeps", "expected an integer >= 1, got " + type_name(*s));
+    if (i->get() < 1 || i->get() > 100000) {
+      world.fail_at(*s, "substeps",
+                    "expected an integer from 1 to 100000, got " + std::to_string(i->get()));
+    }
+    w.substeps = static_cast<int>(i->get());
+  }
+  if (const toml::node* f = world.get("ground_friction")) {
+    w.ground_friction = world.friction(*f, "ground_friction");
+  }
+  if (const toml::node* r = world.get("ground_restitution")) {
+    w.ground_restitution = world.restitution(*r, "ground_restitution");
+  }
+}
+
+void Loader::read_body(Table t) {
+  t.check_keys({"name", "shape", "size", "vertices", "radius", "length", "position", "angle",
+                "angle_deg", "mass", "segment", "density", "friction", "restitution", "role",
+                "fixed"});
+  BodyDesc body;
+  const toml::node& name_node = t.required("name", "name = \"...\" (a unique body name)");
+  body.name = t.name(name_node, "name");
+  if (body.name == "ground") {
+    t.fail_at(name_node, "name",
+              "'ground' is reserved for the world's ground; expected another name");
+  }
+  const int existing = robot_.find_body(body.name);
+  t.set_context("body " + in_quotes(body.name));
+  if (existing >= 0) {
+    t.fail_at(name_node, "name",
+              "duplicate body name " + in_quotes(body.name) + "; body names must be unique");
+  }
+
+  if (const toml::node* f = t.get("fixed")) body.fixed = t.boolean(*f, "fixed");
+  read_shape(t, body);
+  body.position = t.vec2(t.required("position", "position = [x, y] (m)"), "position", "[x, y] (m)");
+  bool degrees = false;
+  if (const toml::node* a = t.either("angle", "angle_deg", &degrees)) {
+    const double v = t.finite(*a, degrees ? "angle_deg" : "angle", "a finite number");
+    body.angle = degrees ? v * kDegree : v;
+  }
+  read_mass(t, body);
+  if (const toml::node* f = t.get("friction")) body.friction = t.friction(*f, "friction");
+  if (const toml::node* r = t.get("restitution"))
+    body.restitution = t.restitution(*r, "restitution");
+  if (const toml::node* r = t.get("role")) {
+    const std::string role = t.string(*r, "role");
+    if (role == "head") {
+      body.role = BodyRole::kHead;
+    } else if (role == "left_foot") {
+      body.role = BodyRole::kLeftFoot;
+    } else if (role == "right_foot") {
+      body.role = BodyRole::kRightFoot;
+    } else {
+      t.fail_at(*r, "role",
+                "unknown role " + in_quotes(role) + "; expected head, left_foot or right_foot");
+    }
+    const int holder = robot_.body_with_role(body.role);
+    if (holder >= 0) {
+      t.fail_at(*r, "role",
+                "role " + in_quotes(role) + " is already given to body " +
+                    in_quotes(robot_.bodies[holder].name) + "; each role goes to at most one body");
+    }
+  }
+  robot_.bodies.push_back(std::move(body));
+}
+
+void Loader::read_shape(const Table& t, BodyDesc& body) {
+  const toml::node& shape_node =
+      t.required("shape", "shape = \"box\" | \"polygon\" | \"circle\" | \"capsule\"");
+  const std::string kind = t.string(shape_node, "shape");
+  std::vector<std::string> uses;
+  if (kind == "box") {
+    body.shape.kind = ShapeKind::kBox;
+    uses = {"size"};
+  } else if (kind == "polygon") {
+    body.shape.kind = ShapeKind::kPolygon;
+    uses = {"vertices"};
+  } else if (kind == "circle") {
+    body.shape.kind = ShapeKind::kCircle;
+    uses = {"radius"};
+  } else if (kind == "capsule") {
+    body.shape.kind = ShapeKind::kCapsule;
+    uses = {"radius", "length"};
+  } else {
+    t.fail_at(shape_node, "shape",
+              "unknown shape " + in_quotes(kind) + "; expected box, polygon, circle or capsule");
+  }
+  // A size key the shape does not use is a mistake (a box with a radius): say so.
+  for (const char* key : {"size", "vertices", "radius", "length"}) {
+    const toml::node* n = t.get(key);
+    if (n != nullptr && std::find(uses.begin(), uses.end(), key) == uses.end()) {
+      t.fail_at(
+          *n, key,
+          "not used by shape " + in_quotes(kind) + " (a " + kind + " takes " + join(uses) + ")");
+    }
+  }
+  Shape& s = body.shape;
+  switch (s.kind) {
+    case ShapeKind::kBox: {
+      const toml::node& n = t.required("size", "size = [width, height] (m) for a box");
+      const Vec2 size = t.vec2(n, "size", "[width, height] (m)");
+      if (!(size.x > 0.0 && size.y > 0.0)) {
+        t.fail_at(n, "size", "expected a positive width and height (m), got " + fmt(size));
+      }
+      s.half_extents = 0.5 * size;
+      break;
+    }
+    case ShapeKind::kCircle:
+      s.radius = t.positive(t.required("radius", "radius = R (m) for a circle"), "radius", "m");
+      break;
+    case ShapeKind::kCapsule:
+      s.radius = t.positive(t.required("radius", "radius = R (m) for a capsule"), "radius", "m");
+      s.half_length = 0.5 * t.positive(t.required("length",
+                                                  "length = L (m), the distance between the cap "
+                                                  "centres, for a capsule"),
+                                       "length", "m");
+      break;
+    case ShapeKind::kPolygon: {
+      const toml::node& n =
+          t.required("vertices", "vertices = [[x, y], ...] (3 to 8 points) for a polygon");
+      const auto* a = n.as_array();
+      if (a == nullptr) {
+        t.fail_at(n, "vertices",
+                  "expected an array of 3 to 8 points [[x, y], ...], got " + type_name(n));
+      }
+      if (a->size() < 3 || a->size() > 8) {
+        t.fail_at(n, "vertices", "expected 3 to 8 points, got " + std::to_string(a->size()));
+      }
+      for (const toml::node& e : *a) {
+        s.vertices.push_back(t.vec2(e, "vertices", "[x, y] (m) for each point"));
+      }
+      const std::size_t count = s.vertices.size();
+      double twice_area = 0.0;
+      for (std::size_t i = 0; i < count; ++i) {
+        twice_area += cross(s.vertices[i], s.vertices[(i + 1) % count]);
+      }
+      if (std::abs(0.5 * twice_area) < kMinPolygonArea) {
+        t.fail_at(n, "vertices",
+                  "the polygon has no area (" + fmt(0.5 * std::abs(twice_area)) +
+                      " m^2); expected a convex polygon");
+      }
+      if (twice_area < 0.0) std::reverse(s.vertices.begin(), s.vertices.end());
+      // Strictly convex: every other vertex lies strictly left of every (counter-clockwise)
+      // edge. This also rejects repeated points, straight angles and self-crossing stars.
+      for (std::size_t i = 0; i < count; ++i) {
+        const Vec2 a0 = s.vertices[i];
+        const Vec2 a1 = s.vertices[(i + 1) % count];
+        const double edge = length(a1 - a0);
+        if (edge < 1e-9) {
+          t.fail_at(
+              n, "vertices",
+              "two consecutive points coincide at " + fmt(a0) + "; expected a convex polygon");
+        }
+        for (std::size_t j = 0; j < count; ++j) {
+          if (j == i || j == (i + 1) % count) continue;
+          // Signed distance of vertex j from the edge's line.
+          if (cross(a1 - a0, s.vertices[j] - a0) / edge <= 1e-9) {
+            t.fail_at(n, "vertices",
+                      "the polygon is not convex (point " + fmt(s.vertices[j]) +
+                          " is not inside the edge from " + fmt(a0) + " to " + fmt(a1) +
+                          "); expected a convex polygon");
+          }
+        }
+      }
+      break;
+    }
+  }
+}
+
+void Loader::read_mass(const Table& t, BodyDesc& body) {
+  const toml::node* given = nullptr;
+  std::string given_key;
+  for (const char* key : {"mass", "segment", "density"}) {
+    const toml::node* n = t.get(key);
+    if (n == nullptr) continue;
+    if (given != nullptr) {
+      t.fail_at(*n, key,
+                "give only one of mass, segment and density (" + given_key + " is already given)");
+    }
+    given = n;
+    given_key = key;
+  }
+  double mass = 0.0;
+  if (given == nullptr) {
+    if (!body.fixed) {
+      t.fail_missing("mass",
+                     "mass = M (kg), segment = \"NAME\" (anthropometry) or density = D (kg/m^2)");
+    }
+  } else if (given_key == "mass") {
+    mass = t.positive(*given, "mass", "kg");
+  } else if (given_key == "density") {
+    mass = t.positive(*given, "density", "kg/m^2") * shape_area(body.shape);
+  } else {
+    const std::string segment = t.string(*given, "segment");
+    if (!robot_mass_ || !robot_height_) {
+      t.fail_at(*given, "segment",
+                "needs the body's total mass and height: expected mass = M (kg) and height = H "
+                "(m) in [robot]");
+    }
+    const std::optional<double> m = segment_mass(segment, *robot_mass_, *robot_height_);
+    if (!m) {
+      t.fail_at(*given, "segment",
+                "unknown segment " + in_quotes(segment) + "; expected one of " +
+                    join(anthropometric_segments()));
+    }
+    if (!(*m > 0.0)) {
+      t.fail_at(*given, "segment",
+                "the regression gives " + fmt(*m) + " kg for " + in_quotes(segment) + " at mass " +
+                    fmt(*robot_mass_) + " kg and height " + fmt(*robot_height_) +
+                    " m; expected an adult's mass and height");
+    }
+    mass = *m;
+  }
+  body.mass = compute_mass_properties(body.shape, mass);
+}
+
+void Loader::read_joint(Table t, std::size_t index) {
+  t.check_keys({"name", "type", "parent", "child", "anchor", "limits", "limits_deg",
+                "max_stiffness", "max_torque", "mirror"});
+  JointDesc joint;
+  const toml::node& name_node = t.required("name", "name = \"...\" (a unique joint name)");
+  joint.name = t.name(name_node, "name");
+  const int existing = robot_.find_joint(joint.name);
+  t.set_context("joint " + in_quotes(joint.name));
+  if (existing >= 0) {
+    t.fail_at(name_node, "name",
+              "duplicate joint name " + in_quotes(joint.name) + "; joint names must be unique");
+  }
+  const std::string context = t.context();
+
+  if (const toml::node* n = t.get("type")) {
+    const std::string type = t.string(*n, "type");
+    if (type == "prismatic") {
+      t.fail_at(*n, "type", "'prismatic' joints are not supported yet; expected 'revolute'");
+    }
+    if (type != "revolute") {
+      t.fail_at(*n, "type", "unknown joint type " + in_quotes(type) + "; expected 'revolute'");
+    }
+  }
+
+  // parent and child: the messages read `joint 'knee_l': parent 'thigh_x' is not a body`.
+  const toml::node& parent_node = t.required("parent", "parent = \"BODY\" or \"ground\"");
+  const std::string parent = t.string(parent_node, "parent");
+  if (parent == "ground") {
+    joint.parent = kGround;
+  } else {
+    joint.parent = robot_.find_body(parent);
+    if (joint.parent < 0) {
+      fail(position_of(parent_node.source()),
+           context + ": parent " + in_quotes(parent) + " is not a body");
+    }
+  }
+  const toml::node& child_node = t.required("child", "child = \"BODY\"");
+  const std::string child = t.string(child_node, "child");
+  if (child == "ground") {
+    fail(position_of(child_node.source()),
+         context + ": child 'ground' cannot move; expected a body name");
+  }
+  joint.child = robot_.find_body(child);
+  if (joint.child < 0) {
+    fail(position_of(child_node.source()),
+         context + ": child " + in_quotes(child) + " is not a body");
+  }
+  if (joint.child == joint.parent) {
+    fail(position_of(child_node.source()),
+         context + ": child " + in_quotes(child) +
+             " is also the parent; expected two different bodies");
+  }
+  if (const int other = joint_of_child_[joint.child]; other >= 0) {
+    fail(position_of(child_node.source()),
+         context + ": child " + in_quotes(child) + " is already the child of joint " +
+             in_quotes(robot_.joints[other].name) + "; a body hangs from at most one joint");
+  }
+  const BodyDesc& child_body = robot_.bodies[joint.child];
+  const BodyDesc* parent_body = joint.parent == kGround ? nullptr : &robot_.bodies[joint.parent];
+  if (child_body.fixed && (parent_body == nullptr || parent_body->fixed)) {
+    fail(position_of(child_node.source()),
+         context + ": joins " + in_quotes(parent) + " and " + in_quotes(child) +
+             ", which are both static; expected at least one moving body");
+  }
+
+  const toml::node& anchor_node = t.required("anchor", "anchor = [x, y] (m)");
+  joint.anchor = t.vec2(anchor_node, "anchor", "[x, y] (m)");
+  {
+    const double d_child = distance_to_shape(
+        child_body.shape, to_local(joint.anchor, child_body.position, child_body.angle));
+    const double d_parent =
+        parent_body == nullptr
+            ? 0.0
+            : distance_to_shape(parent_body->shape,
+                                to_local(joint.anchor, parent_body->position, parent_body->angle));
+    // Ground joints: the ground is everywhere, so only the child counts.
+    const bool far = parent_body == nullptr
+                         ? d_child > kAnchorTolerance
+                         : d_child > kAnchorTolerance && d_parent > kAnchorTolerance;
+    if (far) {
+      std::string where = fmt(d_child) + " m from " + in_quotes(child);
+      if (parent_body != nullptr)
+        where = fmt(d_parent) + " m from " + in_quotes(parent) + " and " + where;
+      t.fail_at(anchor_node, "anchor",
+                fmt(joint.anchor) + " is " + where + "; expected a point within " +
+                    fmt(kAnchorTolerance) + " m of the bodies it joins");
+    }
+  }
+
+  bool degrees = false;
+  if (const toml::node* n = t.either("limits", "limits_deg", &degrees)) {
+    const char* key = degrees ? "limits_deg" : "limits";
+    const Vec2 v =
+        t.vec2(*n, key, degrees ? "[lower, upper] (degrees)" : "[lower, upper] (radians)");
+    if (!(v.x < v.y)) {
+      t.fail_at(*n, key,
+                "lower " + fmt(v.x) + " is not less than upper " + fmt(v.y) +
+                    "; expected [lower, upper] with lower < upper");
+    }
+    if (v.x > 0.0 || v.y < 0.0) {
+      t.fail_at(*n, key,
+                fmt(v) +
+                    " does not contain 0, the initial pose; limits are relative to "
+                    "the initial pose, expected lower <= 0 <= upper");
+    }
+    joint.limited = true;
+    joint.lower = degrees ? v.x * kDegree : v.x;
+    joint.upper = degrees ? v.y * kDegree : v.y;
+  }
+  if (const toml::node* n = t.get("max_stiffness")) {
+    joint.max_stiffness = t.non_negative(*n, "max_stiffness", "N m/rad");
+  }
+  if (const toml::node* n = t.get("max_torque")) {
+    joint.max_torque = t.non_negative(*n, "max_torque", "N m");
+  }
+  std::string mirror;
+  if (const toml::node* n = t.get("mirror")) mirror = t.name(*n, "mirror");
+
+  // Derived values.
+  const double parent_angle = parent_body == nullptr ? 0.0 : parent_body->angle;
+  joint.reference_angle = child_body.angle - parent_angle;
+  joint.local_anchor_parent =
+      parent_body == nullptr ? joint.anchor
+                             : to_local(joint.anchor, parent_body->position, parent_body->angle);
+  joint.local_anchor_child = to_local(joint.anchor, child_body.position, child_body.angle);
+
+  joint_of_child_[joint.child] = static_cast<int>(index);
+  mirror_names_.push_back(mirror);
+  robot_.joints.push_back(std::move(joint));
+}
+
+void Loader::check_mirrors() {
+  for (std::size_t i = 0; i < robot_.joints.size(); ++i) {
+    const std::string& partner = mirror_names_[i];
+    if (partner.empty()) continue;
+    const Table t(*this, *joint_tables_[i], "joint " + in_quotes(robot_.joints[i].name));
+    const toml::node& n = *t.get("mirror");
+    const std::string& self = robot_.joints[i].name;
+    const int j = robot_.find_joint(partner);
+    if (j < 0) t.fail_at(n, "mirror", in_quotes(partner) + " is not a joint");
+    if (j == static_cast<int>(i)) t.fail_at(n, "mirror", "a joint cannot be its own mirror");
+    const std::string& back = mirror_names_[j];
+    if (back.empty()) {
+      t.fail_at(n, "mirror",
+                "joint " + in_quotes(partner) + " does not name " + in_quotes(self) +
+                    " back; expected mirror = \"" + self + "\" in joint " + in_quotes(partner));
+    }
+    if (back != self) {
+      t.fail_at(n, "mirror",
+                "joint " + in_quotes(partner) + " names " + in_quotes(back) +
+                    " as its mirror, not " + in_quotes(self) +
+                    "; mirror partners must name each other");
+    }
+    robot_.joints[i].mirror = j;
+  }
+}
+
+// Every body hangs from at most one joint (checked as joints are read), so a loop shows as a
+// walk up the parents that comes back to where it started.
+void Loader::check_tree() {
+  for (std::size_t start = 0; start < robot_.joints.size(); ++start) {
+    const int first = robot_.joints[start].child;
+    std::vector<std::string> path = {robot_.bodies[first].name};
+    int body = robot_.joints[start].parent;
+    for (std::size_t steps = 0; body != kGround && steps <= robot_.joints.size(); ++steps) {
+      path.push_back(robot_.bodies[body].name);
+      if (body == first) {
+        std::string chain;
+        for (auto it = path.rbegin(); it != path.rend(); ++it) {
+          if (!chain.empty()) chain += " -> ";
+          chain += *it;
+        }
+        const Table t(*this, *joint_tables_[start],
+                      "joint " + in_quotes(robot_.joints[start].name));
+        t.fail_here("the joints form a loop (" + chain + "); expected a tree of bodies");
+      }
+      const int up = joint_of_child_[body];
+      if (up < 0) break;
+      body = robot_.joints[up].parent;
+    }
+  }
+}
+
+}  // namespace
+
+RobotDescription parse_robot(std::string_view text, std::string_view source) {
+  try {
+    return Loader(source).load(text);
+  } catch (const LoadError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // Nothing else should escape; if it does, it still is one line naming the file.
+    throw LoadError(std::string(source) + ":1:1: internal error while loading: " + e.what());
+  }
+}
+
+RobotDescription load_robot(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw LoadError(name + ":1:1: file: is a directory; expected a robot file (.toml)");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw LoadError(name + ":1:1: file: cannot open (" + std::strerror(errno) +
+                    "); expected a readable robot file");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) {
+    throw LoadError(name + ":1:1: file: cannot read (" + std::strerror(errno) + ")");
+  }
+  return parse_robot(text.str(), name);
+}
+
+}  // namespace gaitlab
