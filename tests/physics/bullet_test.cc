@@ -1,0 +1,486 @@
+// Bullet-only tests: what only the Bullet backend has (its options, its conventions checked
+// against Bullet's own, the foot-skating study), and, until the conformance suite covers them,
+// the physical checks it must pass. Figures printed with [bullet] are the measurements quoted in
+// the backend's report.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <numbers>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "physics/bullet/bullet_backend.h"
+#include "physics/bullet/bullet_options.h"
+#include "physics/probes.h"
+#include "physics/registry.h"
+#include "physics/simulation.h"
+#include "robots/loader.h"
+#include "tests/physics/scenes.h"
+#include "tests/support/subprocess.h"
+
+namespace gaitlab {
+namespace {
+
+constexpr double kG = 9.81;
+
+WorldSettings settings_480() {
+  WorldSettings s;
+  s.control_dt = 1.0 / 60.0;
+  s.substeps = 8;
+  return s;
+}
+
+// Steps a backend with zero torques and returns the State after `steps` physics steps.
+State run_passive(PhysicsBackend& backend, int steps, double dt) {
+  std::vector<double> zero(static_cast<std::size_t>(backend.joint_count()), 0.0);
+  for (int i = 0; i < steps; ++i) backend.step(zero, dt);
+  State s;
+  backend.read_state(s);
+  return s;
+}
+
+TEST(Bullet, IsRegisteredAndThreeDimensional) {
+  auto backend = make_backend("bullet");
+  EXPECT_EQ(backend->name(), "bullet");
+  EXPECT_TRUE(backend->capabilities().three_dimensional);
+  EXPECT_FALSE(backend->capabilities().foot_anchoring);
+}
+
+// stepSimulation(dt, 0, dt) must take exactly one internal step of dt per call: after n calls a
+// free body's velocity is exactly n g dt (semi-implicit Euler), to round-off.
+TEST(Bullet, FreeFallOneInternalStepPerCall) {
+  const RobotDescription robot = scenes::box_scene(0.2, 0.2, 2.0, 0.8, 20.0);
+  const WorldSettings settings = settings_480();
+  const double dt = settings.physics_dt();
+  auto backend = make_bullet_backend();
+  backend->reset(robot, settings);
+  const int n = 480;
+  const State s = run_passive(*backend, n, dt);
+  EXPECT_NEAR(s.bodies[0].vy, -kG * n * dt, 1e-12);
+  const double t = n * dt;
+  const double y0 = robot.bodies[0].position.y;
+  const double drop = y0 - s.bodies[0].y;
+  EXPECT_NEAR(drop, 0.5 * kG * t * t, 0.01 * 0.5 * kG * t * t);
+  std::printf("[bullet] free fall 1 s: drop %.6f m, analytic %.6f m (rel %.2e)\n", drop,
+              0.5 * kG * t * t, drop / (0.5 * kG * t * t) - 1.0);
+}
+
+// The joint angle convention against the bodies: a positive torque turns the child
+// counter-clockwise and the joint angle (child - parent - reference) grows; read_joints and the
+// body angles agree; the hinge's limits (asymmetric) hold the angle in [lower, upper] under 10x
+// the torque that would hold the rod horizontal.
+TEST(Bullet, JointSignAndAsymmetricLimits) {
+  const double lower = -0.3, upper = 0.8;
+  RobotDescription robot = scenes::pendulum_scene(0.5, 0.05, 1.0, {0.0, 1.0}, lower, upper);
+  robot.bodies[0].angle = 0.0;
+  const WorldSettings settings = settings_480();
+  const double dt = settings.physics_dt();
+  const double hold = 1.0 * kG * 0.25;  // m g d: the torque of gravity on the horizontal rod
+  for (double sign : {1.0, -1.0}) {
+    auto backend = make_bullet_backend();
+    backend->reset(robot, settings);
+    const std::vector<double> torque{sign * 10.0 * hold};
+    double extreme = 0.0;
+    State s;
+    for (int i = 0; i < 2 * 480; ++i) {
+      backend->step(torque, dt);
+      backend->read_state(s);
+      extreme =
+          sign > 0 ? std::max(extreme, s.joints[0].angle) : std::min(extreme, s.joints[0].angle);
+      ASSERT_NEAR(s.joints[0].angle, s.bodies[0].angle - robot.joints[0].reference_angle, 1e-12);
+      ASSERT_NEAR(s.joints[0].rate, s.bodies[0].omega, 1e-12);
+    }
+    const double limit = sign > 0 ? upper : lower;
+    EXPECT_NEAR(s.joints[0].angle, limit, 0.02) << "torque sign " << sign;
+    EXPECT_LT(std::abs(extreme - limit), 0.05) << "overshoot past the limit, sign " << sign;
+    std::printf("[bullet] limit %+.2f under 10x torque: final %+.5f, extreme %+.5f rad\n", limit,
+                s.joints[0].angle, extreme);
+  }
+}
+
+// Small-amplitude period of a rod pendulum: 2 pi sqrt(I_pivot / (m g d)), within 2%.
+TEST(Bullet, PendulumPeriod) {
+  const double length = 0.6, width = 0.04, mass = 1.5;
+  const Vec2 pivot{0.0, 2.0};
+  const RobotDescription robot = scenes::pendulum_scene(length, width, mass, pivot);
+  const WorldSettings settings = settings_480();
+  const double dt = settings.physics_dt();
+  const double theta0 = 0.05;
+  std::vector<BodyState> initial(1);
+  const Vec2 origin = pivot + rotate({0.0, -0.5 * length}, theta0);
+  initial[0].x = origin.x;
+  initial[0].y = origin.y;
+  initial[0].angle = theta0;
+  auto backend = make_bullet_backend();
+  backend->reset(robot, settings, initial);
+  std::vector<JointState> joints(1);
+  std::vector<double> zero(1, 0.0);
+  std::vector<double> crossings;
+  double prev = theta0;
+  for (int i = 1; i <= 480 * 6 && crossings.size() < 4; ++i) {
+    backend->step(zero, dt);
+    backend->read_joints(joints);
+    const double a = joints[0].angle;
+    if (prev > 0.0 && a <= 0.0) crossings.push_back((i - 1 + prev / (prev - a)) * dt);
+    prev = a;
+  }
+  ASSERT_GE(crossings.size(), 3u);
+  const double period =
+      (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
+  const double d = 0.5 * length;
+  const double inertia = mass * (length * length + width * width) / 12.0 + mass * d * d;
+  const double expected = 2.0 * std::numbers::pi * std::sqrt(inertia / (mass * kG * d));
+  EXPECT_NEAR(period, expected, 0.02 * expected);
+  std::printf("[bullet] pendulum period %.5f s, analytic %.5f s (rel %.2e)\n", period, expected,
+              period / expected - 1.0);
+}
+
+// A box on the ground under gravity tilted by `a`: it stays put when tan a < mu, and slides
+// with acceleration g (sin a - mu cos a) otherwise.
+TEST(Bullet, BoxUnderTiltedGravity) {
+  const double mu = 0.5;
+  for (double a_deg : {20.0, 35.0}) {
+    const double a = a_deg * std::numbers::pi / 180.0;
+    const RobotDescription robot = scenes::box_scene(0.4, 0.2, 5.0, mu);
+    WorldSettings settings = settings_480();
+    settings.ground_friction = mu;  // mix_friction(mu, mu) = mu
+    settings.gravity = {kG * std::sin(a), -kG * std::cos(a)};
+    const double dt = settings.physics_dt();
+    auto backend = make_bullet_backend();
+    backend->reset(robot, settings);
+    const State s = run_passive(*backend, 2 * 480, dt);
+    const double moved = s.bodies[0].x - robot.bodies[0].position.x;
+    if (std::tan(a) < mu) {
+      EXPECT_LT(std::abs(moved), 1e-3) << a_deg << " deg";
+      std::printf("[bullet] tilted %.0f deg (tan < mu): moved %.3e m in 2 s\n", a_deg, moved);
+    } else {
+      const double expected = kG * (std::sin(a) - mu * std::cos(a));
+      const double accel = s.bodies[0].vx / (2 * 480 * dt);
+      EXPECT_NEAR(accel, expected, 0.05 * expected) << a_deg << " deg";
+      std::printf("[bullet] tilted %.0f deg: acceleration %.5f, analytic %.5f m/s^2 (rel %.2e)\n",
+                  a_deg, accel, expected, accel / expected - 1.0);
+    }
+  }
+}
+
+// Friction is mix_friction(body, ground), not Bullet's clamped product: a box of friction 0.09
+// on a ground of 1.0 (mixed 0.3; Bullet's product would be 0.09) under gravity tilted by 20 deg
+// (tan = 0.364) slides with g (sin a - 0.3 cos a).
+TEST(Bullet, FrictionIsTheMixedValue) {
+  const double a = 20.0 * std::numbers::pi / 180.0;
+  const RobotDescription robot = scenes::box_scene(0.4, 0.2, 5.0, 0.09);
+  WorldSettings settings = settings_480();
+  settings.ground_friction = 1.0;
+  settings.gravity = {kG * std::sin(a), -kG * std::cos(a)};
+  auto backend = make_bullet_backend();
+  backend->reset(robot, settings);
+  const State s = run_passive(*backend, 480, settings.physics_dt());
+  const double mu = mix_friction(0.09, 1.0);
+  const double expected = kG * (std::sin(a) - mu * std::cos(a));
+  EXPECT_NEAR(s.bodies[0].vx / 1.0, expected, 0.02 * expected);
+}
+
+// A box at rest: no drift, penetration under 1 cm, contact forces summing to its weight.
+TEST(Bullet, BoxAtRest) {
+  const double h = 0.2;
+  const RobotDescription robot = scenes::box_scene(0.4, h, 10.0, 0.8);
+  const WorldSettings settings = settings_480();
+  auto backend = make_bullet_backend();
+  backend->reset(robot, settings);
+  double deepest = 0.0;
+  State s;
+  std::vector<double> none;
+  for (int i = 0; i < 5 * 480; ++i) {
+    backend->step(none, settings.physics_dt());
+    backend->read_state(s);
+    deepest = std::max(deepest, -(s.bodies[0].y - 0.5 * h));
+  }
+  EXPECT_LT(std::abs(s.bodies[0].x - robot.bodies[0].position.x), 1e-6);
+  EXPECT_LT(std::abs(s.bodies[0].angle), 1e-6);
+  EXPECT_LT(deepest, 0.01);
+  EXPECT_NEAR(s.normal_force(0), 10.0 * kG, 0.01 * 10.0 * kG);
+  std::printf(
+      "[bullet] box at rest 5 s: x drift %.3e m, deepest %.3e m, %zu contact points, "
+      "normal force %.4f N (weight %.4f)\n",
+      s.bodies[0].x - robot.bodies[0].position.x, deepest, s.contacts.size(), s.normal_force(0),
+      10.0 * kG);
+}
+
+// A box dropped from 0.5 m with restitution 0 does not bounce more than 1 cm.
+TEST(Bullet, DroppedBoxDoesNotBounce) {
+  const double h = 0.2;
+  const RobotDescription robot = scenes::box_scene(0.4, h, 10.0, 0.8, 0.5);
+  const WorldSettings settings = settings_480();
+  auto backend = make_bullet_backend();
+  backend->reset(robot, settings);
+  bool landed = false;
+  double highest_after = 0.0, deepest = 0.0;
+  State s;
+  std::vector<double> none;
+  for (int i = 0; i < 3 * 480; ++i) {
+    backend->step(none, settings.physics_dt());
+    backend->read_state(s);
+    const double gap = s.bodies[0].y - 0.5 * h;
+    if (!landed && gap < 1e-3) landed = true;
+    if (landed) highest_after = std::max(highest_after, gap);
+    deepest = std::max(deepest, -gap);
+  }
+  EXPECT_TRUE(landed);
+  EXPECT_LT(highest_after, 0.01);
+  EXPECT_LT(deepest, 0.01);
+  std::printf("[bullet] dropped box: highest after landing %.3e m, deepest %.3e m\n", highest_after,
+              deepest);
+}
+
+// Restitution: a box of restitution 0.5 dropped from 0.5 m bounces (mix_restitution = max).
+TEST(Bullet, RestitutionIsTheMixedValue) {
+  const double h = 0.2;
+  const RobotDescription robot = scenes::box_scene(0.2, h, 1.0, 0.8, 0.5, 0.5);
+  const WorldSettings settings = settings_480();
+  auto backend = make_bullet_backend();
+  backend->reset(robot, settings);
+  State s;
+  std::vector<double> none;
+  double up = 0.0;
+  for (int i = 0; i < 480; ++i) {
+    backend->step(none, settings.physics_dt());
+    backend->read_state(s);
+    up = std::max(up, s.bodies[0].vy);
+  }
+  const double impact = std::sqrt(2.0 * kG * 0.5);
+  EXPECT_NEAR(up, 0.5 * impact, 0.1 * impact);
+}
+
+// A chain under random torques: everything Bullet lets leak out of the plane is exactly 0.
+TEST(Bullet, PlanarFactorsHoldZAndTiltAtZero) {
+  const RobotDescription robot = scenes::chain_scene(5, 0.5);
+  const WorldSettings settings = settings_480();
+  auto backend = make_bullet_backend();
+  backend->reset(robot, settings);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-30.0, 30.0);
+  std::vector<double> torques(robot.joints.size());
+  double z = 0.0, tilt = 0.0;
+  State s;
+  for (int i = 0; i < 10 * 480; ++i) {
+    if (i % 8 == 0) {
+      for (double& t : torques) t = u(rng);
+    }
+    backend->step(torques, settings.physics_dt());
+    if (i % 8 == 7) {
+      backend->read_state(s);
+      for (const BodyState& b : s.bodies) {
+        z = std::max(z, std::abs(b.z));
+        tilt = std::max(tilt, std::abs(b.tilt));
+      }
+    }
+  }
+  EXPECT_LT(z, 1e-6);
+  EXPECT_LT(tilt, 1e-6);
+  std::printf("[bullet] chain, 10 s of random torques: max |z| %.3e m, max tilt %.3e rad\n", z,
+              tilt);
+}
+
+// ---------------------------------------------------------------------------- humanoid
+
+const RobotDescription& humanoid() {
+  static const RobotDescription robot =
+      load_robot(std::string(GAITLAB_SOURCE_DIR) + "/robots/models/humanoid.toml");
+  return robot;
+}
+
+struct StandResult {
+  double head_min_fraction = 1.0;  // lowest head height / start height
+  double foot_travel = 0.0;        // largest |x| change of either foot, m
+  double foot_slip = 0.0;          // the probes' foot_slip_m
+  double max_penetration = 0.0;
+  double joint_separation = 0.0;
+};
+
+// The humanoid holding its initial pose with springs of k N m/rad on every joint, 10 s.
+StandResult stand(std::unique_ptr<PhysicsBackend> backend, double k, double seconds = 10.0,
+                  WorldSettings settings = WorldSettings{}) {
+  const RobotDescription& robot = humanoid();
+  settings = with_defaults(settings, robot.world);
+  Simulation sim(std::move(backend));
+  sim.reset(robot, settings);
+  for (SpringCommand& s : sim.springs()) s = {k, 0.0};
+  ArtefactProbes probes(robot, settings);
+  probes.observe(sim.state());
+  const int head = robot.body_with_role(BodyRole::kHead);
+  const int feet[2] = {robot.body_with_role(BodyRole::kLeftFoot),
+                       robot.body_with_role(BodyRole::kRightFoot)};
+  const double head0 = sim.state().bodies[head].y;
+  double foot_x0[2] = {sim.state().bodies[feet[0]].x, sim.state().bodies[feet[1]].x};
+  StandResult r;
+  const int steps = static_cast<int>(std::lround(seconds / settings.control_dt));
+  for (int i = 0; i < steps; ++i) {
+    sim.step();
+    probes.observe(sim.state());
+    r.head_min_fraction = std::min(r.head_min_fraction, sim.state().bodies[head].y / head0);
+    for (int f = 0; f < 2; ++f) {
+      r.foot_travel = std::max(r.foot_travel, std::abs(sim.state().bodies[feet[f]].x - foot_x0[f]));
+    }
+  }
+  const ArtefactMetrics m = probes.metrics();
+  r.foot_slip = m.foot_slip_m.value_or(0.0);
+  r.max_penetration = m.max_penetration_m;
+  r.joint_separation = m.joint_separation_m;
+  return r;
+}
+
+TEST(BulletHumanoid, StandsTenSecondsUnderItsSprings) {
+  const StandResult r = stand(make_bullet_backend(), 800.0);
+  std::printf(
+      "[bullet] humanoid k=800, 10 s: head min %.4f of start, foot travel %.3e m, "
+      "probe slip %.3e m, penetration %.3e m, joint separation %.3e m\n",
+      r.head_min_fraction, r.foot_travel, r.foot_slip, r.max_penetration, r.joint_separation);
+  EXPECT_GT(r.head_min_fraction, 0.9);
+  EXPECT_LT(r.foot_travel, 0.01);
+}
+
+// The skating study: ENGINES.md measured the feet sliding 1.0-1.8 m in 10 s in a bare Bullet
+// program. Each variant changes one knob; the figures are printed for the report.
+TEST(BulletHumanoid, SkatingStudy) {
+  struct Variant {
+    const char* name;
+    BulletOptions options;
+  };
+  std::vector<Variant> variants;
+  variants.push_back({"default (box ground, split threshold 0)", BulletOptions{}});
+  {
+    BulletOptions o;
+    o.box_ground = false;
+    variants.push_back({"static plane ground, 1 point per step", o});
+  }
+  {
+    BulletOptions o;
+    o.box_ground = false;
+    o.plane_multipoint_iterations = 3;
+    variants.push_back({"static plane ground, multipoint 3", o});
+  }
+  {
+    BulletOptions o;
+    o.split_impulse_threshold = -0.04;
+    variants.push_back({"split threshold -0.04 (Bullet default)", o});
+  }
+  {
+    BulletOptions o;
+    o.box_ground = false;
+    o.split_impulse_threshold = -0.04;
+    o.margin = 0.04;
+    variants.push_back({"Bullet defaults: plane, -0.04, 4 cm margin", o});
+  }
+  {
+    BulletOptions o;
+    o.solver_iterations = 50;
+    variants.push_back({"50 solver iterations", o});
+  }
+  {
+    BulletOptions o;
+    o.two_friction_directions = true;
+    o.friction_direction_caching = true;
+    variants.push_back({"2 friction directions + caching", o});
+  }
+  for (const Variant& v : variants) {
+    const StandResult r = stand(make_bullet_backend(v.options), 800.0);
+    std::printf(
+        "[bullet] skating, %-45s head min %.4f, foot travel %.3e m, slip %.3e m, "
+        "penetration %.3e m\n",
+        v.name, r.head_min_fraction, r.foot_travel, r.foot_slip, r.max_penetration);
+  }
+}
+
+// ---------------------------------------------------------------------------- determinism
+
+// A hash of the bits of every body's state after 2 s of seeded random spring torques.
+std::uint64_t humanoid_hash(int seconds = 2) {
+  const RobotDescription& robot = humanoid();
+  const WorldSettings settings = with_defaults(WorldSettings{}, robot.world);
+  Simulation sim(make_bullet_backend());
+  sim.reset(robot, settings);
+  std::mt19937_64 rng(12345);
+  std::uniform_real_distribution<double> k(0.0, 800.0), r(-0.5, 0.5);
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](double v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    h = (h ^ bits) * 1099511628211ull;
+  };
+  for (int i = 0; i < seconds * 60; ++i) {
+    for (SpringCommand& s : sim.springs()) s = {k(rng), r(rng)};
+    sim.step();
+    for (const BodyState& b : sim.state().bodies) {
+      for (double v : {b.x, b.y, b.angle, b.vx, b.vy, b.omega}) mix(v);
+    }
+  }
+  return h;
+}
+
+TEST(BulletDeterminism, TwiceInOneProcessAndInTwoThreads) {
+  const std::uint64_t a = humanoid_hash();
+  const std::uint64_t b = humanoid_hash();
+  EXPECT_EQ(a, b);
+  std::uint64_t t1 = 0, t2 = 0;
+  std::thread x([&] { t1 = humanoid_hash(); });
+  std::thread y([&] { t2 = humanoid_hash(); });
+  x.join();
+  y.join();
+  EXPECT_EQ(t1, a);
+  EXPECT_EQ(t2, a);
+}
+
+// Prints the hash for the two-process test below (run only through it).
+TEST(BulletDeterminism, PrintHash) {
+  if (std::getenv("GAITLAB_PRINT_BULLET_HASH") == nullptr) GTEST_SKIP() << "helper";
+  std::printf("hash=%llu\n", static_cast<unsigned long long>(humanoid_hash()));
+}
+
+TEST(BulletDeterminism, TwoProcesses) {
+  setenv("GAITLAB_PRINT_BULLET_HASH", "1", 1);
+  const testing::ProgramResult p =
+      testing::run_program({"/proc/self/exe", "--gtest_filter=BulletDeterminism.PrintHash"});
+  unsetenv("GAITLAB_PRINT_BULLET_HASH");
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  const std::size_t at = p.out.find("hash=");
+  ASSERT_NE(at, std::string::npos) << p.out;
+  const unsigned long long other = std::stoull(p.out.substr(at + 5));
+  EXPECT_EQ(other, humanoid_hash());
+}
+
+// ---------------------------------------------------------------------------- speed
+
+// Steps per second of the humanoid under random spring torques (the ENGINES.md workload: 40 s
+// of 1/60 s control steps, here at the default 8 substeps); printed for the report.
+TEST(BulletSpeed, HumanoidRandomSprings) {
+  const RobotDescription& robot = humanoid();
+  const WorldSettings settings = with_defaults(WorldSettings{}, robot.world);
+  double best = 1e9;
+  for (int run = 0; run < 3; ++run) {
+    Simulation sim(make_bullet_backend());
+    sim.reset(robot, settings);
+    std::mt19937_64 rng(99);
+    std::uniform_real_distribution<double> k(0.0, 800.0), r(-0.5, 0.5);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < 40 * 60; ++i) {
+      for (SpringCommand& s : sim.springs()) s = {k(rng), r(rng)};
+      sim.step();
+    }
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    best = std::min(best, wall);
+  }
+  const double steps = 40.0 * 60.0 * settings.substeps;
+  std::printf("[bullet] humanoid, 40 s random springs, %d substeps: %.1f ms, %.0f steps/s\n",
+              settings.substeps, best * 1e3, steps / best);
+}
+
+}  // namespace
+}  // namespace gaitlab
