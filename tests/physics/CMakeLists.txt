@@ -1,4 +1,16 @@
-# (being written)
+# physics_test: the conformance suite (one set of physical checks run on every registered
+# backend; ctest shows Backends/Conformance.NAME/BACKEND) and the physics unit tests.
+add_executable(physics_test
+  conformance_test.cc
+)
+target_link_libraries(physics_test PRIVATE gaitlab_physics gaitlab_robots GTest::gtest_main)
+# The humanoid stability-limit test runs many 10 s episodes; discovery itself is quick.
+gtest_discover_tests(physics_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# ODE-only tests (the Plane2D correction, hinge signs, the quickstep seed guard, threads).
+add_executable(ode_test ode_test.cc)
+target_link_libraries(ode_test PRIVATE gaitlab_physics gaitlab_ode GTest::gtest_main)
+gtest_discover_tests(ode_test)
 
 # Bullet-only tests (options, conventions against Bullet's own, the foot-skating study, speed).
 add_executable(bullet_test bullet_test.cc)
