@@ -306,7 +306,13 @@ class Loader {
 
     const std::string& context() const { return context_; }
     void set_context(std::string context) { context_ = std::move(context); }
-    const toml::table& raw() const { return table_; }
+    // Messages say `body 'NAME'` as soon as the table has a usable name, so that even an
+    // unknown key is reported against the named body.
+    void use_name_in_context(std::string_view kind) {
+      const toml::node* n = get("name");
+      if (n == nullptr || !n->is_string() || n->as_string()->get().empty()) return;
+      context_ = std::string(kind) + " " + in_quotes(n->as_string()->get());
+    }
 
     // Every key must be one of `allowed`; a typo names the key and the closest match.
     void check_keys(const std::vector<std::string>& allowed) const {
@@ -341,7 +347,7 @@ class Loader {
                    (context_.empty() ? std::string() : context_ + ": ") + message);
     }
     [[noreturn]] void fail_missing(std::string_view key, const std::string& expected) const {
-      fail_here("missing " + std::string(key) + "; expected " + expected);
+      fail_here(std::string(key) + ": missing; expected " + expected);
     }
 
     const toml::node& required(std::string_view key, const std::string& expected) const {
@@ -560,7 +566,7 @@ std::vector<const toml::table*> Loader::array_of_tables(const Table& root, std::
 
 void Loader::read_robot(const Table& root) {
   const toml::node* n = root.get("robot");
-  if (n == nullptr) root.fail_missing("[robot]", "a [robot] table with at least name = \"...\"");
+  if (n == nullptr) root.fail_missing("robot", "a [robot] table with at least name = \"...\"");
   const auto* t = n->as_table();
   if (t == nullptr) root.fail_at(*n, "robot", "expected a table [robot], got " + type_name(*n));
   const Table robot(*this, *t, "robot");
@@ -603,6 +609,7 @@ void Loader::read_world(const Table& root) {
 }
 
 void Loader::read_body(Table t) {
+  t.use_name_in_context("body");
   t.check_keys({"name", "shape", "size", "vertices", "radius", "length", "position", "angle",
                 "angle_deg", "mass", "segment", "density", "friction", "restitution", "role",
                 "fixed"});
@@ -617,7 +624,8 @@ void Loader::read_body(Table t) {
   t.set_context("body " + in_quotes(body.name));
   if (existing >= 0) {
     t.fail_at(name_node, "name",
-              "duplicate body name " + in_quotes(body.name) + "; body names must be unique");
+              in_quotes(body.name) + " is already the name of body #" +
+                  std::to_string(existing + 1) + "; body names must be unique");
   }
 
   if (const toml::node* f = t.get("fixed")) body.fixed = t.boolean(*f, "fixed");
@@ -747,8 +755,8 @@ void Loader::read_shape(const Table& t, BodyDesc& body) {
           if (cross(a1 - a0, s.vertices[j] - a0) / edge <= 1e-9) {
             t.fail_at(n, "vertices",
                       "the polygon is not convex (point " + fmt(s.vertices[j]) +
-                          " is not inside the edge from " + fmt(a0) + " to " + fmt(a1) +
-                          "); expected a convex polygon");
+                          " lies on or outside the line of the edge from " + fmt(a0) + " to " +
+                          fmt(a1) + "); expected a convex polygon");
           }
         }
       }
@@ -805,6 +813,7 @@ void Loader::read_mass(const Table& t, BodyDesc& body) {
 }
 
 void Loader::read_joint(Table t, std::size_t index) {
+  t.use_name_in_context("joint");
   t.check_keys({"name", "type", "parent", "child", "anchor", "limits", "limits_deg",
                 "max_stiffness", "max_torque", "mirror"});
   JointDesc joint;
@@ -814,7 +823,8 @@ void Loader::read_joint(Table t, std::size_t index) {
   t.set_context("joint " + in_quotes(joint.name));
   if (existing >= 0) {
     t.fail_at(name_node, "name",
-              "duplicate joint name " + in_quotes(joint.name) + "; joint names must be unique");
+              in_quotes(joint.name) + " is already the name of joint #" +
+                  std::to_string(existing + 1) + "; joint names must be unique");
   }
   const std::string context = t.context();
 
@@ -844,7 +854,8 @@ void Loader::read_joint(Table t, std::size_t index) {
   const std::string child = t.string(child_node, "child");
   if (child == "ground") {
     fail(position_of(child_node.source()),
-         context + ": child 'ground' cannot move; expected a body name");
+         context +
+             ": child 'ground' is the static ground and cannot be a child; expected a body name");
   }
   joint.child = robot_.find_body(child);
   if (joint.child < 0) {
@@ -972,13 +983,14 @@ void Loader::check_tree() {
       path.push_back(robot_.bodies[body].name);
       if (body == first) {
         std::string chain;
-        for (auto it = path.rbegin(); it != path.rend(); ++it) {
+        for (const std::string& link : path) {
           if (!chain.empty()) chain += " -> ";
-          chain += *it;
+          chain += in_quotes(link);
         }
         const Table t(*this, *joint_tables_[start],
                       "joint " + in_quotes(robot_.joints[start].name));
-        t.fail_here("the joints form a loop (" + chain + "); expected a tree of bodies");
+        t.fail_here("the joints form a loop (from child to parent: " + chain +
+                    "); expected a tree of bodies");
       }
       const int up = joint_of_child_[body];
       if (up < 0) break;

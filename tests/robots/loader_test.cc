@@ -5,8 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace gaitlab {
 namespace {
@@ -137,6 +140,1169 @@ TEST(TestScenes, PendulumHangsFromTheGround) {
   EXPECT_EQ(j.local_anchor_parent, (Vec2{0.0, 2.0}));  // world frame for the ground
   EXPECT_NEAR(j.local_anchor_child.x, -0.5, 1e-15);
   EXPECT_NEAR(r.bodies[0].mass.inertia, (1.0 + 0.0016) / 12.0, 1e-15);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Mistakes, each with its exact message. The texts are small robots with one thing wrong.
+
+TEST(LoadErrors, AngleBoth) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+angle = 0.5
+angle_deg = 30
+)"),
+            "t.toml:12:13: body 'a': angle_deg: give either angle (radians) or angle_deg "
+            "(degrees), not both");
+}
+
+TEST(LoadErrors, BodyTable) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[body]
+name = "a"
+)"),
+            "t.toml:4:1: body: expected [[body]] tables, got a table (write [[body]], not [body])");
+}
+
+TEST(LoadErrors, ChildGround) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.3]
+mass = 1.0
+
+[[joint]]
+name = "j"
+parent = "a"
+child = "ground"
+anchor = [0, 0.2]
+)"),
+            "t.toml:21:9: joint 'j': child 'ground' is the static ground and cannot be a child; "
+            "expected a body name");
+}
+
+TEST(LoadErrors, ChildIsParent) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.3]
+mass = 1.0
+
+[[joint]]
+name = "j"
+parent = "a"
+child = "a"
+anchor = [0, 0.2]
+)"),
+            "t.toml:21:9: joint 'j': child 'a' is also the parent; expected two different bodies");
+}
+
+TEST(LoadErrors, ChildTwice) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.3]
+mass = 1.0
+
+[[joint]]
+name = "j1"
+parent = "a"
+child = "b"
+anchor = [0, 0.2]
+
+[[joint]]
+name = "j2"
+parent = "ground"
+child = "b"
+anchor = [0, 0.2]
+)"),
+            "t.toml:27:9: joint 'j2': child 'b' is already the child of joint 'j1'; a body hangs "
+            "from at most one joint");
+}
+
+TEST(LoadErrors, DupBody) {
+  EXPECT_EQ(
+      error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "a"
+shape = "box"
+)"),
+      "t.toml:12:8: body 'a': name: 'a' is already the name of body #1; body names must be unique");
+}
+
+TEST(LoadErrors, ElementType) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "box"
+size = [0.2, "0.1"]
+)"),
+            "t.toml:14:14: body 'b': size: expected an array of 2 numbers [width, height] (m), got "
+            "a string as element 2");
+}
+
+TEST(LoadErrors, EmptyBody) {
+  EXPECT_EQ(error_of(R"(body = []
+[robot]
+name = "r"
+)"),
+            "t.toml:1:8: body: expected at least one [[body]] table");
+}
+
+TEST(LoadErrors, Format2) {
+  EXPECT_EQ(error_of(R"(format = 2
+[robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+)"),
+            "t.toml:1:10: format: version 2 is not supported; expected 1");
+}
+
+TEST(LoadErrors, FrictionNegative) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "circle"
+radius = 0.1
+position = [0, 1]
+mass = 1
+friction = -0.1
+)"),
+            "t.toml:17:12: body 'b': friction: expected a friction coefficient >= 0 (inf allowed), "
+            "got -0.1");
+}
+
+TEST(LoadErrors, GravityBad) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+[world]
+gravity = [0, "down"]
+)"),
+            "t.toml:4:15: world: gravity: expected an array of 2 numbers [gx, gy] (m/s^2), got a "
+            "string as element 2");
+}
+
+TEST(LoadErrors, GroundName) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "ground"
+)"),
+            "t.toml:12:8: body 'ground': name: 'ground' is reserved for the world's ground; "
+            "expected another name");
+}
+
+TEST(LoadErrors, LimitsOrder) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.3]
+mass = 1.0
+
+[[joint]]
+name = "j"
+parent = "a"
+child = "b"
+anchor = [0, 0.2]
+limits_deg = [30, -30]
+)"),
+            "t.toml:23:14: joint 'j': limits_deg: lower 30 is not less than upper -30; expected "
+            "[lower, upper] with lower < upper");
+}
+
+TEST(LoadErrors, LimitsZero) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.3]
+mass = 1.0
+
+[[joint]]
+name = "j"
+parent = "a"
+child = "b"
+anchor = [0, 0.2]
+limits = [0.1, 0.5]
+)"),
+            "t.toml:23:10: joint 'j': limits: [0.1, 0.5] does not contain 0, the initial pose; "
+            "limits are relative to the initial pose, expected lower <= 0 <= upper");
+}
+
+TEST(LoadErrors, Loop) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.3]
+mass = 1.0
+
+[[joint]]
+name = "j1"
+parent = "a"
+child = "b"
+anchor = [0, 0.2]
+
+[[joint]]
+name = "j2"
+parent = "b"
+child = "a"
+anchor = [0, 0.2]
+)"),
+            "t.toml:18:1: joint 'j1': the joints form a loop (from child to parent: 'b' -> 'a' -> "
+            "'b'); expected a tree of bodies");
+}
+
+TEST(LoadErrors, MassNegative) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "circle"
+radius = 0.1
+position = [0, 1]
+mass = -2.5
+)"),
+            "t.toml:16:8: body 'b': mass: expected a positive number (kg), got -2.5");
+}
+
+TEST(LoadErrors, MirrorMissing) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.3]
+mass = 1.0
+
+[[joint]]
+name = "hip_l"
+parent = "a"
+child = "b"
+anchor = [0, 0.2]
+mirror = "hip_r"
+)"),
+            "t.toml:23:10: joint 'hip_l': mirror: 'hip_r' is not a joint");
+}
+
+TEST(LoadErrors, MirrorOther) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.3]
+mass = 1.0
+
+[[body]]
+name = "c"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.3]
+mass = 1.0
+
+[[joint]]
+name = "hip_l"
+parent = "a"
+child = "b"
+anchor = [0, 0.2]
+mirror = "hip_r"
+
+[[joint]]
+name = "hip_r"
+parent = "a"
+child = "c"
+anchor = [0, 0.2]
+mirror = "hip_r"
+)"),
+            "t.toml:30:10: joint 'hip_l': mirror: joint 'hip_r' names 'hip_r' as its mirror, not "
+            "'hip_l'; mirror partners must name each other");
+}
+
+TEST(LoadErrors, MissingName) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+shape = "box"
+)"),
+            "t.toml:11:1: body #2: name: missing; expected name = \"...\" (a unique body name)");
+}
+
+TEST(LoadErrors, NameType) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = 7
+)"),
+            "t.toml:12:8: body #2: name: expected a string, got an integer");
+}
+
+TEST(LoadErrors, NanPosition) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+friction = nan
+)"),
+            "t.toml:11:12: body 'a': friction: expected a friction coefficient >= 0 (inf allowed), "
+            "got nan");
+}
+
+TEST(LoadErrors, NoBody) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+)"),
+            "t.toml:1:1: body: missing; expected at least one [[body]] table");
+}
+
+TEST(LoadErrors, NoRobot) {
+  EXPECT_EQ(error_of(R"([[body]]
+name = "a"
+)"),
+            "t.toml:1:1: robot: missing; expected a [robot] table with at least name = \"...\"");
+}
+
+TEST(LoadErrors, PolygonFlat) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "p"
+shape = "polygon"
+vertices = [[0, 0], [1, 0], [2, 0]]
+)"),
+            "t.toml:14:12: body 'p': vertices: the polygon has no area (0 m^2); expected a convex "
+            "polygon");
+}
+
+TEST(LoadErrors, PolygonStar) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "p"
+shape = "polygon"
+vertices = [[0, 1], [0.59, -0.81], [-0.95, 0.31], [0.95, 0.31], [-0.59, -0.81]]
+)"),
+            "t.toml:14:12: body 'p': vertices: the polygon is not convex (point [0.59, -0.81] lies "
+            "on or outside the line of the edge from [-0.59, -0.81] to [0.95, 0.31]); expected a "
+            "convex polygon");
+}
+
+TEST(LoadErrors, PolygonTwo) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "p"
+shape = "polygon"
+vertices = [[0, 0], [1, 0]]
+)"),
+            "t.toml:14:12: body 'p': vertices: expected 3 to 8 points, got 2");
+}
+
+TEST(LoadErrors, PositionArity) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "box"
+size = [0.2, 0.2]
+position = [1, 2, 3]
+)"),
+            "t.toml:15:12: body 'b': position: expected an array of 2 numbers [x, y] (m), got 3 "
+            "elements");
+}
+
+TEST(LoadErrors, Prismatic) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.3]
+mass = 1.0
+
+[[joint]]
+name = "shock"
+type = "prismatic"
+)"),
+            "t.toml:20:8: joint 'shock': type: 'prismatic' joints are not supported yet; expected "
+            "'revolute'");
+}
+
+TEST(LoadErrors, RadiusOnBox) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+radius = 0.1
+)"),
+            "t.toml:11:10: body 'a': radius: not used by shape 'box' (a box takes size)");
+}
+
+TEST(LoadErrors, RadiusZero) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "circle"
+radius = 0
+)"),
+            "t.toml:14:10: body 'b': radius: expected a positive number (m), got 0");
+}
+
+TEST(LoadErrors, RestitutionHigh) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "circle"
+radius = 0.1
+position = [0, 1]
+mass = 1
+restitution = 1.5
+)"),
+            "t.toml:17:15: body 'b': restitution: expected a restitution from 0 to 1, got 1.5");
+}
+
+TEST(LoadErrors, RoleDup) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+role = "head"
+
+[[body]]
+name = "b"
+shape = "circle"
+radius = 0.1
+position = [0, 1]
+mass = 1
+role = "head"
+)"),
+            "t.toml:19:8: body 'b': role: role 'head' is already given to body 'a'; each role goes "
+            "to at most one body");
+}
+
+TEST(LoadErrors, RoleUnknown) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+role = "left_hand"
+)"),
+            "t.toml:11:8: body 'a': role: unknown role 'left_hand'; expected head, left_foot or "
+            "right_foot");
+}
+
+TEST(LoadErrors, SegmentNoHeight) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+mass = 70
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+segment = "shank"
+)"),
+            "t.toml:10:11: body 'a': segment: needs the body's total mass and height: expected "
+            "mass = M (kg) and height = H (m) in [robot]");
+}
+
+TEST(LoadErrors, SegmentUnknown) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+mass = 70
+height = 1.75
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+segment = "shin"
+)"),
+            "t.toml:11:11: body 'a': segment: unknown segment 'shin'; expected one of head, neck, "
+            "upper_torso, lower_torso, upper_arm, forearm, thigh, shank, foot");
+}
+
+TEST(LoadErrors, ShapeUnknown) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "sphere"
+)"),
+            "t.toml:13:9: body 'b': shape: unknown shape 'sphere'; expected box, polygon, circle "
+            "or capsule");
+}
+
+TEST(LoadErrors, SizeNegative) {
+  EXPECT_EQ(
+      error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "box"
+size = [0.2, -0.1]
+)"),
+      "t.toml:14:8: body 'b': size: expected a positive width and height (m), got [0.2, -0.1]");
+}
+
+TEST(LoadErrors, SizeType) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "box"
+size = "big"
+)"),
+            "t.toml:14:8: body 'b': size: expected an array of 2 numbers [width, height] (m), got "
+            "a string");
+}
+
+TEST(LoadErrors, StaticPair) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+fixed = true
+
+[[body]]
+name = "b"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.3]
+fixed = true
+
+[[joint]]
+name = "j"
+parent = "a"
+child = "b"
+anchor = [0, 0.2]
+)"),
+            "t.toml:23:9: joint 'j': joins 'a' and 'b', which are both static; expected at least "
+            "one moving body");
+}
+
+TEST(LoadErrors, StrengthNegative) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.3]
+mass = 1.0
+
+[[joint]]
+name = "j"
+parent = "a"
+child = "b"
+anchor = [0, 0.2]
+max_torque = -10
+)"),
+            "t.toml:23:14: joint 'j': max_torque: expected a number >= 0 (N m), got -10");
+}
+
+TEST(LoadErrors, SubstepsFloat) {
+  EXPECT_EQ(error_of(R"([world]
+substeps = 8.0
+
+[robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+)"),
+            "t.toml:2:12: world: substeps: expected an integer >= 1, got a float");
+}
+
+TEST(LoadErrors, UnknownKeyList) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.3]
+mass = 1.0
+
+[[joint]]
+name = "j"
+colour = "red"
+)"),
+            "t.toml:20:1: joint 'j': colour: unknown key; expected one of name, type, parent, "
+            "child, anchor, limits, limits_deg, max_stiffness, max_torque, mirror");
+}
+
+TEST(LoadErrors, UnknownTop) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[bodys]]
+name = "b"
+)"),
+            "t.toml:11:3: bodys: unknown key (did you mean 'body'?)");
+}
+
+// The same kind of mistakes in real files: the message names the file as given.
+TEST(LoadErrorsInFiles, NameTheFileLineAndColumn) {
+  const std::string dir = kSourceDir + "/tests/data/bad/";
+  EXPECT_EQ(file_error_of(dir + "unknown_parent.toml"),
+            dir + "unknown_parent.toml:21:10: joint 'knee_l': parent 'thigh_x' is not a body");
+  EXPECT_EQ(file_error_of(dir + "syntax_error.toml"),
+            dir +
+                "syntax_error.toml:2:7: TOML syntax error: Error while parsing table header: "
+                "expected ']', saw '\\n'");
+  EXPECT_EQ(file_error_of(dir + "anchor_typo.toml"),
+            dir +
+                "anchor_typo.toml:23:10: joint 'j': anchor: [0, 2.2] is 2 m from 'a' and 1.8 m "
+                "from 'b'; expected a point within 0.05 m of the bodies it joins");
+  EXPECT_EQ(file_error_of(dir + "mirror_one_way.toml"),
+            dir +
+                "mirror_one_way.toml:31:10: joint 'hip_l': mirror: joint 'hip_r' does not name "
+                "'hip_l' back; expected mirror = \"hip_l\" in joint 'hip_r'");
+  EXPECT_EQ(file_error_of(dir + "misspelt_key.toml"),
+            dir + "misspelt_key.toml:15:1: body 'b': sise: unknown key (did you mean 'size'?)");
+  EXPECT_EQ(file_error_of(dir + "nonconvex_polygon.toml"),
+            dir +
+                "nonconvex_polygon.toml:15:12: body 'p': vertices: the polygon is not convex "
+                "(point [0, 1] lies on or outside the line of the edge from [1, 0] to "
+                "[0.2, 0.2]); expected a convex polygon");
+}
+
+TEST(LoadErrorsInFiles, MissingFileAndDirectory) {
+  const std::string missing = kSourceDir + "/tests/data/no_such_robot.toml";
+  EXPECT_EQ(file_error_of(missing),
+            missing +
+                ":1:1: file: cannot open (No such file or directory); expected a readable "
+                "robot file");
+  const std::string dir = kSourceDir + "/tests/data";
+  EXPECT_EQ(file_error_of(dir), dir + ":1:1: file: is a directory; expected a robot file (.toml)");
+}
+
+// Every message is one line that starts with FILE:LINE:COLUMN.
+TEST(LoadErrors, AreOneLineWithAPosition) {
+  const std::string text = "[robot]\nname = \"r\"\n[[body]]\nname = \"a\\nb\"\nshape = 3\n";
+  const std::string message = error_of(text, "multi.toml");
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  EXPECT_EQ(message.rfind("multi.toml:5:9: ", 0), 0u) << message;
+}
+
+// Loading never crashes and never half-loads: every truncation and every one-line deletion of
+// the humanoid either loads completely or throws LoadError.
+TEST(LoadErrors, DamagedHumanoidNeverCrashes) {
+  std::ifstream in(kSourceDir + "/robots/models/humanoid.toml");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  ASSERT_FALSE(text.empty());
+  int errors = 0;
+  const auto attempt = [&](const std::string& damaged) {
+    try {
+      const RobotDescription r = parse_robot(damaged, "damaged.toml");
+      for (const JointDesc& j : r.joints) {
+        ASSERT_GE(j.child, 0);
+        ASSERT_LT(j.child, static_cast<int>(r.bodies.size()));
+        ASSERT_LT(j.parent, static_cast<int>(r.bodies.size()));
+      }
+    } catch (const LoadError& e) {
+      ++errors;
+      const std::string message = e.what();
+      ASSERT_EQ(message.rfind("damaged.toml:", 0), 0u) << message;
+      ASSERT_EQ(message.find('\n'), std::string::npos) << message;
+    }
+  };
+  for (std::size_t cut = 0; cut < text.size(); cut += 37) attempt(text.substr(0, cut));
+  std::vector<std::string> lines;
+  std::stringstream split(text);
+  for (std::string line; std::getline(split, line);) lines.push_back(line);
+  for (std::size_t skip = 0; skip < lines.size(); ++skip) {
+    std::string damaged;
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      if (i != skip) damaged += lines[i] + "\n";
+    }
+    attempt(damaged);
+  }
+  EXPECT_GT(errors, 100);
+}
+
+// ---------------------------------------------------------------------------------------------
+// What a valid file may say.
+
+constexpr const char* kHeader = "[robot]\nname = \"r\"\n";
+
+TEST(LoadValid, ClockwisePolygonIsStoredCounterClockwise) {
+  const RobotDescription r = parse_robot(std::string(kHeader) + R"(
+[[body]]
+name = "p"
+shape = "polygon"
+vertices = [[0, 0], [0, 1], [2, 0]]
+position = [0, 0]
+mass = 3
+)",
+                                         "t.toml");
+  const std::vector<Vec2>& v = r.bodies[0].shape.vertices;
+  ASSERT_EQ(v.size(), 3u);
+  double twice_area = 0.0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Vec2 a = v[i], b = v[(i + 1) % v.size()];
+    twice_area += a.x * b.y - a.y * b.x;
+  }
+  EXPECT_NEAR(twice_area, 2.0, 1e-12);  // positive: counter-clockwise
+  EXPECT_NEAR(r.bodies[0].mass.center.x, 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(r.bodies[0].mass.inertia, 3.0 * 5.0 / 18.0, 1e-12);
+}
+
+TEST(LoadValid, InfiniteFrictionDensityCapsuleRadiansAndWorldDefaults) {
+  const RobotDescription r = parse_robot(std::string(kHeader) + R"(
+[world]
+gravity = [0, -1.62]
+control_dt = 0.01
+substeps = 4
+ground_friction = inf
+ground_restitution = 0.5
+
+[[body]]
+name = "c"
+shape = "capsule"
+radius = 0.05
+length = 0.4
+position = [1, 0.05]
+angle = 0.25
+density = 10
+friction = inf
+restitution = 1
+)",
+                                         "t.toml");
+  const BodyDesc& b = r.bodies[0];
+  EXPECT_TRUE(std::isinf(b.friction));
+  EXPECT_EQ(b.restitution, 1.0);
+  EXPECT_EQ(b.angle, 0.25);
+  EXPECT_EQ(b.shape.kind, ShapeKind::kCapsule);
+  EXPECT_DOUBLE_EQ(b.shape.half_length, 0.2);
+  EXPECT_NEAR(b.mass.mass, 10.0 * (0.4 * 0.1 + std::numbers::pi * 0.0025), 1e-12);
+  EXPECT_EQ(r.world.gravity, (Vec2{0.0, -1.62}));
+  EXPECT_EQ(r.world.control_dt, 0.01);
+  EXPECT_EQ(r.world.substeps, 4);
+  EXPECT_TRUE(std::isinf(*r.world.ground_friction));
+  EXPECT_EQ(r.world.ground_restitution, 0.5);
+}
+
+TEST(LoadValid, FixedBodyNeedsNoMassAndJointsToTheGround) {
+  const RobotDescription r = parse_robot(std::string(kHeader) + R"(
+[[body]]
+name = "wall"
+shape = "box"
+size = [0.1, 2]
+position = [0, 1]
+fixed = true
+
+[[body]]
+name = "door"
+shape = "box"
+size = [1, 0.1]
+position = [0.5, 1.95]
+angle_deg = 90
+mass = 5
+
+[[joint]]
+name = "hinge"
+parent = "wall"
+child = "door"
+anchor = [0.0, 1.95]
+limits_deg = [-90, 90]
+)",
+                                         "t.toml");
+  EXPECT_TRUE(r.bodies[0].fixed);
+  EXPECT_EQ(r.total_mass(), 5.0);  // the fixed body does not count
+  const JointDesc& j = r.joints[0];
+  EXPECT_NEAR(j.reference_angle, std::numbers::pi / 2, 1e-15);
+  EXPECT_NEAR(j.lower, -std::numbers::pi / 2, 1e-15);
+  EXPECT_EQ(j.max_torque, 0.0);  // a passive joint
+  EXPECT_EQ(j.mirror, -1);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The hash: of the loaded values, not of the text.
+
+const char* kHashed = R"(format = 1
+[robot]
+name = "h"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.1]
+position = [0.0, 0.05]
+mass = 1.0
+friction = 1.0
+
+[[body]]
+name = "b"
+shape = "circle"
+radius = 0.1
+position = [0.0, 0.3]
+mass = 2
+
+[[joint]]
+name = "j"
+parent = "a"
+child = "b"
+anchor = [0.0, 0.2]
+limits_deg = [-30, 45]
+max_torque = 10
+)";
+
+// The same robot: other whitespace, comments, key order, 1 vs 1.0 vs 1e-1, defaults spelt out
+// (restitution 0, angle 0, type revolute, max_stiffness 0), the format line dropped.
+TEST(RobotHash, IsStableAcrossReformatting) {
+  const std::string reformatted = R"(# a comment
+[robot]   # trailing comment
+name="h"
+[[body]]
+shape="box"
+name="a"
+mass=1
+position=[ 0 , 0.05 ]
+size=[0.2,0.1]
+friction=1
+restitution=0.0
+angle_deg=0
+[[body]]
+name = "b"
+position = [0, 0.3]
+radius = 1e-1
+shape = "circle"
+mass = 2.0
+[[joint]]
+max_torque = 10.0
+limits_deg = [-30.0, 45.0]
+anchor = [0, 0.2]
+child = "b"
+parent = "a"
+type = "revolute"
+name = "j"
+max_stiffness = 0
+)";
+  const std::uint64_t h1 = parse_robot(kHashed, "one.toml").hash;
+  const std::uint64_t h2 = parse_robot(reformatted, "two.toml").hash;
+  EXPECT_EQ(h1, h2);
+  EXPECT_EQ(h1, parse_robot(kHashed, "elsewhere/one.toml").hash);  // the file name is not hashed
+}
+
+TEST(RobotHash, ChangesWhenAValueChanges) {
+  const std::string base = kHashed;
+  const std::uint64_t h = parse_robot(base, "t.toml").hash;
+  const auto changed = [&](const std::string& from, const std::string& to) {
+    std::string text = base;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    return parse_robot(text, "t.toml").hash;
+  };
+  EXPECT_NE(changed("mass = 2", "mass = 2.001"), h);
+  EXPECT_NE(changed("name = \"h\"", "name = \"h2\""), h);
+  EXPECT_NE(changed("[-30, 45]", "[-30, 46]"), h);
+  EXPECT_NE(changed("max_torque = 10", "max_torque = 11"), h);
+  EXPECT_NE(changed("friction = 1.0", "friction = 0.9"), h);
+  EXPECT_NE(changed("anchor = [0.0, 0.2]", "anchor = [0.01, 0.2]"), h);
+  EXPECT_NE(changed("radius = 0.1", "radius = 0.11"), h);
 }
 
 }  // namespace
