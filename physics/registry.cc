@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "physics/box2d/box2d_backend.h"
+#include "physics/ode/ode_backend.h"
 #include "physics/bullet/bullet_backend.h"
 
 namespace gaitlab {
@@ -17,6 +18,7 @@ struct Entry {
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> all = {
       {"box2d", &make_box2d_backend},
+      {"ode", &make_ode_backend},
       {"bullet", &make_bullet_backend},
   };
   return all;

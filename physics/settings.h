@@ -34,6 +34,12 @@ struct WorldSettings {
   int position_iterations = 3;      // Box2D
   OdeStepper ode_stepper = OdeStepper::kWorldStep;
   int ode_quickstep_iterations = 20;
+  // ODE's soft contact: error reduction (the share of the penetration removed per step) and
+  // constraint force mixing (softness); together a spring of ERP / (dt CFM) N/m and a damper of
+  // (1 - ERP) / CFM N s/m per contact point (9.6e6 N/m and 8e4 N s/m at 1/480 s).
+  double ode_contact_erp = 0.2;
+  double ode_contact_cfm = 1e-5;
+  double ode_surface_layer = 1e-4;  // m, penetration ODE leaves before pushing out (no jitter)
   // m/s: a contact approaching slower than this does not bounce, whatever its restitution
   // (Box2D's default; each engine applies it with its own mechanism).
   double restitution_threshold = 1.0;

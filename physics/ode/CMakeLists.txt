@@ -1,1 +1,2 @@
-# (being written)
+add_library(gaitlab_ode ode_backend.cc)
+target_link_libraries(gaitlab_ode PUBLIC gaitlab_physics_core PRIVATE PkgConfig::ODE)

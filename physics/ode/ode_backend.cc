@@ -1,0 +1,585 @@
+// The ODE 0.16 backend. How the 2D description becomes an ODE world:
+//
+// - Bodies. The ODE body sits at the body's centre of mass (ODE requires the centre of mass at
+//   the body origin) with exactly the description's mass and moment of inertia about z, set by
+//   dMassSetParameters. The out-of-plane entries, which only the Plane2D rows ever see, are
+//   those of the 2D shape extruded by slab_depth with the mass split evenly over x and y:
+//   Ixx = Iyy = Izz / 2 + m d^2 / 12 (positive and a valid inertia for any shape). The geom is
+//   offset from the centre of mass to the description's body origin (dGeomSetOffsetPosition);
+//   positions and velocities are converted back to the body origin on read-out.
+// - Shapes. box: dCreateBox extruded by slab_depth; polygon: dCreateConvex of the extruded
+//   prism; circle: a sphere; capsule: dCreateCapsule along the body's x axis. A circle is a
+//   sphere, not a cylinder along z, because a sphere touches the ground plane in one point on
+//   z = 0, which is the 2D contact exactly and can push no torque about x or y; a cylinder's
+//   rim touches at z = +-d/2, and ODE's cylinder-plane contacts come and go between the two
+//   rims as it rolls. The capsule's core lies in z = 0 for the same reason. Fixed bodies get
+//   no ODE body and no geom: contacts are robot-vs-ground only, and a fixed body never moves.
+// - Plane. Each moving body has a Plane2D joint. Plane2D holds z (with ERP) and the x/y angular
+//   velocities during the solve, but leaves the tilt the integration produces to the
+//   application, so after every step the backend does what ODE's demo_plane2d does: the
+//   orientation is reset to its pure rotation about z and the x/y angular velocity to zero.
+//   BodyState::z and ::tilt report what ODE produced in the last step BEFORE that correction:
+//   z of the body origin and the angle between the body's z axis and the world's. z is not
+//   touched by the correction (Plane2D's own ERP pulls it back), so it is also the body's z now.
+// - Joints. dJointCreateHinge about +z, attached in the description's pose, so ODE's hinge
+//   angle is zero there, as gaitlab's joint angle is. ODE's hinge angle is body 1's rotation
+//   minus body 2's, and dJointAddHingeTorque(+t) turns body 1 counter-clockwise and body 2
+//   clockwise (measured; ENGINES.md's "B relative to A" did not hold here, see
+//   tests/physics/ode_test.cc), so each hinge is attached as (child, parent), the ground being
+//   0, and then ODE's stops and torques are in gaitlab's convention; a hinge to a fixed child
+//   is attached as (parent, 0) with stops and torque negated (not as (0, parent), where ODE's
+//   reported angle and its stops' angle differ in sign). The angle and rate read out are computed
+//   from the bodies' unwrapped angles (child - parent - reference), as in Box2D, not from ODE's
+//   angle, which wraps at pi; a test checks that the two agree. ODE's stops act only within (-pi,
+//   pi).
+// - Contacts. dSpaceCollide2 of the robot's space against the ground plane (so the robot never
+//   collides with itself); friction mu = mix_friction, a coefficient (dContactApprox1),
+//   infinite as dInfinity; friction direction 1 in the plane, direction 2 along z; soft
+//   ERP/CFM from the settings; bounce = mix_restitution above restitution_threshold. The
+//   contact group is emptied at the start of each step, so the contact joints' feedback (a
+//   preallocated pool) still holds the last step's forces when the State is read.
+// - Determinism and threads. dInitODE2 runs once per process, dAllocateODEDataForThread once
+//   per thread that builds or steps a world. dWorldStep uses no random numbers (checked by a
+//   test: it leaves ODE's global seed alone), so worlds in several threads at once are
+//   independent. dWorldQuickStep reorders its constraint rows with ODE's one process-global
+//   seed; each world keeps its own seed (reset per episode) and swaps it in and out around
+//   each quickstep under one process-wide mutex, so parallel quickstep episodes stay
+//   bit-reproducible, at the price of stepping one quickstep world at a time.
+// The step path allocates nothing and builds no strings.
+#include "physics/ode/ode_backend.h"
+
+#include <ode/ode.h>
+#include <ode/threading_impl.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "physics/error.h"
+#include "physics/ode/ode_testing.h"
+
+namespace gaitlab {
+
+namespace {
+
+// A convex extruded polygon with 8 vertices has 16 corners; all may touch a flat ground.
+constexpr int kMaxContactsPerGeom = 16;
+// The quickstep seed every episode starts from.
+constexpr unsigned long kEpisodeSeed = 0;
+
+// dInitODE2 once per process; ODE's per-thread data once per thread (released by ODE itself
+// when the thread ends, since dInitFlagManualThreadCleanup is not given).
+void ensure_ode_thread() {
+  static std::once_flag init;
+  std::call_once(init, [] {
+    if (dInitODE2(0) == 0) throw SimulationError("backend ode: dInitODE2 failed");
+  });
+  thread_local bool allocated = false;
+  if (!allocated) {
+    if (dAllocateODEDataForThread(dAllocateMaskAll) == 0) {
+      throw SimulationError("backend ode: dAllocateODEDataForThread failed");
+    }
+    allocated = true;
+  }
+}
+
+// Guards ODE's process-global random seed around dWorldQuickStep.
+std::mutex& quickstep_seed_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+dReal ode_real(double v) {
+  return std::isinf(v) ? dInfinity : static_cast<dReal>(v);
+}
+
+// The engine objects of one episode; destroyed together.
+struct OdeWorld {
+  dWorldID world = nullptr;
+  // The world's own (single-threaded) threading object: by default every ODE world shares one
+  // process-global instance, which breaks (an internal assertion) when worlds step in several
+  // threads at once.
+  dThreadingImplementationID threading = nullptr;
+  dSpaceID space = nullptr;  // the robot's moving geoms
+  dGeomID ground = nullptr;  // in no space
+  dJointGroupID contacts = nullptr;
+
+  OdeWorld() = default;
+  OdeWorld(const OdeWorld&) = delete;
+  OdeWorld& operator=(const OdeWorld&) = delete;
+  ~OdeWorld() {
+    if (contacts != nullptr) dJointGroupDestroy(contacts);
+    if (ground != nullptr) dGeomDestroy(ground);
+    if (space != nullptr) dSpaceDestroy(space);  // destroys the geoms in it
+    if (world != nullptr) dWorldDestroy(world);  // and the bodies and joints
+    if (threading != nullptr) dThreadingFreeImplementation(threading);
+  }
+};
+
+// The vertex data of one dCreateConvex; ODE keeps pointers to it, so it lives as long as the
+// episode.
+struct ConvexData {
+  std::vector<dReal> planes;           // nx, ny, nz, d per face
+  std::vector<dReal> points;           // x, y, z per corner
+  std::vector<unsigned int> polygons;  // per face: corner count, then the corner indices
+};
+
+struct BodyRec {
+  dBodyID body = nullptr;  // null for a fixed body
+  Vec2 center;             // centre of mass in the body frame
+  double angle = 0.0;      // unwrapped world angle
+  double z = 0.0;          // leak of the last step, before the correction
+  double tilt = 0.0;
+  Vec2 force;  // external force, applied at every step
+  bool pushed = false;
+  dSurfaceParameters surface{};  // against the ground
+  Vec2 fixed_position;           // pose of a fixed body
+};
+
+struct JointRec {
+  dJointID joint = nullptr;  // null between two fixed bodies (or a fixed body and the ground)
+  int parent = kGround;      // body index, or kGround
+  int child = 0;
+  double reference = 0.0;
+  // +1, or -1 when the child is fixed and the hinge is attached as (parent, 0): ODE's angle,
+  // stops and torque are then the negatives of gaitlab's.
+  double sign = 1.0;
+};
+
+struct ContactRec {
+  int body = 0;
+  Vec2 point;
+  dVector3 normal{};  // unit, from the ground into the body
+  dJointFeedback* feedback = nullptr;
+};
+
+class OdeBackend final : public PhysicsBackend {
+ public:
+  OdeBackend() = default;
+
+  double ode_hinge_angle(int joint) const {
+    const JointRec& j = joints_.at(static_cast<std::size_t>(joint));
+    if (j.joint == nullptr) return std::numeric_limits<double>::quiet_NaN();
+    return j.sign * dJointGetHingeAngle(j.joint);
+  }
+
+ private:
+  std::string_view DoName() const override { return "ode"; }
+  Capabilities DoCapabilities() const override {
+    return Capabilities{.foot_anchoring = false, .three_dimensional = true};
+  }
+
+  void DoReset(const RobotDescription& robot, const WorldSettings& settings,
+               std::span<const BodyState> initial) override;
+  void DoReadJoints(std::span<JointState> out) const override;
+  void DoStep(std::span<const double> torques, double dt) override;
+  void DoReadState(State& out) const override;
+  void DoSetExternalForce(int body, Vec2 force) override {
+    BodyRec& b = bodies_[static_cast<std::size_t>(body)];
+    b.force = force;
+    b.pushed = force.x != 0.0 || force.y != 0.0;
+  }
+
+  void build_body(const BodyDesc& desc, BodyRec& rec, int index, double depth);
+  void build_joint(const JointDesc& desc, JointRec& rec);
+  void set_body_state(BodyRec& rec, const BodyState& s);
+  void hold_to_plane(BodyRec& rec);
+  double body_angle(int body) const;
+  double body_omega(int body) const;
+
+  static void near_callback(void* data, dGeomID o1, dGeomID o2);
+  void collide(dGeomID robot_geom);
+
+  std::unique_ptr<OdeWorld> world_;
+  std::vector<BodyRec> bodies_;
+  std::vector<JointRec> joints_;
+  std::vector<ConvexData> convex_;        // reserved once per episode, never reallocated
+  std::vector<dJointFeedback> feedback_;  // one per possible contact
+  std::vector<ContactRec> contacts_;      // the first contact_count_ are the last step's
+  int contact_count_ = 0;
+  std::array<dContact, kMaxContactsPerGeom> scratch_{};
+  bool quickstep_ = false;
+  unsigned long seed_ = kEpisodeSeed;  // this world's quickstep seed
+};
+
+void OdeBackend::DoReset(const RobotDescription& robot, const WorldSettings& settings,
+                         std::span<const BodyState> initial) {
+  ensure_ode_thread();
+  world_.reset();  // the previous episode's world goes first
+  auto w = std::make_unique<OdeWorld>();
+  w->world = dWorldCreate();
+  w->threading = dThreadingAllocateSelfThreadedImplementation();
+  if (w->threading == nullptr) throw SimulationError("backend ode: no threading object");
+  dWorldSetStepThreadingImplementation(w->world, dThreadingImplementationGetFunctions(w->threading),
+                                       w->threading);
+  w->space = dSimpleSpaceCreate(nullptr);
+  w->contacts = dJointGroupCreate(0);
+  // The ground: the plane y = ground_height, normal +y.
+  w->ground = dCreatePlane(nullptr, 0, 1, 0, settings.ground_height);
+  dWorldSetGravity(w->world, settings.gravity.x, settings.gravity.y, 0);
+  dWorldSetContactSurfaceLayer(w->world, settings.ode_surface_layer);
+  dWorldSetQuickStepNumIterations(w->world, settings.ode_quickstep_iterations);
+  dWorldSetAutoDisableFlag(w->world, 0);
+  world_ = std::move(w);
+
+  quickstep_ = settings.ode_stepper == OdeStepper::kQuickStep;
+  seed_ = kEpisodeSeed;
+
+  const std::size_t n = robot.bodies.size();
+  bodies_.assign(n, BodyRec{});
+  convex_.clear();
+  convex_.reserve(n);
+  int moving = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const BodyDesc& desc = robot.bodies[i];
+    BodyRec& rec = bodies_[i];
+    rec.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM | dContactFDir1;
+    rec.surface.mu = ode_real(mix_friction(desc.friction, settings.ground_friction));
+    rec.surface.soft_erp = settings.ode_contact_erp;
+    rec.surface.soft_cfm = settings.ode_contact_cfm;
+    const double bounce = mix_restitution(desc.restitution, settings.ground_restitution);
+    if (bounce > 0.0) {
+      rec.surface.mode |= dContactBounce;
+      rec.surface.bounce = bounce;
+      rec.surface.bounce_vel = settings.restitution_threshold;
+    }
+    build_body(desc, rec, static_cast<int>(i), settings.slab_depth);
+    if (rec.body != nullptr) ++moving;
+  }
+
+  joints_.assign(robot.joints.size(), JointRec{});
+  for (std::size_t j = 0; j < robot.joints.size(); ++j) build_joint(robot.joints[j], joints_[j]);
+
+  // Joints are made in the description's pose (ODE measures hinge angles from the pose at
+  // attach time); only then are the bodies moved to the initial pose, if one is given.
+  if (!initial.empty()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (bodies_[i].body != nullptr) set_body_state(bodies_[i], initial[i]);
+    }
+  }
+
+  const std::size_t pool = static_cast<std::size_t>(moving) * kMaxContactsPerGeom;
+  feedback_.assign(pool, dJointFeedback{});
+  contacts_.assign(pool, ContactRec{});
+  contact_count_ = 0;
+}
+
+void OdeBackend::build_body(const BodyDesc& desc, BodyRec& rec, int index, double depth) {
+  rec.center = desc.mass.center;
+  rec.angle = desc.angle;
+  rec.fixed_position = desc.position;
+  if (desc.fixed) return;
+  if (!(desc.mass.mass > 0.0) || !(desc.mass.inertia > 0.0)) {
+    throw SimulationError("backend ode: body '" + desc.name +
+                          "' needs a positive mass and moment of inertia");
+  }
+  if (!(depth > 0.0)) throw SimulationError("backend ode: slab_depth must be > 0");
+  OdeWorld& w = *world_;
+  rec.body = dBodyCreate(w.world);
+
+  const double m = desc.mass.mass;
+  const double izz = desc.mass.inertia;
+  const double out_of_plane = 0.5 * izz + m * depth * depth / 12.0;
+  dMass mass;
+  dMassSetParameters(&mass, m, 0, 0, 0, out_of_plane, out_of_plane, izz, 0, 0, 0);
+  dBodySetMass(rec.body, &mass);
+  // Rotate by exactly omega dt per step (about z, all there is after the correction), as a 2D
+  // engine does; ODE's default first-order quaternion update lags by (omega dt)^2 / 12.
+  dBodySetFiniteRotationMode(rec.body, 1);
+
+  // The ODE body's origin is the centre of mass; place it from the description's pose.
+  const Vec2 com = to_world(desc.mass.center, desc.position, desc.angle);
+  dBodySetPosition(rec.body, com.x, com.y, 0);
+  const dQuaternion q = {std::cos(0.5 * desc.angle), 0, 0, std::sin(0.5 * desc.angle)};
+  dBodySetQuaternion(rec.body, q);
+
+  const Shape& shape = desc.shape;
+  dGeomID geom = nullptr;
+  switch (shape.kind) {
+    case ShapeKind::kBox:
+      geom = dCreateBox(w.space, 2 * shape.half_extents.x, 2 * shape.half_extents.y, depth);
+      break;
+    case ShapeKind::kCircle:
+      geom = dCreateSphere(w.space, shape.radius);
+      break;
+    case ShapeKind::kCapsule:
+      geom = dCreateCapsule(w.space, shape.radius, 2 * shape.half_length);
+      break;
+    case ShapeKind::kPolygon: {
+      // The prism of the polygon between z = -depth/2 and +depth/2, counter-clockwise seen
+      // from outside on every face.
+      std::vector<Vec2> v = shape.vertices;
+      double area2 = 0.0;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const Vec2 a = v[i], b = v[(i + 1) % v.size()];
+        area2 += a.x * b.y - b.x * a.y;
+      }
+      if (area2 < 0.0) std::reverse(v.begin(), v.end());
+      const auto k = static_cast<unsigned int>(v.size());
+      const double h = 0.5 * depth;
+      ConvexData& c = convex_.emplace_back();
+      for (const Vec2& p : v) c.points.insert(c.points.end(), {p.x, p.y, h});   // 0..k-1
+      for (const Vec2& p : v) c.points.insert(c.points.end(), {p.x, p.y, -h});  // k..2k-1
+      c.planes.insert(c.planes.end(), {0, 0, 1, h});
+      c.polygons.push_back(k);
+      for (unsigned int i = 0; i < k; ++i) c.polygons.push_back(i);
+      c.planes.insert(c.planes.end(), {0, 0, -1, h});
+      c.polygons.push_back(k);
+      for (unsigned int i = k; i-- > 0;) c.polygons.push_back(k + i);
+      for (unsigned int i = 0; i < k; ++i) {
+        const unsigned int j = (i + 1) % k;
+        const Vec2 a = v[i], b = v[j];
+        const double ex = b.x - a.x, ey = b.y - a.y;
+        const double len = std::hypot(ex, ey);
+        const double nx = ey / len, ny = -ex / len;  // outward for a counter-clockwise polygon
+        c.planes.insert(c.planes.end(), {nx, ny, 0, nx * a.x + ny * a.y});
+        c.polygons.insert(c.polygons.end(), {4u, i, k + i, k + j, j});
+      }
+      geom =
+          dCreateConvex(w.space, c.planes.data(), k + 2, c.points.data(), 2 * k, c.polygons.data());
+      break;
+    }
+  }
+  dGeomSetBody(geom, rec.body);
+  dGeomSetData(geom, reinterpret_cast<void*>(static_cast<std::intptr_t>(index)));
+  // The shape is centred on the description's body origin, which is -center from the centre
+  // of mass in the body frame.
+  dGeomSetOffsetPosition(geom, -desc.mass.center.x, -desc.mass.center.y, 0);
+  if (shape.kind == ShapeKind::kCapsule) {
+    dMatrix3 r;
+    dRFromAxisAndAngle(r, 0, 1, 0, 0.5 * std::numbers::pi);  // ODE's capsule axis z -> x
+    dGeomSetOffsetRotation(geom, r);
+  }
+
+  dJointID plane = dJointCreatePlane2D(w.world, nullptr);
+  dJointAttach(plane, rec.body, nullptr);
+}
+
+void OdeBackend::build_joint(const JointDesc& desc, JointRec& rec) {
+  rec.parent = desc.parent;
+  rec.child = desc.child;
+  rec.reference = desc.reference_angle;
+  dBodyID parent =
+      desc.parent == kGround ? nullptr : bodies_[static_cast<std::size_t>(desc.parent)].body;
+  dBodyID child = bodies_[static_cast<std::size_t>(desc.child)].body;
+  if (parent == nullptr && child == nullptr) return;
+
+  // ODE's hinge angle is body 1's rotation minus body 2's, and dJointAddHingeTorque(+t) turns
+  // body 1 counter-clockwise and body 2 clockwise (measured; tests/physics/ode_test.cc). So a
+  // hinge is attached as (child, parent), the ground being 0. A fixed child is not attached as
+  // (0, parent): ODE would swap the bodies and negate the angle it reports but not the one its
+  // stops act on; it is attached as (parent, 0), with stops and torque negated instead.
+  dJointID h = dJointCreateHinge(world_->world, nullptr);
+  if (child != nullptr) {
+    dJointAttach(h, child, parent);
+    rec.sign = 1.0;
+  } else {
+    dJointAttach(h, parent, nullptr);
+    rec.sign = -1.0;
+  }
+  dJointSetHingeAnchor(h, desc.anchor.x, desc.anchor.y, 0);
+  dJointSetHingeAxis(h, 0, 0, 1);  // ODE takes the hinge angle's zero from this moment
+  if (desc.limited) {
+    dJointSetHingeParam(h, dParamLoStop, rec.sign > 0 ? desc.lower : -desc.upper);
+    dJointSetHingeParam(h, dParamHiStop, rec.sign > 0 ? desc.upper : -desc.lower);
+  }
+  rec.joint = h;
+}
+
+void OdeBackend::set_body_state(BodyRec& rec, const BodyState& s) {
+  const Vec2 arm = rotate(rec.center, s.angle);  // body origin -> centre of mass
+  dBodySetPosition(rec.body, s.x + arm.x, s.y + arm.y, 0);
+  const dQuaternion q = {std::cos(0.5 * s.angle), 0, 0, std::sin(0.5 * s.angle)};
+  dBodySetQuaternion(rec.body, q);
+  dBodySetLinearVel(rec.body, s.vx - s.omega * arm.y, s.vy + s.omega * arm.x, 0);
+  dBodySetAngularVel(rec.body, 0, 0, s.omega);
+  rec.angle = s.angle;
+  rec.z = 0.0;
+  rec.tilt = 0.0;
+}
+
+void OdeBackend::near_callback(void* data, dGeomID o1, dGeomID o2) {
+  OdeBackend& self = *static_cast<OdeBackend*>(data);
+  self.collide(o1 == self.world_->ground ? o2 : o1);
+}
+
+void OdeBackend::collide(dGeomID robot_geom) {
+  const auto index = static_cast<int>(reinterpret_cast<std::intptr_t>(dGeomGetData(robot_geom)));
+  const BodyRec& rec = bodies_[static_cast<std::size_t>(index)];
+  const int n = dCollide(robot_geom, world_->ground, kMaxContactsPerGeom, &scratch_[0].geom,
+                         sizeof(dContact));
+  for (int i = 0; i < n; ++i) {
+    if (contact_count_ == static_cast<int>(contacts_.size())) return;
+    dContact& c = scratch_[static_cast<std::size_t>(i)];
+    c.surface = rec.surface;
+    // Friction direction 1 in the plane of motion, so that direction 2 is z.
+    const double tx = c.geom.normal[1], ty = -c.geom.normal[0];
+    const double tlen = std::hypot(tx, ty);
+    if (tlen > 1e-9) {
+      c.fdir1[0] = tx / tlen;
+      c.fdir1[1] = ty / tlen;
+      c.fdir1[2] = 0;
+    } else {
+      c.surface.mode &= ~dContactFDir1;
+    }
+    dJointID joint = dJointCreateContact(world_->world, world_->contacts, &c);
+    dJointAttach(joint, rec.body, nullptr);
+    ContactRec& out = contacts_[static_cast<std::size_t>(contact_count_)];
+    out.body = index;
+    out.point = {c.geom.pos[0], c.geom.pos[1]};
+    for (int k = 0; k < 3; ++k) out.normal[k] = c.geom.normal[k];
+    out.feedback = &feedback_[static_cast<std::size_t>(contact_count_)];
+    dJointSetFeedback(joint, out.feedback);
+    ++contact_count_;
+  }
+}
+
+void OdeBackend::DoStep(std::span<const double> torques, double dt) {
+  ensure_ode_thread();
+  OdeWorld& w = *world_;
+  dJointGroupEmpty(w.contacts);
+  contact_count_ = 0;
+  dSpaceCollide2(reinterpret_cast<dGeomID>(w.space), w.ground, this, &near_callback);
+
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    const JointRec& rec = joints_[j];
+    if (rec.joint != nullptr) dJointAddHingeTorque(rec.joint, rec.sign * torques[j]);
+  }
+  for (const BodyRec& b : bodies_) {
+    if (b.pushed && b.body != nullptr) dBodyAddForce(b.body, b.force.x, b.force.y, 0);
+  }
+
+  int ok = 0;
+  if (quickstep_) {
+    std::lock_guard<std::mutex> lock(quickstep_seed_mutex());
+    dRandSetSeed(seed_);
+    ok = dWorldQuickStep(w.world, dt);
+    seed_ = dRandGetSeed();
+  } else {
+    ok = dWorldStep(w.world, dt);
+  }
+  if (ok == 0) throw SimulationError("backend ode: the step failed (ODE ran out of memory)");
+
+  for (BodyRec& b : bodies_) {
+    if (b.body != nullptr) hold_to_plane(b);
+  }
+}
+
+void OdeBackend::hold_to_plane(BodyRec& rec) {
+  // What leaked in this step, measured before the correction.
+  const dReal* p = dBodyGetPosition(rec.body);
+  const dReal* r = dBodyGetRotation(rec.body);  // row-major 3x4
+  rec.z = p[2] - r[8] * rec.center.x - r[9] * rec.center.y;
+  rec.tilt = std::atan2(std::hypot(r[2], r[6]), r[10]);
+  // demo_plane2d's correction: keep only the rotation about z, and only the spin about z.
+  const dReal* q = dBodyGetQuaternion(rec.body);  // w, x, y, z
+  const double len = std::hypot(q[0], q[3]);
+  if (len > 0.0) {
+    const dQuaternion flat = {q[0] / len, 0, 0, q[3] / len};
+    dBodySetQuaternion(rec.body, flat);
+    const double wrapped = 2.0 * std::atan2(flat[3], flat[0]);
+    rec.angle += std::remainder(wrapped - rec.angle, 2.0 * std::numbers::pi);
+  }
+  const dReal* omega = dBodyGetAngularVel(rec.body);
+  dBodySetAngularVel(rec.body, 0, 0, omega[2]);
+}
+
+double OdeBackend::body_angle(int body) const {
+  return body == kGround ? 0.0 : bodies_[static_cast<std::size_t>(body)].angle;
+}
+
+double OdeBackend::body_omega(int body) const {
+  if (body == kGround) return 0.0;
+  const BodyRec& b = bodies_[static_cast<std::size_t>(body)];
+  return b.body == nullptr ? 0.0 : dBodyGetAngularVel(b.body)[2];
+}
+
+void OdeBackend::DoReadJoints(std::span<JointState> out) const {
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    const JointRec& rec = joints_[j];
+    out[j].angle = body_angle(rec.child) - body_angle(rec.parent) - rec.reference;
+    out[j].rate = body_omega(rec.child) - body_omega(rec.parent);
+  }
+}
+
+void OdeBackend::DoReadState(State& out) const {
+  out.bodies.resize(bodies_.size());
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    const BodyRec& rec = bodies_[i];
+    BodyState& s = out.bodies[i];
+    if (rec.body == nullptr) {
+      s = BodyState{};
+      s.x = rec.fixed_position.x;
+      s.y = rec.fixed_position.y;
+      s.angle = rec.angle;
+      continue;
+    }
+    const dReal* p = dBodyGetPosition(rec.body);
+    const dReal* r = dBodyGetRotation(rec.body);
+    const dReal* v = dBodyGetLinearVel(rec.body);
+    const dReal* w = dBodyGetAngularVel(rec.body);
+    // The arm from the body origin to the centre of mass, in the world (a pure z rotation
+    // after hold_to_plane).
+    const double ax = r[0] * rec.center.x + r[1] * rec.center.y;
+    const double ay = r[4] * rec.center.x + r[5] * rec.center.y;
+    s.x = p[0] - ax;
+    s.y = p[1] - ay;
+    s.angle = rec.angle;
+    s.omega = w[2];
+    s.vx = v[0] + w[2] * ay;  // v_origin = v_com + omega x (origin - com)
+    s.vy = v[1] - w[2] * ax;
+    s.z = rec.z;
+    s.tilt = rec.tilt;
+  }
+  out.joints.resize(joints_.size());
+  DoReadJoints(out.joints);
+  out.contacts.resize(static_cast<std::size_t>(contact_count_));
+  for (int i = 0; i < contact_count_; ++i) {
+    const ContactRec& c = contacts_[static_cast<std::size_t>(i)];
+    const dReal* f = c.feedback->f1;  // the contact's force on the robot body
+    const double normal = f[0] * c.normal[0] + f[1] * c.normal[1] + f[2] * c.normal[2];
+    ContactPoint& o = out.contacts[static_cast<std::size_t>(i)];
+    o.body = c.body;
+    o.point = c.point;
+    o.normal_force = std::max(0.0, normal);
+  }
+  out.anchors.clear();
+}
+
+}  // namespace
+
+std::unique_ptr<PhysicsBackend> make_ode_backend() {
+  return std::make_unique<OdeBackend>();
+}
+
+namespace ode_testing {
+
+std::uint64_t global_random_seed() {
+  ensure_ode_thread();
+  return dRandGetSeed();
+}
+
+void set_global_random_seed(std::uint64_t seed) {
+  ensure_ode_thread();
+  dRandSetSeed(static_cast<unsigned long>(seed));
+}
+
+double hinge_angle(const PhysicsBackend& backend, int joint) {
+  const auto* ode = dynamic_cast<const OdeBackend*>(&backend);
+  if (ode == nullptr) {
+    throw SimulationError("ode_testing::hinge_angle: backend " + std::string(backend.name()) +
+                          " is not ode");
+  }
+  return ode->ode_hinge_angle(joint);
+}
+
+}  // namespace ode_testing
+
+}  // namespace gaitlab

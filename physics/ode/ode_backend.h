@@ -1,0 +1,14 @@
+// The ODE 0.16 backend (double precision), planar: every body is held to z = 0 by a Plane2D
+// joint, and what leaks out of the plane anyway is reported in BodyState::z and ::tilt. ODE's
+// headers are included only in this folder's .cc files.
+#pragma once
+
+#include <memory>
+
+#include "physics/backend.h"
+
+namespace gaitlab {
+
+std::unique_ptr<PhysicsBackend> make_ode_backend();
+
+}  // namespace gaitlab

@@ -1,0 +1,377 @@
+// Tests of what only the ODE backend has: the signs of ODE's hinges in each way a hinge is
+// attached, the Plane2D correction and what it reports, the 3D shapes' resting heights, the
+// quickstep random-seed guard, and reproducibility across threads. The physics every backend
+// must get right is in conformance_test.cc.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <numbers>
+#include <random>
+#include <thread>
+#include <vector>
+
+#include "physics/ode/ode_backend.h"
+#include "physics/ode/ode_testing.h"
+#include "physics/registry.h"
+#include "physics/simulation.h"
+#include "robots/loader.h"
+#include "scenes.h"
+
+namespace gaitlab {
+namespace {
+
+constexpr double kDt = 1.0 / 480.0;
+
+WorldSettings zero_gravity() {
+  WorldSettings s;
+  s.gravity = {0.0, 0.0};
+  return s;
+}
+
+// Steps `steps` times with constant torques.
+void run(PhysicsBackend& b, std::span<const double> torques, int steps, double dt = kDt) {
+  for (int i = 0; i < steps; ++i) b.step(torques, dt);
+}
+
+std::uint64_t hash_state(const State& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](double v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    h = (h ^ bits) * 1099511628211ull;
+  };
+  for (const BodyState& b : s.bodies) {
+    for (double v : {b.x, b.y, b.angle, b.vx, b.vy, b.omega, b.z, b.tilt}) mix(v);
+  }
+  for (const JointState& j : s.joints) {
+    mix(j.angle);
+    mix(j.rate);
+  }
+  for (const ContactPoint& c : s.contacts) {
+    mix(c.point.x);
+    mix(c.point.y);
+    mix(c.normal_force);
+  }
+  return h;
+}
+
+// Two bodies and a fixed one: a ground pivot, a body-body hinge, and a hinge whose child is
+// fixed, the three ways the backend attaches an ODE hinge.
+RobotDescription three_hinges() {
+  RobotDescription r;
+  r.name = "three_hinges";
+  const int a = scenes::add_body(r, "a", scenes::box(0.4, 0.05), 1.0, {0.2, 1.0}, 0.1);
+  const int b = scenes::add_body(r, "b", scenes::box(0.4, 0.05), 2.0, {0.6, 1.0}, -0.2);
+  const int f = scenes::add_body(r, "f", scenes::box(0.1, 0.1), 1.0, {-1.0, 1.0}, 0.3);
+  r.bodies[f].fixed = true;
+  const int c = scenes::add_body(r, "c", scenes::box(0.3, 0.05), 1.5, {-1.15, 1.0}, 0.4);
+  scenes::add_joint(r, "ground_a", kGround, a, {0.0, 1.0});
+  scenes::add_joint(r, "a_b", a, b, {0.4, 1.0});
+  scenes::add_joint(r, "c_f", c, f, {-1.0, 1.0});  // parent moves, child is fixed
+  return r;
+}
+
+TEST(OdeBackend, IsRegistered) {
+  auto b = make_backend("ode");
+  EXPECT_EQ(b->name(), "ode");
+  EXPECT_TRUE(b->capabilities().three_dimensional);
+  EXPECT_FALSE(b->capabilities().foot_anchoring);
+}
+
+// gaitlab reads joint angles from the bodies' unwrapped angles; ODE enforces the stops on its
+// own hinge angle. The two must agree, in every way a hinge is attached.
+TEST(OdeBackend, JointAngleAgreesWithOdeHingeAngle) {
+  const RobotDescription robot = three_hinges();
+  auto b = make_ode_backend();
+  WorldSettings s;
+  b->reset(robot, s);
+  std::vector<JointState> joints(3);
+  const std::vector<double> torques = {0.5, -0.3, 0.2};
+  for (int step = 0; step < 200; ++step) {
+    b->step(torques, kDt);
+    b->read_joints(joints);
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_NEAR(joints[j].angle, ode_testing::hinge_angle(*b, j), 1e-6)
+          << robot.joints[j].name << " at step " << step;
+    }
+  }
+  b->read_joints(joints);
+  for (int j = 0; j < 3; ++j) EXPECT_GT(std::abs(joints[j].angle), 0.01) << "did not move";
+}
+
+// A positive torque accelerates the child counter-clockwise relative to the parent, in each
+// way a hinge is attached (no gravity, from rest).
+TEST(OdeBackend, PositiveTorqueOpensEveryHingePositively) {
+  const RobotDescription robot = three_hinges();
+  for (int j = 0; j < 3; ++j) {
+    auto b = make_ode_backend();
+    b->reset(robot, zero_gravity());
+    std::vector<double> torques(3, 0.0);
+    torques[j] = 1.0;
+    run(*b, torques, 48);
+    std::vector<JointState> joints(3);
+    b->read_joints(joints);
+    EXPECT_GT(joints[j].angle, 1e-4) << robot.joints[j].name;
+    EXPECT_GT(joints[j].rate, 1e-3) << robot.joints[j].name;
+  }
+}
+
+// The stops hold against 10x a joint's torque in both directions, however it is attached.
+TEST(OdeBackend, StopsHoldInEveryAttachment) {
+  RobotDescription robot = three_hinges();
+  for (JointDesc& j : robot.joints) {
+    j.limited = true;
+    j.lower = -0.3;
+    j.upper = 0.5;
+  }
+  for (int j = 0; j < 3; ++j) {
+    for (double sign : {1.0, -1.0}) {
+      auto b = make_ode_backend();
+      b->reset(robot, zero_gravity());
+      std::vector<double> torques(3, 0.0);
+      torques[j] = sign * 10.0 * robot.joints[j].max_torque;
+      run(*b, torques, 480);
+      std::vector<JointState> joints(3);
+      b->read_joints(joints);
+      const double limit = sign > 0 ? 0.5 : -0.3;
+      EXPECT_NEAR(joints[j].angle, limit, 0.02) << robot.joints[j].name << " sign " << sign;
+    }
+  }
+}
+
+// The initial pose replaces the description's, in body-origin terms, and the joint angle is
+// still measured from the description's pose (child - parent - reference).
+TEST(OdeBackend, InitialPoseIsReadBackExactly) {
+  RobotDescription robot = scenes::chain_scene(2, 1.0);
+  // A body whose centre of mass is far from its origin: the conversion must be exact.
+  robot.bodies[1].shape = scenes::polygon({{0.0, 0.0}, {0.4, 0.0}, {0.0, 0.3}});
+  robot.bodies[1].mass = compute_mass_properties(robot.bodies[1].shape, 1.0);
+  std::vector<BodyState> initial(2);
+  initial[0] = {.x = 0.1, .y = 1.2, .angle = 0.3, .vx = 0.5, .vy = -0.25, .omega = 1.5};
+  initial[1] = {.x = 0.4, .y = 1.3, .angle = -0.6, .vx = -0.1, .vy = 0.2, .omega = -2.0};
+  auto b = make_ode_backend();
+  b->reset(robot, WorldSettings{}, initial);
+  State state;
+  b->read_state(state);
+  for (int i = 0; i < 2; ++i) {
+    const BodyState& got = state.bodies[i];
+    const BodyState& want = initial[i];
+    EXPECT_NEAR(got.x, want.x, 1e-12);
+    EXPECT_NEAR(got.y, want.y, 1e-12);
+    EXPECT_NEAR(got.angle, want.angle, 1e-12);
+    EXPECT_NEAR(got.vx, want.vx, 1e-12);
+    EXPECT_NEAR(got.vy, want.vy, 1e-12);
+    EXPECT_NEAR(got.omega, want.omega, 1e-12);
+  }
+  EXPECT_NEAR(state.joints[0].angle, -0.6 - 0.3 - robot.joints[0].reference_angle, 1e-12);
+  EXPECT_NEAR(state.joints[0].rate, -2.0 - 1.5, 1e-12);
+}
+
+// The body origin's velocity read out is the time derivative of the body origin's position
+// read out, for a body spinning about a centre of mass away from its origin.
+TEST(OdeBackend, OriginVelocityIsTheDerivativeOfOriginPosition) {
+  RobotDescription robot;
+  scenes::add_body(robot, "tri", scenes::polygon({{0.0, 0.0}, {0.5, 0.0}, {0.0, 0.4}}), 2.0,
+                   {0.0, 5.0});
+  std::vector<BodyState> initial = {{.x = 0.0, .y = 5.0, .vx = 0.3, .omega = 4.0}};
+  auto b = make_ode_backend();
+  b->reset(robot, zero_gravity(), initial);
+  State s0, s1, s2;
+  const double dt = 1e-4;
+  b->read_state(s0);
+  b->step({}, dt);
+  b->read_state(s1);
+  b->step({}, dt);
+  b->read_state(s2);
+  EXPECT_NEAR((s2.bodies[0].x - s0.bodies[0].x) / (2 * dt), s1.bodies[0].vx, 1e-5);
+  EXPECT_NEAR((s2.bodies[0].y - s0.bodies[0].y) / (2 * dt), s1.bodies[0].vy, 1e-5);
+  EXPECT_NEAR((s2.bodies[0].angle - s0.bodies[0].angle) / (2 * dt), s1.bodies[0].omega, 1e-9);
+}
+
+// Body angles are unwrapped, as Box2D's are: a body spinning for several turns reports the
+// whole angle.
+TEST(OdeBackend, BodyAngleIsUnwrapped) {
+  RobotDescription robot;
+  scenes::add_body(robot, "wheel", scenes::circle(0.1), 1.0, {0.0, 3.0});
+  std::vector<BodyState> initial = {{.x = 0.0, .y = 3.0, .omega = 10.0}};
+  auto b = make_ode_backend();
+  b->reset(robot, zero_gravity(), initial);
+  run(*b, {}, 960);  // 2 s: 20 rad, three turns
+  State s;
+  b->read_state(s);
+  EXPECT_NEAR(s.bodies[0].angle, 20.0, 1e-6);
+}
+
+// Each 2D shape rests at its 2D height on the ground: the 3D extrusions (box, convex prism,
+// sphere, capsule along x) touch the ground plane where the 2D shape does.
+TEST(OdeBackend, ShapesRestAtTheir2DHeight) {
+  struct Case {
+    const char* name;
+    Shape shape;
+    double angle;
+    double origin_y;  // height of the body origin at rest on y = 0
+  };
+  const std::vector<Case> cases = {
+      {"box", scenes::box(0.3, 0.1), 0.0, 0.05},
+      {"circle", scenes::circle(0.12), 0.0, 0.12},
+      {"capsule", scenes::capsule(0.4, 0.05), 0.0, 0.05},
+      {"triangle", scenes::polygon({{0.0, 0.0}, {0.5, 0.0}, {0.0, 0.2}}), 0.0, 0.0},
+      {"hexagon",
+       scenes::polygon({{0.2, 0.0},
+                        {0.1, 0.17320508075688773},
+                        {-0.1, 0.17320508075688773},
+                        {-0.2, 0.0},
+                        {-0.1, -0.17320508075688773},
+                        {0.1, -0.17320508075688773}}),
+       0.0, 0.17320508075688773},
+  };
+  for (const Case& c : cases) {
+    RobotDescription robot;
+    scenes::add_body(robot, c.name, c.shape, 3.0, {0.0, c.origin_y + 0.002}, c.angle);
+    auto b = make_ode_backend();
+    b->reset(robot, WorldSettings{});
+    run(*b, {}, 960);
+    State s;
+    b->read_state(s);
+    const BodyState& body = s.bodies[0];
+    EXPECT_NEAR(body.y, c.origin_y, 2e-3) << c.name;
+    EXPECT_NEAR(body.x, 0.0, 1e-6) << c.name;
+    EXPECT_NEAR(body.angle, c.angle, 1e-5) << c.name;
+    EXPECT_LT(std::abs(body.vy), 1e-3) << c.name;
+    EXPECT_NEAR(s.normal_force(0), 3.0 * 9.81, 0.01 * 3.0 * 9.81) << c.name;
+    EXPECT_LT(std::abs(body.z), 1e-9) << c.name;
+    EXPECT_LT(body.tilt, 1e-9) << c.name;
+  }
+}
+
+// ODE's dWorldStep draws no random numbers, so worlds stepped in several threads at once do
+// not disturb each other through ODE's process-global seed.
+TEST(OdeBackend, WorldStepLeavesTheGlobalRandomSeedAlone) {
+  const RobotDescription robot = scenes::chain_scene(4, 0.03);
+  auto b = make_ode_backend();
+  b->reset(robot, WorldSettings{});
+  ode_testing::set_global_random_seed(12345);
+  std::vector<double> torques = {5.0, -5.0, 3.0};
+  run(*b, torques, 480);
+  State s;
+  b->read_state(s);
+  EXPECT_FALSE(s.contacts.empty());
+  EXPECT_EQ(ode_testing::global_random_seed(), 12345u);
+}
+
+// A random-torque chain on the ground: the scene for the reproducibility tests.
+std::uint64_t chain_episode(const WorldSettings& settings, unsigned seed, int steps = 960) {
+  const RobotDescription robot = scenes::chain_scene(5, 0.03);
+  auto b = make_ode_backend();
+  b->reset(robot, settings);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> torque(-20.0, 20.0);
+  std::vector<double> torques(robot.joints.size());
+  for (int i = 0; i < steps; ++i) {
+    if (i % 8 == 0) {
+      for (double& t : torques) t = torque(rng);
+    }
+    b->step(torques, kDt);
+  }
+  State s;
+  b->read_state(s);
+  return hash_state(s);
+}
+
+WorldSettings quickstep() {
+  WorldSettings s;
+  s.ode_stepper = OdeStepper::kQuickStep;
+  return s;
+}
+
+// QuickStep reorders constraints with ODE's global seed. Each world keeps its own seed, reset
+// per episode, so what others have done to the global seed does not change an episode.
+TEST(OdeBackend, QuickStepEpisodeDoesNotDependOnTheGlobalSeed) {
+  ode_testing::set_global_random_seed(0);
+  const std::uint64_t first = chain_episode(quickstep(), 7);
+  ode_testing::set_global_random_seed(987654321);
+  const std::uint64_t second = chain_episode(quickstep(), 7);
+  EXPECT_EQ(first, second);
+}
+
+// Several threads, each stepping its own episodes at the same time, get the same bits as one
+// thread, with either stepper.
+TEST(OdeBackend, ParallelEpisodesAreReproducible) {
+  for (const WorldSettings& settings : {WorldSettings{}, quickstep()}) {
+    std::vector<std::uint64_t> alone;
+    for (unsigned seed = 0; seed < 4; ++seed) alone.push_back(chain_episode(settings, seed));
+    std::vector<std::uint64_t> together(4);
+    std::vector<std::thread> threads;
+    for (unsigned seed = 0; seed < 4; ++seed) {
+      threads.emplace_back([&, seed] { together[seed] = chain_episode(settings, seed); });
+    }
+    for (std::thread& t : threads) t.join();
+    EXPECT_EQ(alone, together) << (settings.ode_stepper == OdeStepper::kQuickStep ? "quickstep"
+                                                                                  : "worldstep");
+  }
+}
+
+// The Plane2D correction: with dWorldStep a thrashing chain stays in the plane; the tilt
+// reported is what ODE produced before the correction, so it is small but measured.
+TEST(OdeBackend, Plane2DHoldsTheChainInThePlane) {
+  const RobotDescription robot = scenes::chain_scene(5, 0.03);
+  auto b = make_ode_backend();
+  b->reset(robot, WorldSettings{});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> torque(-20.0, 20.0);
+  std::vector<double> torques(robot.joints.size());
+  double max_z = 0.0, max_tilt = 0.0;
+  State s;
+  for (int i = 0; i < 4800; ++i) {
+    if (i % 8 == 0) {
+      for (double& t : torques) t = torque(rng);
+    }
+    b->step(torques, kDt);
+    b->read_state(s);
+    for (const BodyState& body : s.bodies) {
+      max_z = std::max(max_z, std::abs(body.z));
+      max_tilt = std::max(max_tilt, body.tilt);
+    }
+  }
+  RecordProperty("max_z_m", std::to_string(max_z));
+  RecordProperty("max_tilt_rad", std::to_string(max_tilt));
+  EXPECT_LT(max_z, 1e-6);
+  EXPECT_LT(max_tilt, 1e-6);
+}
+
+std::filesystem::path humanoid_file() {
+  return std::filesystem::path(GAITLAB_SOURCE_DIR) / "robots/models/humanoid.toml";
+}
+
+// The humanoid, passive springs holding its initial pose at full stiffness, 10 s on
+// dWorldStep: it stands, in the plane.
+TEST(OdeBackend, HumanoidStandsOnItsSprings) {
+  if (!std::filesystem::exists(humanoid_file())) GTEST_SKIP() << "no humanoid.toml yet";
+  const RobotDescription robot = load_robot(humanoid_file());
+  Simulation sim(make_ode_backend());
+  sim.reset(robot, with_defaults(WorldSettings{}, robot.world));
+  for (std::size_t j = 0; j < robot.joints.size(); ++j) {
+    sim.springs()[j] = {robot.joints[j].max_stiffness, 0.0};
+  }
+  const int head = robot.body_with_role(BodyRole::kHead);
+  ASSERT_GE(head, 0);
+  const double head_y0 = sim.state().bodies[head].y;
+  double max_z = 0.0, max_tilt = 0.0;
+  for (int i = 0; i < 600; ++i) {
+    sim.step();
+    for (const BodyState& body : sim.state().bodies) {
+      max_z = std::max(max_z, std::abs(body.z));
+      max_tilt = std::max(max_tilt, body.tilt);
+    }
+  }
+  EXPECT_GT(sim.state().bodies[head].y, 0.9 * head_y0);
+  EXPECT_LT(max_z, 1e-6);
+  EXPECT_LT(max_tilt, 1e-6);
+}
+
+}  // namespace
+}  // namespace gaitlab
