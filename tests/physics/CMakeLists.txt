@@ -1,6 +1,7 @@
 # physics_test: the conformance suite (one set of physical checks run on every registered
 # backend; ctest shows Backends/Conformance.NAME/BACKEND) and the physics unit tests.
 add_executable(physics_test
+  allocation_counter.cc
   conformance_test.cc
 )
 target_link_libraries(physics_test PRIVATE gaitlab_physics gaitlab_robots GTest::gtest_main)

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -34,6 +35,7 @@
 #include "physics/settings.h"
 #include "physics/simulation.h"
 #include "robots/loader.h"
+#include "tests/physics/allocation_counter.h"
 #include "tests/physics/scenes.h"
 
 namespace gaitlab {
@@ -423,24 +425,30 @@ TEST_P(Conformance, FrictionOnTiltedGravity) {
   double worst_stick = 0.0, worst_slide = 0.0;
   for (const double mu : {0.3, 0.6, 1.0}) {
     for (const double ratio : {0.7, 1.5}) {
-      SCOPED_TRACE("mu " + std::to_string(mu) + ", tan a / mu " + std::to_string(ratio));
-      const double a = std::atan(ratio * mu);
-      WorldSettings settings;
-      settings.gravity = {kG * std::sin(a), -kG * std::cos(a)};
-      settings.ground_friction = mu;  // both sides mu: the mixed friction is mu
-      start(scenes::box_scene(0.4, 0.2, 5.0, mu), settings);
-      const double x0 = read().bodies[0].x;
-      if (ratio < 1.0) {
-        run(2.0);
-        const double moved = std::abs(read().bodies[0].x - x0);
-        worst_stick = std::max(worst_stick, moved);
-      } else {
-        run(0.5);
-        const double v1 = read().bodies[0].vx;
-        run(1.0);
-        const double v2 = read().bodies[0].vx;
-        const double expected = kG * (std::sin(a) - mu * std::cos(a));
-        worst_slide = std::max(worst_slide, std::abs((v2 - v1) / 1.0 - expected) / expected);
+      for (const bool split : {false, true}) {
+        SCOPED_TRACE("mu " + std::to_string(mu) + ", tan a / mu " + std::to_string(ratio) +
+                     (split ? ", body and ground differ" : ""));
+        const double a = std::atan(ratio * mu);
+        WorldSettings settings;
+        settings.gravity = {kG * std::sin(a), -kG * std::cos(a)};
+        // Both sides mu, or ground 1.2 and body mu^2 / 1.2: either way mix_friction gives mu.
+        settings.ground_friction = split ? 1.2 : mu;
+        const double body_mu = split ? mu * mu / 1.2 : mu;
+        ASSERT_NEAR(mix_friction(body_mu, settings.ground_friction), mu, 1e-12);
+        start(scenes::box_scene(0.4, 0.2, 5.0, body_mu), settings);
+        const double x0 = read().bodies[0].x;
+        if (ratio < 1.0) {
+          run(2.0);
+          const double moved = std::abs(read().bodies[0].x - x0);
+          worst_stick = std::max(worst_stick, moved);
+        } else {
+          run(0.5);
+          const double v1 = read().bodies[0].vx;
+          run(1.0);
+          const double v2 = read().bodies[0].vx;
+          const double expected = kG * (std::sin(a) - mu * std::cos(a));
+          worst_slide = std::max(worst_slide, std::abs((v2 - v1) / 1.0 - expected) / expected);
+        }
       }
     }
   }
@@ -554,11 +562,13 @@ TEST_P(Conformance, ShapesRestOnTheirOutline) {
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     RobotDescription r;
-    scenes::add_body(r, c.name, c.shape, 2.0, {0.0, c.bottom});
-    start(r, WorldSettings{});
+    WorldSettings settings;
+    settings.ground_height = 0.25;  // not zero, so that a backend must honour it
+    scenes::add_body(r, c.name, c.shape, 2.0, {0.0, settings.ground_height + c.bottom});
+    start(r, settings);
     run(1.0);
     const State s = read();
-    const double low = lowest_point(robot_.bodies[0], s.bodies[0]).y;
+    const double low = lowest_point(robot_.bodies[0], s.bodies[0]).y - settings.ground_height;
     worst_pen = std::max(worst_pen, -low);
     worst_gap = std::max(worst_gap, low);
     EXPECT_NEAR(s.bodies[0].angle, 0.0, 1e-3);
@@ -594,6 +604,44 @@ TEST_P(Conformance, DiscRollsWithoutSlipping) {
   // Measured 1.5e-4 and 4.0e-4 m/s (box2d, float); 1e-9 or less (ode, bullet).
   EXPECT_WITHIN_BOUND(err, 2e-3, "acceleration relative error");
   EXPECT_WITHIN_BOUND(slip, 5e-3, "slip speed");
+}
+
+// Restitution mixes as the larger of the two (mix_restitution): a disc of restitution 0.5
+// dropped on a ground of 0 rises to e^2 of its drop height; below the restitution threshold
+// nothing bounces.
+TEST_P(Conformance, RestitutionAndItsThreshold) {
+  const double e = 0.5, radius = 0.1, drop = 1.0;
+  WorldSettings settings;
+  settings.ground_restitution = 0.0;
+  RobotDescription r;
+  scenes::add_body(r, "ball", scenes::circle(radius), 1.0, {0.0, radius + drop}, 0.0, 0.8, e);
+  start(r, settings);
+  bool hit = false;
+  double apex = 0.0;
+  run(1.2, [&] {
+    const State s = read();
+    if (!hit && s.bodies[0].vy >= 0.0) hit = true;
+    if (hit) apex = std::max(apex, s.bodies[0].y - radius);
+  });
+  const double expected = e * e * drop;
+  const double err = std::abs(apex - expected) / expected;
+  measured("rebound height m", apex);
+  measured("rebound height relative error", err);
+  EXPECT_TRUE(hit);
+  EXPECT_WITHIN_BOUND(err, 0.05, "rebound height relative error");
+
+  // Dropped from 2 cm (impact 0.63 m/s, under the 1 m/s threshold): no bounce.
+  r.bodies[0].position.y = radius + 0.02;
+  start(r, settings);
+  hit = false;
+  apex = 0.0;
+  run(0.5, [&] {
+    const State s = read();
+    if (!hit && s.bodies[0].vy >= 0.0) hit = true;
+    if (hit) apex = std::max(apex, s.bodies[0].y - radius);
+  });
+  measured("rebound below the threshold m", apex);
+  EXPECT_WITHIN_BOUND(apex, 1e-3, "rebound below the restitution threshold");
 }
 
 // Dropped from 0.3 m, a box comes to rest without bouncing higher than 1 cm and without
@@ -768,6 +816,22 @@ TEST_P(Conformance, StaysInThePlane) {
   EXPECT_WITHIN_BOUND(worst_tilt, 1e-6, "tilt");
 }
 
+// The per-substep path (read joints, apply torques, advance) and the per-control-step State
+// read allocate nothing once the episode is running (counted through operator new; an engine
+// that calls malloc itself is not seen).
+TEST_P(Conformance, SteppingDoesNotAllocate) {
+  const RobotDescription r = scenes::chain_scene(4, 0.05);
+  Simulation sim(make_backend(backend_name()));
+  sim.reset(r, WorldSettings{});
+  for (std::size_t j = 0; j < r.joints.size(); ++j) sim.springs()[j] = {50.0, 0.0};
+  for (int i = 0; i < 60; ++i) sim.step();  // settle: contacts made, buffers grown
+  const long before = ::gaitlab::testing::allocation_count();
+  for (int i = 0; i < 60; ++i) sim.step();
+  const long allocations = ::gaitlab::testing::allocation_count() - before;
+  measured("allocations in 60 control steps", static_cast<double>(allocations));
+  EXPECT_WITHIN_BOUND(static_cast<double>(allocations), 0.0, "allocations while stepping");
+}
+
 // ---------------------------------------------------------------------------------------------
 // Simulation (the engine-neutral stepping loop) on this backend.
 
@@ -838,6 +902,7 @@ struct StandResult {
   double lowest_head_fraction = 0.0;  // lowest head height / start height
   double foot_slip = 0.0;             // largest horizontal travel of a foot, m
   double seconds = 0.0;               // how long it stayed standing
+  double steps_per_s = 0.0;           // physics substeps per wall-clock second
 };
 
 StandResult stand(std::string_view backend, const RobotDescription& r, WorldSettings settings,
@@ -858,6 +923,8 @@ StandResult stand(std::string_view backend, const RobotDescription& r, WorldSett
   out.lowest_head_fraction = 1.0;
   out.stood = true;
   const int steps = static_cast<int>(std::lround(seconds / settings.control_dt));
+  const auto wall0 = std::chrono::steady_clock::now();
+  int done = 0;
   try {
     for (int i = 0; i < steps; ++i) {
       sim.step();
@@ -871,10 +938,14 @@ StandResult stand(std::string_view backend, const RobotDescription& r, WorldSett
         break;
       }
       out.seconds = s.time;
+      ++done;
     }
   } catch (const SimulationError&) {
     out.stood = false;  // blown apart
   }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  out.steps_per_s = wall > 0.0 ? done * settings.substeps / wall : 0.0;
   return out;
 }
 
@@ -894,6 +965,7 @@ TEST_P(Conformance, HumanoidStands) {
   measured("lowest head height / start", s.lowest_head_fraction);
   measured("foot slip m", s.foot_slip);
   measured("seconds standing", s.seconds);
+  measured("physics steps per second (Simulation, springs, one core)", s.steps_per_s);
   std::string why;
   if (shortfall(s.stood ? 0.0 : 1.0, 0.0, "fell (1 = fell)", why)) GTEST_SKIP() << why;
   EXPECT_TRUE(s.stood) << "the head fell below 90% of its start height after " << s.seconds << " s";
