@@ -39,8 +39,10 @@ include_directories(${CMAKE_SOURCE_DIR})
 add_subdirectory(util)
 add_subdirectory(robots)
 add_subdirectory(physics)
+add_subdirectory(control)
 
 add_subdirectory(apps)
+add_subdirectory(benchmarks)
 
 enable_testing()
 add_subdirectory(tests)

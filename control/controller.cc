@@ -1,0 +1,63 @@
+#include "control/controller.h"
+
+#include "control/actuation.h"
+#include "control/error.h"
+
+namespace gaitlab {
+
+namespace {
+
+std::vector<int> shape_of(const FeatureExtractor& features, const RobotDescription& robot,
+                          const ControllerSpec& spec) {
+  if (robot.joints.empty()) {
+    throw ControllerError("robot '" + robot.name + "': a controller needs at least one joint");
+  }
+  std::vector<int> shape;
+  shape.push_back(features.size());
+  shape.insert(shape.end(), spec.hidden.begin(), spec.hidden.end());
+  shape.push_back(2 * static_cast<int>(robot.joints.size()));
+  return shape;
+}
+
+}  // namespace
+
+std::vector<int> network_shape(const RobotDescription& robot, const ControllerSpec& spec) {
+  return shape_of(FeatureExtractor(robot, spec.features), robot, spec);
+}
+
+Controller::Controller(const RobotDescription& robot, const ControllerSpec& spec)
+    : spec_(spec),
+      features_(robot, spec.features),
+      network_(shape_of(features_, robot, spec), spec.activation),
+      joints_(robot.joints) {
+  features_a_.assign(features_.size(), 0.0);
+  features_b_.assign(features_.size(), 0.0);
+  outputs_a_.assign(network_.output_size(), 0.0);
+  outputs_b_.assign(network_.output_size(), 0.0);
+  outputs_.assign(network_.output_size(), 0.0);
+}
+
+void Controller::act(const State& state, std::span<SpringCommand> springs) {
+  features_.compute(state, features_a_);
+  network_.forward(features_a_, outputs_a_);
+  if (spec_.mirrored) {
+    features_.compute_mirrored(state, features_b_);
+    network_.forward(features_b_, outputs_b_);
+    const std::vector<JointMirror>& mirror = features_.mirror();
+    for (std::size_t j = 0; j < mirror.size(); ++j) {
+      const bool from_b = mirror[j].side == Side::kLeft;
+      const std::size_t source = from_b ? static_cast<std::size_t>(mirror[j].partner) : j;
+      const std::vector<double>& run = from_b ? outputs_b_ : outputs_a_;
+      outputs_[2 * j] = run[2 * source];
+      outputs_[2 * j + 1] = run[2 * source + 1];
+    }
+  } else {
+    outputs_ = outputs_a_;  // same size: no allocation
+  }
+  if (spec_.activation == Activation::kTanh) {
+    for (double& o : outputs_) o = 0.5 * (o + 1.0);
+  }
+  outputs_to_springs(outputs_, joints_, springs);
+}
+
+}  // namespace gaitlab

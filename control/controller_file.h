@@ -1,0 +1,74 @@
+// Controller files: a trained network and the robot it was made for, as TOML a user can read.
+//
+//   # gaitlab controller
+//   format = 1
+//
+//   [robot]
+//   name = "humanoid"
+//   hash = "0x5c1f0e2d9a8b7c6d"     # RobotDescription::hash, 16 hex digits
+//
+//   [network]
+//   layers = [26, 74, 26]           # optional: input, hidden..., output; checked if present
+//   hidden = [74]
+//   activation = "sigmoid"          # sigmoid | tanh
+//   features = "seed26"
+//   mirrored = false
+//
+//   [weights]
+//   count = 3948
+//   values = [                      # the genome, in the layout of control/network.h
+//     # layer 1: 74 neurons x 26 inputs, one line per neuron
+//     0.125, -1.5e-07, ...,
+//     # layer 1: 74 biases
+//     ...
+//   ]
+//
+// Weights are written in decimal in the shortest form that reads back to the same double, so
+// they round-trip bit for bit. Non-finite weights are refused.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "control/controller.h"
+#include "control/error.h"
+#include "robots/description.h"
+
+namespace gaitlab {
+
+inline constexpr int kControllerFormatVersion = 1;
+
+struct ControllerFile {
+  ControllerSpec spec;
+  std::string robot_name;
+  std::uint64_t robot_hash = 0;
+  std::vector<double> weights;
+  // The full network shape {inputs, hidden..., outputs}. Optional when saving (written and
+  // checked against the weight count when set); always filled by loading.
+  std::vector<int> layers = {};
+};
+
+// Everything needed to save `controller`, which was built for `robot`.
+ControllerFile make_controller_file(const Controller& controller, const RobotDescription& robot);
+
+// Writes atomically: a temporary file in the same directory, flushed and fsync'ed, then
+// renamed over `path`, so a reader never sees half a file. Throws ControllerError naming the
+// file (and leaves no temporary behind) on any failure or a non-finite weight.
+void save_controller(const std::filesystem::path& path, const ControllerFile& file);
+
+// Reads and checks a controller file for `robot`. Throws ControllerError, one line starting
+// with the path, when the file cannot be read, is not valid TOML (truncated, corrupt), has an
+// unknown format version, misses a key or has a bad value, was made for another robot (name
+// or hash differ), or holds the wrong number of weights for the network it describes.
+ControllerFile load_controller(const std::filesystem::path& path, const RobotDescription& robot);
+
+// Reads a controller file without checking it against a robot (for tools that inspect one).
+// `layers` is filled only if the file has it.
+ControllerFile read_controller_file(const std::filesystem::path& path);
+
+// Builds a controller from a loaded file: Controller(robot, file.spec) with the file's weights.
+Controller make_controller(const ControllerFile& file, const RobotDescription& robot);
+
+}  // namespace gaitlab

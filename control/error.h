@@ -1,0 +1,16 @@
+// Errors of the control layer, with the facts in the message. Tests assert the message.
+#pragma once
+
+#include <stdexcept>
+
+namespace gaitlab {
+
+// A controller cannot be built for a robot, is used with inputs of the wrong size, or a
+// controller file cannot be written or read. Messages are one line; those about a file start
+// with its path.
+class ControllerError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace gaitlab

@@ -1,0 +1,131 @@
+#include "control/features.h"
+
+#include <string>
+
+#include "control/error.h"
+
+namespace gaitlab {
+namespace {
+
+std::string robot_label(const RobotDescription& robot) {
+  std::string label = "robot '" + robot.name + "'";
+  if (!robot.source.empty()) label += " (" + robot.source + ")";
+  return label;
+}
+
+int require_role(const RobotDescription& robot, BodyRole role, std::string_view role_name) {
+  const int body = robot.body_with_role(role);
+  if (body < 0) {
+    throw ControllerError(robot_label(robot) + ": feature set 'seed26' needs a body with role '" +
+                          std::string(role_name) + "', and none has it");
+  }
+  return body;
+}
+
+}  // namespace
+
+std::string_view to_string(FeatureSet set) {
+  switch (set) {
+    case FeatureSet::kSeed26:
+      return "seed26";
+  }
+  return "unknown";
+}
+
+std::optional<FeatureSet> parse_feature_set(std::string_view name) {
+  if (name == "seed26") return FeatureSet::kSeed26;
+  return std::nullopt;
+}
+
+FeatureExtractor::FeatureExtractor(const RobotDescription& robot, FeatureSet set)
+    : set_(set), mirror_(mirror_joints(robot)) {
+  head_ = require_role(robot, BodyRole::kHead, "head");
+  left_foot_ = require_role(robot, BodyRole::kLeftFoot, "left_foot");
+  right_foot_ = require_role(robot, BodyRole::kRightFoot, "right_foot");
+  bodies_.resize(robot.bodies.size());
+  for (std::size_t i = 0; i < robot.bodies.size(); ++i) {
+    const BodyDesc& b = robot.bodies[i];
+    bodies_[i].center = b.mass.center;
+    bodies_[i].mass = b.fixed ? 0.0 : b.mass.mass;
+    total_mass_ += bodies_[i].mass;
+  }
+  if (!(total_mass_ > 0.0)) {
+    throw ControllerError(robot_label(robot) +
+                          ": the centre of mass is undefined, the movable bodies have no mass");
+  }
+  for (const JointDesc& j : robot.joints) names_.push_back("angle:" + j.name);
+  for (const char* name : {"com_vx", "com_vy", "com_y", "right_foot_x", "right_foot_y",
+                           "right_foot_angle", "left_foot_x", "left_foot_y", "left_foot_angle",
+                           "head_x", "head_y", "head_vx", "head_vy"}) {
+    names_.emplace_back(name);
+  }
+  size_ = static_cast<int>(names_.size());
+}
+
+void FeatureExtractor::check(const State& state, std::span<double> out) const {
+  if (state.bodies.size() != bodies_.size() || state.joints.size() != mirror_.size()) {
+    throw ControllerError("features: the State has " + std::to_string(state.bodies.size()) +
+                          " bodies and " + std::to_string(state.joints.size()) +
+                          " joints, the robot " + std::to_string(bodies_.size()) + " and " +
+                          std::to_string(mirror_.size()));
+  }
+  if (out.size() != static_cast<std::size_t>(size_)) {
+    throw ControllerError("features: output has " + std::to_string(out.size()) +
+                          " values, expected " + std::to_string(size_));
+  }
+}
+
+FeatureExtractor::Point FeatureExtractor::centre_of(const State& state, int body) const {
+  const BodyState& s = state.bodies[body];
+  const Vec2 r = rotate(bodies_[body].center, s.angle);
+  return {{s.x + r.x, s.y + r.y}, {s.vx - s.omega * r.y, s.vy + s.omega * r.x}, s.angle};
+}
+
+void FeatureExtractor::fill(const State& state, std::span<double> out, bool mirrored) const {
+  check(state, out);
+  std::size_t k = 0;
+  for (std::size_t j = 0; j < mirror_.size(); ++j) {
+    const int source =
+        mirrored && mirror_[j].partner >= 0 ? mirror_[j].partner : static_cast<int>(j);
+    out[k++] = state.joints[source].angle;
+  }
+
+  Vec2 com;
+  Vec2 com_velocity;
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    if (bodies_[i].mass == 0.0) continue;
+    const Point p = centre_of(state, static_cast<int>(i));
+    com = com + bodies_[i].mass * p.position;
+    com_velocity = com_velocity + bodies_[i].mass * p.velocity;
+  }
+  com = (1.0 / total_mass_) * com;
+  com_velocity = (1.0 / total_mass_) * com_velocity;
+  out[k++] = com_velocity.x;
+  out[k++] = com_velocity.y;
+  out[k++] = com.y;
+
+  const int first_foot = mirrored ? left_foot_ : right_foot_;
+  const int second_foot = mirrored ? right_foot_ : left_foot_;
+  for (int foot : {first_foot, second_foot}) {
+    const Point p = centre_of(state, foot);
+    out[k++] = p.position.x - com.x;
+    out[k++] = p.position.y;
+    out[k++] = p.angle;
+  }
+
+  const Point head = centre_of(state, head_);
+  out[k++] = head.position.x - com.x;
+  out[k++] = head.position.y;
+  out[k++] = head.velocity.x;
+  out[k++] = head.velocity.y;
+}
+
+void FeatureExtractor::compute(const State& state, std::span<double> out) const {
+  fill(state, out, false);
+}
+
+void FeatureExtractor::compute_mirrored(const State& state, std::span<double> out) const {
+  fill(state, out, true);
+}
+
+}  // namespace gaitlab

@@ -1,0 +1,91 @@
+// State features: what the controller sees of the world, computed from the engine-neutral State
+// only (never from an engine), so that every backend feeds the network the same numbers.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "control/mirror.h"
+#include "physics/state.h"
+#include "robots/description.h"
+
+namespace gaitlab {
+
+// Which features. kSeed26 is the seed paper's set; terrain height samples come later.
+enum class FeatureSet { kSeed26 };
+
+std::string_view to_string(FeatureSet set);                          // "seed26"
+std::optional<FeatureSet> parse_feature_set(std::string_view name);  // nullopt if unknown
+
+// The seed set, for a robot with J joints (J = 13 on the humanoid, so 26 features), in this
+// fixed order (an index here is an index into the network's input):
+//   0 .. J-1   joint angles, in the description's joint order (rad)
+//   J + 0      centre of mass vx (m/s)
+//   J + 1      centre of mass vy (m/s)
+//   J + 2      centre of mass y (m)
+//   J + 3      right foot x - centre of mass x (m)
+//   J + 4      right foot y (m)
+//   J + 5      right foot absolute angle (rad)
+//   J + 6      left foot x - centre of mass x (m)
+//   J + 7      left foot y (m)
+//   J + 8      left foot absolute angle (rad)
+//   J + 9      head x - centre of mass x (m)
+//   J + 10     head y (m)
+//   J + 11     head vx (m/s)
+//   J + 12     head vy (m/s)
+// The centre of mass is mass-weighted over the robot's non-fixed bodies, each at its own centre
+// of mass (body origin + rotate(center, angle)), with its velocity likewise (origin velocity +
+// omega x r). Feet and head are likewise taken at their bodies' centres of mass. The feet and
+// the head are the bodies with roles right_foot, left_foot and head.
+//
+// Mirrored features (compute_mirrored) are the features of the robot with left and right
+// swapped: the angle slot of each joint with a mirror partner holds the partner's angle
+// (joints without one keep their own), and the right and left foot triples trade places.
+// Nothing is negated: a left/right swap leaves the sagittal plane (x forward, y up) unchanged.
+class FeatureExtractor {
+ public:
+  // Throws ControllerError naming the robot and the missing role if it has no head, left_foot
+  // or right_foot body, or if its movable bodies have no mass.
+  FeatureExtractor(const RobotDescription& robot, FeatureSet set = FeatureSet::kSeed26);
+
+  int size() const { return size_; }
+  FeatureSet set() const { return set_; }
+  // One short name per feature, in order ("angle:knee_r", "com_vx", "right_foot_x", ...).
+  const std::vector<std::string>& names() const { return names_; }
+  const std::vector<JointMirror>& mirror() const { return mirror_; }
+
+  // Fills out (size() values). No allocation. Throws ControllerError if the State does not
+  // have one entry per body and joint or out has the wrong size.
+  void compute(const State& state, std::span<double> out) const;
+  // The same with left and right swapped (see above).
+  void compute_mirrored(const State& state, std::span<double> out) const;
+
+ private:
+  struct BodyMass {
+    double mass = 0.0;
+    Vec2 center;  // centre of mass in the body frame
+  };
+  struct Point {
+    Vec2 position;
+    Vec2 velocity;
+    double angle = 0.0;
+  };
+  void check(const State& state, std::span<double> out) const;
+  Point centre_of(const State& state, int body) const;
+  void fill(const State& state, std::span<double> out, bool mirrored) const;
+
+  FeatureSet set_;
+  int size_ = 0;
+  int head_ = -1;
+  int left_foot_ = -1;
+  int right_foot_ = -1;
+  double total_mass_ = 0.0;
+  std::vector<BodyMass> bodies_;  // fixed bodies have mass 0 here
+  std::vector<JointMirror> mirror_;
+  std::vector<std::string> names_;
+};
+
+}  // namespace gaitlab

@@ -1,0 +1,321 @@
+#include "control/controller_file.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/control/test_robot.h"
+
+namespace gaitlab {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::test_humanoid;
+
+class ControllerFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::path(::testing::TempDir()) /
+           ("gaitlab_control_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path path(const std::string& name) const { return dir_ / name; }
+
+  static std::string read(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  static void write(const fs::path& p, const std::string& text) {
+    std::ofstream(p, std::ios::binary) << text;
+  }
+
+  // A valid controller for test_humanoid with awkward weights.
+  static ControllerFile sample(bool mirrored = false) {
+    const RobotDescription robot = test_humanoid();
+    Controller c(robot, ControllerSpec{.mirrored = mirrored});
+    std::vector<double> w(static_cast<std::size_t>(c.parameter_count()));
+    std::mt19937_64 rng(42);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      if (i % 2 == 0) {
+        w[i] = normal(rng);
+      } else {  // any finite bit pattern: subnormals, huge and tiny exponents
+        double d;
+        do {
+          const std::uint64_t bits = rng();
+          std::memcpy(&d, &bits, sizeof d);
+        } while (!std::isfinite(d));
+        w[i] = d;
+      }
+    }
+    w[1] = -0.0;
+    w[3] = std::numeric_limits<double>::denorm_min();
+    w[5] = std::numeric_limits<double>::max();
+    w[7] = std::numeric_limits<double>::lowest();
+    w[9] = 1.0 / 3.0;
+    w[11] = 0.1;
+    w[13] = 1.0;
+    w[15] = 1e22;
+    c.set_parameters(w);
+    return make_controller_file(c, robot);
+  }
+
+  std::string error_of(const fs::path& p, const RobotDescription& robot) {
+    try {
+      load_controller(p, robot);
+    } catch (const ControllerError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  }
+
+  fs::path dir_;
+};
+
+void expect_bit_exact(const std::vector<double>& a, const std::vector<double>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(std::memcmp(&a[i], &b[i], sizeof(double)), 0)
+        << "weight " << i << ": " << a[i] << " came back as " << b[i];
+  }
+}
+
+TEST_F(ControllerFileTest, RoundTripIsBitExact) {
+  for (bool mirrored : {false, true}) {
+    const ControllerFile saved = sample(mirrored);
+    save_controller(path("c.toml"), saved);
+    const ControllerFile loaded = load_controller(path("c.toml"), test_humanoid());
+    EXPECT_EQ(loaded.spec, saved.spec);
+    EXPECT_EQ(loaded.robot_name, "test_humanoid");
+    EXPECT_EQ(loaded.robot_hash, 0x0123456789abcdefULL);
+    EXPECT_EQ(loaded.layers, (std::vector<int>{26, 74, 26}));
+    expect_bit_exact(saved.weights, loaded.weights);
+  }
+}
+
+TEST_F(ControllerFileTest, RoundTripWithoutTheOptionalShape) {
+  ControllerFile saved = sample();
+  saved.layers.clear();  // as a caller that only fills spec, name, hash and weights
+  saved.spec.activation = Activation::kTanh;
+  save_controller(path("c.toml"), saved);
+  EXPECT_EQ(read(path("c.toml")).find("layers ="), std::string::npos);
+  const ControllerFile loaded = load_controller(path("c.toml"), test_humanoid());
+  EXPECT_EQ(loaded.spec.activation, Activation::kTanh);
+  EXPECT_EQ(loaded.layers, (std::vector<int>{26, 74, 26}));
+  expect_bit_exact(saved.weights, loaded.weights);
+}
+
+TEST_F(ControllerFileTest, LoadedControllerActsLikeTheSavedOne) {
+  const RobotDescription robot = test_humanoid();
+  const ControllerFile saved = sample(true);
+  save_controller(path("c.toml"), saved);
+  Controller a = make_controller(saved, robot);
+  Controller b = make_controller(load_controller(path("c.toml"), robot), robot);
+  State s;
+  for (const BodyDesc& body : robot.bodies) s.bodies.push_back({body.position.x, body.position.y});
+  s.joints.resize(robot.joints.size());
+  std::vector<SpringCommand> sa(13), sb(13);
+  a.act(s, sa);
+  b.act(s, sb);
+  for (int j = 0; j < 13; ++j) {
+    EXPECT_EQ(sa[j].stiffness, sb[j].stiffness);
+    EXPECT_EQ(sa[j].rest, sb[j].rest);
+  }
+}
+
+TEST_F(ControllerFileTest, FileIsReadableText) {
+  save_controller(path("c.toml"), sample(true));
+  const std::string text = read(path("c.toml"));
+  for (const char* line :
+       {"format = 1\n", "[robot]\n", "name = \"test_humanoid\"\n",
+        "hash = \"0x0123456789abcdef\"\n", "layers = [26, 74, 26]", "hidden = [74]\n",
+        "activation = \"sigmoid\"\n", "features = \"seed26\"\n", "mirrored = true\n",
+        "count = 3948\n", "# layer 1: 74 neurons x 26 inputs, one line per neuron\n",
+        "# layer 2: 26 biases\n", " -0.0,", " 0.1,", " 1.0,", " 0.3333333333333333,"}) {
+    EXPECT_NE(text.find(line), std::string::npos) << line;
+  }
+}
+
+TEST_F(ControllerFileTest, SaveReplacesAtomicallyAndLeavesNoTemporary) {
+  write(path("c.toml"), "old content");
+  save_controller(path("c.toml"), sample());
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    names.push_back(entry.path().filename().string());
+  }
+  EXPECT_EQ(names, std::vector<std::string>{"c.toml"});
+  EXPECT_NO_THROW(load_controller(path("c.toml"), test_humanoid()));
+}
+
+TEST_F(ControllerFileTest, SaveRefusesNonFiniteWeightsAndWritesNothing) {
+  ControllerFile file = sample();
+  file.weights[17] = std::numeric_limits<double>::quiet_NaN();
+  const fs::path p = path("c.toml");
+  try {
+    save_controller(p, file);
+    FAIL();
+  } catch (const ControllerError& e) {
+    EXPECT_EQ(std::string(e.what()), p.string() + ": weight 17 is not finite, refusing to save");
+  }
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+TEST_F(ControllerFileTest, SaveIntoAMissingDirectoryNamesTheFile) {
+  const fs::path p = path("no/such/dir/c.toml");
+  try {
+    save_controller(p, sample());
+    FAIL();
+  } catch (const ControllerError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(p.string() + ": cannot create a temporary file in '", 0), 0u) << what;
+    EXPECT_NE(what.find("No such file or directory"), std::string::npos) << what;
+  }
+}
+
+TEST_F(ControllerFileTest, AnotherRobotsControllerIsRefused) {
+  const fs::path p = path("c.toml");
+  save_controller(p, sample());
+  RobotDescription other = test_humanoid();
+  other.name = "wheel";
+  other.source = "robots/models/wheel.toml";
+  EXPECT_EQ(error_of(p, other), p.string() +
+                                    ": made for robot 'test_humanoid', not for robot 'wheel' "
+                                    "(robots/models/wheel.toml)");
+  RobotDescription changed = test_humanoid();
+  changed.hash = 1;
+  EXPECT_EQ(error_of(p, changed), p.string() +
+                                      ": made for robot 'test_humanoid' with description hash "
+                                      "0x0123456789abcdef, but this robot 'test_humanoid' has hash "
+                                      "0x0000000000000001 (its description changed)");
+}
+
+TEST_F(ControllerFileTest, WrongWeightCountIsRefused) {
+  const fs::path p = path("c.toml");
+  ControllerFile file = sample();
+  file.layers.clear();
+  file.weights.pop_back();
+  save_controller(p, file);
+  EXPECT_EQ(error_of(p, test_humanoid()),
+            p.string() + ": 3947 weights, but network [26, 74, 26] has 3948");
+
+  // With the shape given, save itself refuses the mismatch.
+  ControllerFile shaped = sample();
+  shaped.weights.pop_back();
+  try {
+    save_controller(p, shaped);
+    FAIL();
+  } catch (const ControllerError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              p.string() + ": 3947 weights for network [26, 74, 26], which has 3948");
+  }
+}
+
+TEST_F(ControllerFileTest, NetworkOfAnotherShapeIsRefused) {
+  const fs::path p = path("c.toml");
+  save_controller(p, sample());
+  RobotDescription fewer = test_humanoid();  // same name and hash, a joint less: a forged file
+  fewer.joints.pop_back();
+  fewer.joints[testing::kAnkleL].mirror = -1;
+  EXPECT_EQ(error_of(p, fewer),
+            p.string() +
+                ": network [26, 74, 26] does not fit robot 'test_humanoid', which needs "
+                "[25, 74, 24]");
+}
+
+TEST_F(ControllerFileTest, TruncatedFileIsRefused) {
+  const fs::path p = path("c.toml");
+  save_controller(p, sample());
+  const std::string text = read(p);
+  // Mid-array, just before the closing bracket, inside a string.
+  for (std::size_t cut : {text.size() / 2, text.size() - 3, text.find("hash = ") + 10}) {
+    write(p, text.substr(0, cut));
+    const std::string what = error_of(p, test_humanoid());
+    EXPECT_TRUE(std::regex_match(
+        what, std::regex(std::regex_replace(p.string(), std::regex("[.]"), "[.]") +
+                         ":[0-9]+:[0-9]+: not valid TOML \\(corrupt or truncated\\?\\): [^\n]+")))
+        << what;
+  }
+  // Cut before the weights: a missing key.
+  write(p, text.substr(0, text.find("[weights]")));
+  EXPECT_EQ(error_of(p, test_humanoid()), p.string() + ": missing key 'weights.count'");
+}
+
+TEST_F(ControllerFileTest, CorruptFileIsRefused) {
+  const fs::path p = path("c.toml");
+  save_controller(p, sample());
+  std::string text = read(p);
+  const std::size_t at = text.find(" 0.1,");
+  write(p, text.substr(0, at) + " 0.1.5," + text.substr(at + 5));
+  std::string what = error_of(p, test_humanoid());
+  EXPECT_EQ(what.rfind(p.string() + ":", 0), 0u) << what;
+  EXPECT_NE(what.find("not valid TOML"), std::string::npos) << what;
+  EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+
+  write(p, std::string("\x01\xff\xfe garbage \0 bytes", 20));
+  what = error_of(p, test_humanoid());
+  EXPECT_NE(what.find("not valid TOML"), std::string::npos) << what;
+
+  write(p, "format = 1\n[robot]\nname = 3\n");
+  EXPECT_EQ(error_of(p, test_humanoid()), p.string() + ":3:8: 'robot.name' must be a string");
+
+  text = read(path("c.toml"));
+  write(p, "");
+  EXPECT_EQ(error_of(p, test_humanoid()),
+            p.string() + ": missing key 'format' (not a gaitlab controller file?)");
+}
+
+TEST_F(ControllerFileTest, EditedValuesAreRefusedWithTheirLine) {
+  const fs::path p = path("c.toml");
+  save_controller(p, sample());
+  const std::string text = read(p);
+  const auto replaced = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return text.substr(0, at) + to + text.substr(at + from.size());
+  };
+  write(p, replaced("activation = \"sigmoid\"", "activation = \"relu\""));
+  EXPECT_EQ(error_of(p, test_humanoid()),
+            p.string() + ":12:14: 'network.activation' is 'relu', not one of: sigmoid, tanh");
+  write(p, replaced("count = 3948", "count = 3000"));
+  const std::string what = error_of(p, test_humanoid());
+  EXPECT_NE(what.find(": 'weights.count' is 3000 but 'weights.values' holds 3948 numbers"),
+            std::string::npos)
+      << what;
+  write(p, replaced("hidden = [74]", "hidden = [75]"));
+  EXPECT_EQ(
+      error_of(p, test_humanoid()),
+      p.string() + ":10:10: 'network.layers' [26, 74, 26] disagrees with 'network.hidden' [75]");
+}
+
+TEST_F(ControllerFileTest, UnknownVersionIsRefused) {
+  const fs::path p = path("c.toml");
+  save_controller(p, sample());
+  std::string text = read(p);
+  text.replace(text.find("format = 1"), 10, "format = 2");
+  write(p, text);
+  EXPECT_EQ(error_of(p, test_humanoid()),
+            p.string() + ":3:10: format version 2 is not supported (this gaitlab reads version 1)");
+}
+
+TEST_F(ControllerFileTest, MissingFileIsNamed) {
+  const fs::path p = path("absent.toml");
+  EXPECT_EQ(error_of(p, test_humanoid()), p.string() + ": cannot open: No such file or directory");
+}
+
+}  // namespace
+}  // namespace gaitlab
