@@ -85,8 +85,9 @@ bool shrink_polygon(const std::vector<Vec2>& v, double r, std::array<b2Vec2, 8>&
     if (!(d > 1e-6)) return false;
     q[i] = p[i] - (r / d) * (n0 + n1);
   }
-  // Every shrunk edge must keep its direction and stay longer than Box2D's weld distance.
-  const double min_len = 2.0 * b2_linearSlop;
+  // Every shrunk edge must keep its direction and stay longer than the distance below which
+  // b2PolygonShape::Set welds two vertices into one (0.5 b2_linearSlop; twice that here).
+  const double min_len = b2_linearSlop;
   for (int i = 0; i < n; ++i) {
     const Vec2 e_old = p[(i + 1) % n] - p[i];
     const Vec2 e_new = q[(i + 1) % n] - q[i];
@@ -114,7 +115,7 @@ class Box2dBackend final : public PhysicsBackend, private b2ContactListener {
 
   void build_ground();
   void build_body(int index, const BodyDesc& desc, const BodyState* start);
-  void add_fixtures(b2Body* body, const Shape& shape);
+  void add_fixtures(b2Body* body, const BodyDesc& desc);
   void build_joint(const JointDesc& desc);
   int robot_index(const b2Body* body) const;
 
@@ -193,7 +194,7 @@ void Box2dBackend::build_body(int index, const BodyDesc& desc, const BodyState* 
   }
   b2Body* body = world_->CreateBody(&def);
   bodies_[index] = body;
-  add_fixtures(body, desc.shape);
+  add_fixtures(body, desc);
   if (desc.fixed) return;
 
   b2MassData md;
@@ -214,7 +215,8 @@ void Box2dBackend::build_body(int index, const BodyDesc& desc, const BodyState* 
   }
 }
 
-void Box2dBackend::add_fixtures(b2Body* body, const Shape& shape) {
+void Box2dBackend::add_fixtures(b2Body* body, const BodyDesc& desc) {
+  const Shape& shape = desc.shape;
   b2FixtureDef fd;
   fd.density = 0.0f;  // mass data is set explicitly
   // Friction and restitution are set per contact in BeginContact; these are placeholders
@@ -265,7 +267,10 @@ void Box2dBackend::add_fixtures(b2Body* body, const Shape& shape) {
       if (r <= 1e-4) {
         r = 0.0;
         if (!shrink_polygon(shape.vertices, 0.0, pts)) {
-          throw SimulationError("backend box2d: a polygon is degenerate or has more than " +
+          // Box2D would assert on it (a sliver, or edges shorter than its weld distance).
+          throw SimulationError("backend box2d: body '" + desc.name +
+                                "': polygon too small or thin for Box2D (edges under " +
+                                std::to_string(b2_linearSlop) + " m) or more than " +
                                 std::to_string(b2_maxPolygonVertices) + " vertices");
         }
       }

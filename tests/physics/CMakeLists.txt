@@ -18,3 +18,8 @@ add_executable(bullet_test bullet_test.cc)
 target_link_libraries(bullet_test PRIVATE gaitlab_physics gaitlab_bullet gaitlab_test_support
                       GTest::gtest_main)
 gtest_discover_tests(bullet_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Box2D-only tests (what Box2D would assert on, the polygon skin).
+add_executable(box2d_test box2d_test.cc)
+target_link_libraries(box2d_test PRIVATE gaitlab_physics gaitlab_robots GTest::gtest_main)
+gtest_discover_tests(box2d_test)

@@ -555,6 +555,8 @@ TEST_P(Conformance, ShapesRestOnTheirOutline) {
        scenes::polygon(
            {{0.1, -0.08}, {0.16, 0.0}, {0.1, 0.08}, {-0.1, 0.08}, {-0.16, 0.0}, {-0.1, -0.08}}),
        0.08},
+      {"thin box", scenes::box(0.3, 0.012), 0.006},
+      {"small triangle", scenes::polygon({{-0.015, -0.01}, {0.015, -0.01}, {0.0, 0.02}}), 0.01},
       {"circle", scenes::circle(0.07), 0.07},
       {"capsule", scenes::capsule(0.3, 0.04), 0.04},
   };
