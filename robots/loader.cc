@@ -52,7 +52,13 @@ std::string fmt(Vec2 v) {
 }
 
 std::string in_quotes(std::string_view s) {
-  return "'" + std::string(s) + "'";
+  // Appended piece by piece: `"'" + std::string(s) + "'"` trips GCC 12's false -Wrestrict.
+  std::string out;
+  out.reserve(s.size() + 2);
+  out.push_back('\'');
+  out.append(s);
+  out.push_back('\'');
+  return out;
 }
 
 std::string join(const std::vector<std::string>& items) {
@@ -119,6 +125,17 @@ std::string closest(std::string_view word, const std::vector<std::string>& candi
     }
   }
   return best;
+}
+
+// Names end up in CSV headers, JSON and messages: they are kept plain.
+bool is_plain_name(std::string_view s) {
+  if (s.empty()) return false;
+  for (const char c : s) {
+    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                       c == '_' || c == '-' || c == '.';
+    if (!plain) return false;
+  }
+  return true;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -310,7 +327,7 @@ class Loader {
     // unknown key is reported against the named body.
     void use_name_in_context(std::string_view kind) {
       const toml::node* n = get("name");
-      if (n == nullptr || !n->is_string() || n->as_string()->get().empty()) return;
+      if (n == nullptr || !n->is_string() || !is_plain_name(n->as_string()->get())) return;
       context_ = std::string(kind) + " " + in_quotes(n->as_string()->get());
     }
 
@@ -365,6 +382,12 @@ class Loader {
     std::string name(const toml::node& n, std::string_view key) const {
       std::string s = string(n, key);
       if (s.empty()) fail_at(n, key, "expected a non-empty name");
+      if (!is_plain_name(s)) {
+        fail_at(n, key,
+                "name \"" + s +
+                    "\" has a character other than letters, digits, '_', "
+                    "'-' and '.'; expected a plain name like \"knee_l\"");
+      }
       return s;
     }
 
@@ -410,8 +433,23 @@ class Loader {
 
     double friction(const toml::node& n, std::string_view key) const {
       const std::string expected = "a friction coefficient >= 0 (inf allowed)";
+      if (const auto* text = n.as_string(); text != nullptr && text->get() == "inf") {
+        fail_at(n, key,
+                "expected " + expected + ", got the string \"inf\"; write inf without quotes");
+      }
       const double v = number(n, key, expected);
       if (v < 0.0) fail_at(n, key, "expected " + expected + ", got " + fmt(v));
+      return v;
+    }
+
+    // An angle in radians; a value beyond a full turn is almost surely degrees.
+    double radians(const toml::node& n, std::string_view key) const {
+      const double v = finite(n, key, "an angle in radians");
+      if (std::abs(v) > 2.0 * std::numbers::pi) {
+        fail_at(n, key,
+                "expected radians, at most 2 pi in size, got " + fmt(v) + "; for degrees write " +
+                    std::string(key) + "_deg");
+      }
       return v;
     }
 
@@ -572,8 +610,22 @@ void Loader::read_robot(const Table& root) {
   const Table robot(*this, *t, "robot");
   robot.check_keys({"name", "mass", "height"});
   robot_.name = robot.name(robot.required("name", "name = \"...\""), "name");
-  if (const toml::node* m = robot.get("mass")) robot_mass_ = robot.positive(*m, "mass", "kg");
-  if (const toml::node* h = robot.get("height")) robot_height_ = robot.positive(*h, "height", "m");
+  // Mass and height feed the anthropometric regressions; catch the wrong units early.
+  if (const toml::node* m = robot.get("mass")) {
+    robot_mass_ = robot.positive(*m, "mass", "kg");
+    if (*robot_mass_ > 500.0) {
+      robot.fail_at(*m, "mass",
+                    "expected a human body mass in kg (at most 500), got " + fmt(*robot_mass_));
+    }
+  }
+  if (const toml::node* h = robot.get("height")) {
+    robot_height_ = robot.positive(*h, "height", "m");
+    if (*robot_height_ > 3.0) {
+      robot.fail_at(*h, "height",
+                    "expected a human height in metres (at most 3), got " + fmt(*robot_height_) +
+                        "; centimetres?");
+    }
+  }
 }
 
 void Loader::read_world(const Table& root) {
@@ -633,8 +685,8 @@ void Loader::read_body(Table t) {
   body.position = t.vec2(t.required("position", "position = [x, y] (m)"), "position", "[x, y] (m)");
   bool degrees = false;
   if (const toml::node* a = t.either("angle", "angle_deg", &degrees)) {
-    const double v = t.finite(*a, degrees ? "angle_deg" : "angle", "a finite number");
-    body.angle = degrees ? v * kDegree : v;
+    body.angle = degrees ? t.finite(*a, "angle_deg", "an angle in degrees") * kDegree
+                         : t.radians(*a, "angle");
   }
   read_mass(t, body);
   if (const toml::node* f = t.get("friction")) body.friction = t.friction(*f, "friction");
@@ -919,6 +971,13 @@ void Loader::read_joint(Table t, std::size_t index) {
                 fmt(v) +
                     " does not contain 0, the initial pose; limits are relative to "
                     "the initial pose, expected lower <= 0 <= upper");
+    }
+    const double full_turn = degrees ? 360.0 : 2.0 * std::numbers::pi;
+    if (v.y - v.x > full_turn) {
+      t.fail_at(*n, key,
+                fmt(v) + " spans more than a full turn; expected " +
+                    (degrees ? std::string("degrees within 360")
+                             : std::string("radians within 2 pi (for degrees write limits_deg)")));
     }
     joint.limited = true;
     joint.lower = degrees ? v.x * kDegree : v.x;

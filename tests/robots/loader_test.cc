@@ -1040,6 +1040,97 @@ name = "b"
             "t.toml:11:3: bodys: unknown key (did you mean 'body'?)");
 }
 
+TEST(LoadErrors, AngleRadiansAsDegrees) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+angle = 90
+)"),
+            "t.toml:11:9: body 'a': angle: expected radians, at most 2 pi in size, got 90; for "
+            "degrees write angle_deg");
+}
+
+TEST(LoadErrors, LimitsRadiansAsDegrees) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "b"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.3]
+mass = 1.0
+
+[[joint]]
+name = "j"
+parent = "a"
+child = "b"
+anchor = [0, 0.2]
+limits = [-45, 30]
+)"),
+            "t.toml:23:10: joint 'j': limits: [-45, 30] spans more than a full turn; expected "
+            "radians within 2 pi (for degrees write limits_deg)");
+}
+
+TEST(LoadErrors, HeightCm) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+mass = 70
+height = 175
+)"),
+            "t.toml:4:10: robot: height: expected a human height in metres (at most 3), got 175; "
+            "centimetres?");
+}
+
+TEST(LoadErrors, FrictionInfString) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+friction = "inf"
+)"),
+            "t.toml:11:12: body 'a': friction: expected a friction coefficient >= 0 (inf allowed), "
+            "got the string \"inf\"; write inf without quotes");
+}
+
+TEST(LoadErrors, NameSpace) {
+  EXPECT_EQ(error_of(R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+
+[[body]]
+name = "left foot"
+)"),
+            "t.toml:12:8: body #2: name: name \"left foot\" has a character other than letters, "
+            "digits, '_', '-' and '.'; expected a plain name like \"knee_l\"");
+}
+
 // The same kind of mistakes in real files: the message names the file as given.
 TEST(LoadErrorsInFiles, NameTheFileLineAndColumn) {
   const std::string dir = kSourceDir + "/tests/data/bad/";
@@ -1081,7 +1172,9 @@ TEST(LoadErrors, AreOneLineWithAPosition) {
   const std::string text = "[robot]\nname = \"r\"\n[[body]]\nname = \"a\\nb\"\nshape = 3\n";
   const std::string message = error_of(text, "multi.toml");
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-  EXPECT_EQ(message.rfind("multi.toml:5:9: ", 0), 0u) << message;
+  EXPECT_EQ(message,
+            "multi.toml:4:8: body #1: name: name \"a b\" has a character other than letters, "
+            "digits, '_', '-' and '.'; expected a plain name like \"knee_l\"");
 }
 
 // Loading never crashes and never half-loads: every truncation and every one-line deletion of
