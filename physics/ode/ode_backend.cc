@@ -31,7 +31,8 @@
 //   reported angle and its stops' angle differ in sign). The angle and rate read out are computed
 //   from the bodies' unwrapped angles (child - parent - reference), as in Box2D, not from ODE's
 //   angle, which wraps at pi; a test checks that the two agree. ODE's stops act only within (-pi,
-//   pi).
+//   pi); a stop the joint would pass within a step is engaged one step early (engage_stops_early),
+//   since ODE's engages only once the joint is past it.
 // - Contacts. dSpaceCollide2 of the robot's space against the ground plane (so the robot never
 //   collides with itself); friction mu = mix_friction, a coefficient (dContactApprox1),
 //   infinite as dInfinity; friction direction 1 in the plane, direction 2 along z; soft
@@ -151,6 +152,9 @@ struct JointRec {
   // +1, or -1 when the child is fixed and the hinge is attached as (parent, 0): ODE's angle,
   // stops and torque are then the negatives of gaitlab's.
   double sign = 1.0;
+  bool limited = false;
+  double lo = 0.0, hi = 0.0;  // the stops in ODE's sign
+  bool early = false;         // a stop is moved to the current angle for this step
 };
 
 struct ContactRec {
@@ -191,6 +195,7 @@ class OdeBackend final : public PhysicsBackend {
   void build_joint(const JointDesc& desc, JointRec& rec);
   void set_body_state(BodyRec& rec, const BodyState& s);
   void hold_to_plane(BodyRec& rec);
+  void engage_stops_early(JointRec& rec, double dt);
   double body_angle(int body) const;
   double body_omega(int body) const;
 
@@ -387,8 +392,11 @@ void OdeBackend::build_joint(const JointDesc& desc, JointRec& rec) {
   dJointSetHingeAnchor(h, desc.anchor.x, desc.anchor.y, 0);
   dJointSetHingeAxis(h, 0, 0, 1);  // ODE takes the hinge angle's zero from this moment
   if (desc.limited) {
-    dJointSetHingeParam(h, dParamLoStop, rec.sign > 0 ? desc.lower : -desc.upper);
-    dJointSetHingeParam(h, dParamHiStop, rec.sign > 0 ? desc.upper : -desc.lower);
+    rec.limited = true;
+    rec.lo = rec.sign > 0 ? desc.lower : -desc.upper;
+    rec.hi = rec.sign > 0 ? desc.upper : -desc.lower;
+    dJointSetHingeParam(h, dParamLoStop, rec.lo);
+    dJointSetHingeParam(h, dParamHiStop, rec.hi);
   }
   rec.joint = h;
 }
@@ -449,8 +457,10 @@ void OdeBackend::DoStep(std::span<const double> torques, double dt) {
   dSpaceCollide2(reinterpret_cast<dGeomID>(w.space), w.ground, this, &near_callback);
 
   for (std::size_t j = 0; j < joints_.size(); ++j) {
-    const JointRec& rec = joints_[j];
-    if (rec.joint != nullptr) dJointAddHingeTorque(rec.joint, rec.sign * torques[j]);
+    JointRec& rec = joints_[j];
+    if (rec.joint == nullptr) continue;
+    dJointAddHingeTorque(rec.joint, rec.sign * torques[j]);
+    if (rec.limited) engage_stops_early(rec, dt);
   }
   for (const BodyRec& b : bodies_) {
     if (b.pushed && b.body != nullptr) dBodyAddForce(b.body, b.force.x, b.force.y, 0);
@@ -469,6 +479,31 @@ void OdeBackend::DoStep(std::span<const double> torques, double dt) {
 
   for (BodyRec& b : bodies_) {
     if (b.body != nullptr) hold_to_plane(b);
+  }
+  for (JointRec& rec : joints_) {
+    if (rec.early) {
+      dJointSetHingeParam(rec.joint, dParamLoStop, rec.lo);
+      dJointSetHingeParam(rec.joint, dParamHiStop, rec.hi);
+      rec.early = false;
+    }
+  }
+}
+
+// ODE's stop engages only once the joint is past it, so a joint that reaches its stop fast
+// overshoots by up to rate dt in that step (0.074 rad measured: a 0.8 m rod under 300 N m
+// at 1/480 s). When the joint would pass a stop within this step, the stop is moved to the
+// current angle for this step only: it engages now and ends the motion towards it, short of
+// the stop by less than rate dt; the next steps close the rest. Inelastic, like ODE's stop
+// with no bounce.
+void OdeBackend::engage_stops_early(JointRec& rec, double dt) {
+  const double angle = dJointGetHingeAngle(rec.joint);
+  const double next = angle + dJointGetHingeAngleRate(rec.joint) * dt;
+  if (angle < rec.hi && next > rec.hi && angle >= rec.lo) {
+    dJointSetHingeParam(rec.joint, dParamHiStop, angle);
+    rec.early = true;
+  } else if (angle > rec.lo && next < rec.lo && angle <= rec.hi) {
+    dJointSetHingeParam(rec.joint, dParamLoStop, angle);
+    rec.early = true;
   }
 }
 
