@@ -47,8 +47,10 @@ struct Shortfall {
   std::string_view test;
   std::string_view reason;
 };
+// One line per (engine, test), e.g. {"bullet", "HumanoidStands", "the feet skate: ..."}; the
+// test name is the part before "/backend".
 constexpr Shortfall kKnownShortfalls[] = {
-    {"", "", ""},  // placeholder: engines add their lines here
+    {"", "", ""},  // (no engine listed yet)
 };
 
 std::optional<std::string_view> known_shortfall(std::string_view backend, std::string_view test) {
@@ -265,8 +267,8 @@ double measure_period(PhysicsBackend& b, std::vector<double>& torques, double dt
 TEST_P(Conformance, PendulumPeriod) {
   const double length = 1.0, width = 0.05, mass = 2.0;
   RobotDescription r = scenes::pendulum_scene(length, width, mass, {0.0, 2.0});
-  // Start 0.05 rad off the hanging pose (the joint angle is then about -0.05 .. 0.05... no:
-  // the reference is the hanging pose, so the angle oscillates about zero).
+  // Start 0.05 rad off the hanging pose; the joint's reference is the hanging pose, so the
+  // joint angle oscillates about zero.
   const double a0 = 0.05;
   BodyState start_pose;
   const Vec2 p = Vec2{0.0, 2.0} + rotate({0.0, -0.5 * length}, a0);
@@ -477,9 +479,8 @@ TEST_P(Conformance, InfiniteFrictionHolds) {
 
 // A box at rest on the ground: no drift, no sinking, touching (not floating on a skin), and
 // the contacts carry its weight.
-void check_box_at_rest(Conformance& t, PhysicsBackend& b, const RobotDescription& r, double seconds,
-                       double& drift, double& penetration, double& gap, double& weight_error) {
-  (void)t;
+void check_box_at_rest(PhysicsBackend& b, const RobotDescription& r, double seconds, double& drift,
+                       double& penetration, double& gap, double& weight_error) {
   const double dt = 1.0 / 480.0;
   std::vector<double> none(r.joints.size(), 0.0);
   State s;
@@ -505,7 +506,7 @@ void check_box_at_rest(Conformance& t, PhysicsBackend& b, const RobotDescription
 TEST_P(Conformance, BoxAtRest) {
   start(scenes::box_scene(0.5, 0.3, 10.0, 0.8), WorldSettings{});
   double drift, penetration, gap, weight_error;
-  check_box_at_rest(*this, *backend_, robot_, 5.0, drift, penetration, gap, weight_error);
+  check_box_at_rest(*backend_, robot_, 5.0, drift, penetration, gap, weight_error);
   measured("drift m or rad", drift);
   measured("penetration m", penetration);
   measured("gap m", gap);
@@ -532,7 +533,7 @@ TEST_P(Conformance, BoxFileAtRest) {
   const std::vector<BodyState> initial = {pose};
   start(r, settings, initial);
   double drift, penetration, gap, weight_error;
-  check_box_at_rest(*this, *backend_, robot_, 5.0, drift, penetration, gap, weight_error);
+  check_box_at_rest(*backend_, robot_, 5.0, drift, penetration, gap, weight_error);
   measured("drift m or rad", drift);
   measured("penetration m", penetration);
   EXPECT_WITHIN_BOUND(drift, 1e-5, "drift");
