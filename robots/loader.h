@@ -1,7 +1,8 @@
 // Loading robot (and scene) files. Loading never crashes and never returns a half-built robot:
 // any problem throws LoadError whose message names the file, the line and column, the key, and
 // what was expected, e.g.
-//   robots/models/humanoid.toml:42:10: joints[3] 'knee_l': parent 'thigh_x' is not a body
+//   robots/models/humanoid.toml:42:10: joint 'knee_l': parent 'thigh_x' is not a body
+// (the full list of checks and the message format are in robots/FORMAT.md).
 #pragma once
 
 #include <filesystem>

@@ -145,7 +145,7 @@ TEST(TestScenes, PendulumHangsFromTheGround) {
 // ---------------------------------------------------------------------------------------------
 // Mistakes, each with its exact message. The texts are small robots with one thing wrong.
 
-TEST(LoadErrors, AngleBoth) {
+TEST(LoadErrors, AngleGivenInRadiansAndDegrees) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -163,7 +163,7 @@ angle_deg = 30
             "(degrees), not both");
 }
 
-TEST(LoadErrors, BodyTable) {
+TEST(LoadErrors, BodyWrittenAsPlainTable) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -173,7 +173,7 @@ name = "a"
             "t.toml:4:1: body: expected [[body]] tables, got a table (write [[body]], not [body])");
 }
 
-TEST(LoadErrors, ChildGround) {
+TEST(LoadErrors, GroundAsChild) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -201,7 +201,7 @@ anchor = [0, 0.2]
             "expected a body name");
 }
 
-TEST(LoadErrors, ChildIsParent) {
+TEST(LoadErrors, ChildIsItsOwnParent) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -228,7 +228,7 @@ anchor = [0, 0.2]
             "t.toml:21:9: joint 'j': child 'a' is also the parent; expected two different bodies");
 }
 
-TEST(LoadErrors, ChildTwice) {
+TEST(LoadErrors, BodyIsChildOfTwoJoints) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -262,7 +262,7 @@ anchor = [0, 0.2]
             "from at most one joint");
 }
 
-TEST(LoadErrors, DupBody) {
+TEST(LoadErrors, DuplicateBodyName) {
   EXPECT_EQ(
       error_of(R"([robot]
 name = "r"
@@ -281,7 +281,7 @@ shape = "box"
       "t.toml:12:8: body 'a': name: 'a' is already the name of body #1; body names must be unique");
 }
 
-TEST(LoadErrors, ElementType) {
+TEST(LoadErrors, StringInsideANumberArray) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -301,7 +301,7 @@ size = [0.2, "0.1"]
             "a string as element 2");
 }
 
-TEST(LoadErrors, EmptyBody) {
+TEST(LoadErrors, EmptyBodyArray) {
   EXPECT_EQ(error_of(R"(body = []
 [robot]
 name = "r"
@@ -309,7 +309,7 @@ name = "r"
             "t.toml:1:8: body: expected at least one [[body]] table");
 }
 
-TEST(LoadErrors, Format2) {
+TEST(LoadErrors, UnsupportedFormatVersion) {
   EXPECT_EQ(error_of(R"(format = 2
 [robot]
 name = "r"
@@ -347,7 +347,7 @@ friction = -0.1
             "got -0.1");
 }
 
-TEST(LoadErrors, GravityBad) {
+TEST(LoadErrors, GravityNotNumbers) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 [world]
@@ -357,7 +357,7 @@ gravity = [0, "down"]
             "string as element 2");
 }
 
-TEST(LoadErrors, GroundName) {
+TEST(LoadErrors, BodyNamedGround) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -375,7 +375,7 @@ name = "ground"
             "expected another name");
 }
 
-TEST(LoadErrors, LimitsOrder) {
+TEST(LoadErrors, LimitsLowerAboveUpper) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -404,7 +404,7 @@ limits_deg = [30, -30]
             "[lower, upper] with lower < upper");
 }
 
-TEST(LoadErrors, LimitsZero) {
+TEST(LoadErrors, LimitsExcludeTheInitialPose) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -433,7 +433,7 @@ limits = [0.1, 0.5]
             "limits are relative to the initial pose, expected lower <= 0 <= upper");
 }
 
-TEST(LoadErrors, Loop) {
+TEST(LoadErrors, JointsFormALoop) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -488,7 +488,7 @@ mass = -2.5
             "t.toml:16:8: body 'b': mass: expected a positive number (kg), got -2.5");
 }
 
-TEST(LoadErrors, MirrorMissing) {
+TEST(LoadErrors, MirrorNamesNoJoint) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -516,7 +516,7 @@ mirror = "hip_r"
             "t.toml:23:10: joint 'hip_l': mirror: 'hip_r' is not a joint");
 }
 
-TEST(LoadErrors, MirrorOther) {
+TEST(LoadErrors, MirrorPartnerNamesAnother) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -559,7 +559,7 @@ mirror = "hip_r"
             "'hip_l'; mirror partners must name each other");
 }
 
-TEST(LoadErrors, MissingName) {
+TEST(LoadErrors, BodyWithoutName) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -576,7 +576,7 @@ shape = "box"
             "t.toml:11:1: body #2: name: missing; expected name = \"...\" (a unique body name)");
 }
 
-TEST(LoadErrors, NameType) {
+TEST(LoadErrors, NameNotAString) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -593,7 +593,7 @@ name = 7
             "t.toml:12:8: body #2: name: expected a string, got an integer");
 }
 
-TEST(LoadErrors, NanPosition) {
+TEST(LoadErrors, NanFriction) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -610,21 +610,21 @@ friction = nan
             "got nan");
 }
 
-TEST(LoadErrors, NoBody) {
+TEST(LoadErrors, NoBodies) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 )"),
             "t.toml:1:1: body: missing; expected at least one [[body]] table");
 }
 
-TEST(LoadErrors, NoRobot) {
+TEST(LoadErrors, NoRobotTable) {
   EXPECT_EQ(error_of(R"([[body]]
 name = "a"
 )"),
             "t.toml:1:1: robot: missing; expected a [robot] table with at least name = \"...\"");
 }
 
-TEST(LoadErrors, PolygonFlat) {
+TEST(LoadErrors, PolygonWithoutArea) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -644,7 +644,7 @@ vertices = [[0, 0], [1, 0], [2, 0]]
             "polygon");
 }
 
-TEST(LoadErrors, PolygonStar) {
+TEST(LoadErrors, PolygonSelfCrossingStar) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -665,7 +665,7 @@ vertices = [[0, 1], [0.59, -0.81], [-0.95, 0.31], [0.95, 0.31], [-0.59, -0.81]]
             "convex polygon");
 }
 
-TEST(LoadErrors, PolygonTwo) {
+TEST(LoadErrors, PolygonTooFewPoints) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -684,7 +684,7 @@ vertices = [[0, 0], [1, 0]]
             "t.toml:14:12: body 'p': vertices: expected 3 to 8 points, got 2");
 }
 
-TEST(LoadErrors, PositionArity) {
+TEST(LoadErrors, PositionWithThreeNumbers) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -705,7 +705,7 @@ position = [1, 2, 3]
             "elements");
 }
 
-TEST(LoadErrors, Prismatic) {
+TEST(LoadErrors, PrismaticNotYetSupported) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -731,7 +731,7 @@ type = "prismatic"
             "'revolute'");
 }
 
-TEST(LoadErrors, RadiusOnBox) {
+TEST(LoadErrors, KeyNotUsedByTheShape) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -747,7 +747,7 @@ radius = 0.1
             "t.toml:11:10: body 'a': radius: not used by shape 'box' (a box takes size)");
 }
 
-TEST(LoadErrors, RadiusZero) {
+TEST(LoadErrors, ZeroRadius) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -766,7 +766,7 @@ radius = 0
             "t.toml:14:10: body 'b': radius: expected a positive number (m), got 0");
 }
 
-TEST(LoadErrors, RestitutionHigh) {
+TEST(LoadErrors, RestitutionAboveOne) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -788,7 +788,7 @@ restitution = 1.5
             "t.toml:17:15: body 'b': restitution: expected a restitution from 0 to 1, got 1.5");
 }
 
-TEST(LoadErrors, RoleDup) {
+TEST(LoadErrors, DuplicateRole) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -813,7 +813,7 @@ role = "head"
             "to at most one body");
 }
 
-TEST(LoadErrors, RoleUnknown) {
+TEST(LoadErrors, UnknownRole) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -830,7 +830,7 @@ role = "left_hand"
             "right_foot");
 }
 
-TEST(LoadErrors, SegmentNoHeight) {
+TEST(LoadErrors, SegmentWithoutRobotHeight) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 mass = 70
@@ -846,7 +846,7 @@ segment = "shank"
             "mass = M (kg) and height = H (m) in [robot]");
 }
 
-TEST(LoadErrors, SegmentUnknown) {
+TEST(LoadErrors, UnknownSegment) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 mass = 70
@@ -863,7 +863,7 @@ segment = "shin"
             "upper_torso, lower_torso, upper_arm, forearm, thigh, shank, foot");
 }
 
-TEST(LoadErrors, ShapeUnknown) {
+TEST(LoadErrors, UnknownShape) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -882,7 +882,7 @@ shape = "sphere"
             "or capsule");
 }
 
-TEST(LoadErrors, SizeNegative) {
+TEST(LoadErrors, NegativeSize) {
   EXPECT_EQ(
       error_of(R"([robot]
 name = "r"
@@ -902,7 +902,7 @@ size = [0.2, -0.1]
       "t.toml:14:8: body 'b': size: expected a positive width and height (m), got [0.2, -0.1]");
 }
 
-TEST(LoadErrors, SizeType) {
+TEST(LoadErrors, SizeNotAnArray) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -922,7 +922,7 @@ size = "big"
             "a string");
 }
 
-TEST(LoadErrors, StaticPair) {
+TEST(LoadErrors, JointBetweenTwoStaticBodies) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -952,7 +952,7 @@ anchor = [0, 0.2]
             "one moving body");
 }
 
-TEST(LoadErrors, StrengthNegative) {
+TEST(LoadErrors, NegativeStrength) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -980,7 +980,7 @@ max_torque = -10
             "t.toml:23:14: joint 'j': max_torque: expected a number >= 0 (N m), got -10");
 }
 
-TEST(LoadErrors, SubstepsFloat) {
+TEST(LoadErrors, SubstepsNotAnInteger) {
   EXPECT_EQ(error_of(R"([world]
 substeps = 8.0
 
@@ -997,7 +997,7 @@ mass = 1.0
             "t.toml:2:12: world: substeps: expected an integer >= 1, got a float");
 }
 
-TEST(LoadErrors, UnknownKeyList) {
+TEST(LoadErrors, UnknownKeyListsTheKnownOnes) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -1023,7 +1023,7 @@ colour = "red"
             "child, anchor, limits, limits_deg, max_stiffness, max_torque, mirror");
 }
 
-TEST(LoadErrors, UnknownTop) {
+TEST(LoadErrors, UnknownTopLevelKey) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -1086,7 +1086,7 @@ limits = [-45, 30]
             "radians within 2 pi (for degrees write limits_deg)");
 }
 
-TEST(LoadErrors, HeightCm) {
+TEST(LoadErrors, HeightInCentimetres) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 mass = 70
@@ -1096,7 +1096,7 @@ height = 175
             "centimetres?");
 }
 
-TEST(LoadErrors, FrictionInfString) {
+TEST(LoadErrors, QuotedInf) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
@@ -1113,7 +1113,7 @@ friction = "inf"
             "got the string \"inf\"; write inf without quotes");
 }
 
-TEST(LoadErrors, NameSpace) {
+TEST(LoadErrors, NameWithASpace) {
   EXPECT_EQ(error_of(R"([robot]
 name = "r"
 
