@@ -40,6 +40,7 @@ add_subdirectory(util)
 add_subdirectory(robots)
 add_subdirectory(physics)
 add_subdirectory(control)
+add_subdirectory(evolution)
 
 add_subdirectory(apps)
 add_subdirectory(benchmarks)

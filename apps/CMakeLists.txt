@@ -4,3 +4,6 @@ target_link_libraries(gaitlab_cli PUBLIC gaitlab_physics CLI11::CLI11)
 
 add_executable(simulate simulate.cc)
 target_link_libraries(simulate PRIVATE gaitlab_cli gaitlab_control tomlplusplus::tomlplusplus)
+
+add_executable(evolve evolve.cc)
+target_link_libraries(evolve PRIVATE gaitlab_cli gaitlab_evolution)

@@ -1,0 +1,54 @@
+// One episode: a fresh world, a controller with the genome's weights, the staged fitness.
+// An EpisodeRunner owns its Simulation (and so its backend) and its Controller; one per worker
+// thread, never shared.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "control/controller.h"
+#include "evolution/config.h"
+#include "evolution/fitness.h"
+#include "physics/simulation.h"
+#include "robots/description.h"
+
+namespace gaitlab {
+
+struct EpisodeResult {
+  double fitness = 0.0;  // -infinity when the physics blew up
+  bool failed = false;   // a SimulationError ended the episode
+  int steps = 0;         // control steps simulated
+  std::string error;     // the SimulationError's message when failed
+};
+
+// The controller spec a config asks for; throws ConfigError naming the bad value.
+ControllerSpec controller_spec(const NetworkConfig& network);
+
+class EpisodeRunner {
+ public:
+  // `robot` must outlive the runner. Throws if the backend is unknown or the controller
+  // cannot be built for the robot.
+  EpisodeRunner(const RobotDescription& robot, std::string_view backend,
+                const EvolutionConfig& config);
+
+  int parameter_count() const { return controller_.parameter_count(); }
+  Controller& controller() { return controller_; }
+
+  // Runs one episode of config.episode.seconds (rounded to whole control steps) with the
+  // genome, scoring it for `stage`. `seed` feeds any randomness of the episode (state noise).
+  // Ends early when the fitness can no longer change (stand stage: the head dropped).
+  EpisodeResult run(std::span<const double> genome, Stage stage, std::uint64_t seed);
+
+ private:
+  const RobotDescription& robot_;
+  EvolutionConfig config_;
+  WorldSettings settings_;
+  Simulation sim_;
+  Controller controller_;
+  State noisy_;  // the State the controller sees when state_noise > 0
+  int steps_ = 0;
+};
+
+}  // namespace gaitlab

@@ -1,0 +1,12 @@
+add_executable(evolution_test
+  checkpoint_test.cc
+  config_test.cc
+  evolve_test.cc
+  fitness_test.cc
+  optimizer_test.cc
+)
+target_link_libraries(evolution_test PRIVATE gaitlab_evolution gaitlab_physics GTest::gtest_main)
+# The program tests run the real `evolve` binary.
+target_compile_definitions(evolution_test PRIVATE GAITLAB_EVOLVE="$<TARGET_FILE:evolve>")
+add_dependencies(evolution_test evolve)
+gtest_discover_tests(evolution_test DISCOVERY_TIMEOUT 60)

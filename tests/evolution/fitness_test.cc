@@ -1,0 +1,99 @@
+// The staged fitness on hand-made State streams.
+#include "evolution/fitness.h"
+
+#include <gtest/gtest.h>
+
+namespace gaitlab {
+namespace {
+
+// Three bodies: head (index 0), left foot (1), right foot (2).
+RobotDescription three_bodies() {
+  RobotDescription r;
+  r.name = "toy";
+  for (const char* n : {"head", "foot_l", "foot_r"}) {
+    BodyDesc b;
+    b.name = n;
+    r.bodies.push_back(b);
+  }
+  r.bodies[0].role = BodyRole::kHead;
+  r.bodies[1].role = BodyRole::kLeftFoot;
+  r.bodies[2].role = BodyRole::kRightFoot;
+  return r;
+}
+
+State pose(double head_y, double left_x, double right_x, double head_x = 0.0) {
+  State s;
+  s.bodies.resize(3);
+  s.bodies[0].x = head_x;
+  s.bodies[0].y = head_y;
+  s.bodies[1].x = left_x;
+  s.bodies[2].x = right_x;
+  return s;
+}
+
+constexpr double kDt = 1.0 / 60.0;
+
+TEST(Stage, SwitchesAtGenerationSixty) {
+  const FitnessConfig c;
+  EXPECT_EQ(stage_for_generation(c, 0), Stage::kStand);
+  EXPECT_EQ(stage_for_generation(c, 59), Stage::kStand);
+  EXPECT_EQ(stage_for_generation(c, 60), Stage::kWalk);
+  EXPECT_EQ(stage_for_generation(c, 1000), Stage::kWalk);
+  EXPECT_EQ(stage_name(Stage::kStand), "stand");
+  EXPECT_EQ(stage_name(Stage::kWalk), "walk");
+}
+
+TEST(StandFitness, TimeUntilTheHeadFirstDropsBelowNinetyPercent) {
+  const RobotDescription robot = three_bodies();
+  FitnessTracker t(robot, FitnessConfig{}, Stage::kStand, kDt);
+  t.begin(pose(1.0, 0, 0));
+  EXPECT_DOUBLE_EQ(t.head_threshold(), 0.9);
+  for (int k = 0; k < 30; ++k) EXPECT_TRUE(t.observe(pose(0.95, 0, 0)));
+  EXPECT_TRUE(t.observe(pose(0.9, 0, 0)));  // exactly 90% still counts as above
+  EXPECT_FALSE(t.observe(pose(0.89, 0, 0)));
+  EXPECT_DOUBLE_EQ(t.fitness(), 31 * kDt);
+  // Rising again does not count: "stays" means until the first drop.
+  EXPECT_FALSE(t.observe(pose(1.0, 0, 0)));
+  EXPECT_DOUBLE_EQ(t.fitness(), 31 * kDt);
+}
+
+TEST(StandFitness, NeverDroppingScoresTheWholeEpisode) {
+  const RobotDescription robot = three_bodies();
+  FitnessTracker t(robot, FitnessConfig{}, Stage::kStand, kDt);
+  t.begin(pose(1.0, 0, 0));
+  for (int k = 0; k < 2400; ++k) ASSERT_TRUE(t.observe(pose(1.0, 0, 0)));
+  EXPECT_NEAR(t.fitness(), 40.0, 1e-9);
+}
+
+TEST(WalkFitness, ProgressMinusPenaltyPlusBonus) {
+  const RobotDescription robot = three_bodies();
+  FitnessConfig c;
+  c.fall_penalty = 0.5;
+  c.foot_switch_bonus = 2.0;
+  c.foot_switch_hysteresis = 0.05;
+  FitnessTracker t(robot, c, Stage::kWalk, kDt);
+  t.begin(pose(1.0, 0.0, 0.0, 0.0));      // min x at start: 0
+  t.observe(pose(1.0, 0.04, 0.0, 0.1));   // |d| < h: order not yet established
+  t.observe(pose(1.0, 0.10, 0.0, 0.1));   // left in front: established, not a change
+  t.observe(pose(1.0, -0.03, 0.0, 0.1));  // jitter inside the band: no change
+  t.observe(pose(1.0, 0.02, 0.0, 0.1));
+  t.observe(pose(0.8, 0.0, 0.2, 0.1));   // right in front: change 1; head low: penalty 1
+  t.observe(pose(0.8, 0.3, 0.2, 0.25));  // left in front: change 2; head low: penalty 2
+  EXPECT_EQ(t.foot_switches(), 2);
+  EXPECT_EQ(t.low_head_steps(), 2);
+  // Final minimum x: min(0.25, 0.3, 0.2) = 0.2.
+  EXPECT_DOUBLE_EQ(t.fitness(), 0.2 - 0.5 * 2 + 2.0 * 2);
+  EXPECT_TRUE(t.observe(pose(0.8, 0.3, 0.2, 0.25)));  // the walk stage never ends early
+}
+
+TEST(Fitness, NeedsTheRoles) {
+  RobotDescription robot = three_bodies();
+  robot.bodies[2].role = BodyRole::kNone;
+  EXPECT_NO_THROW(FitnessTracker(robot, FitnessConfig{}, Stage::kStand, kDt));
+  EXPECT_THROW(FitnessTracker(robot, FitnessConfig{}, Stage::kWalk, kDt), std::invalid_argument);
+  robot.bodies[0].role = BodyRole::kNone;
+  EXPECT_THROW(FitnessTracker(robot, FitnessConfig{}, Stage::kStand, kDt), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace gaitlab
