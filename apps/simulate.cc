@@ -6,7 +6,7 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
-#include <toml++/toml.hpp>
+#include <toml++/toml.h>
 
 #include "apps/cli.h"
 #include "control/controller.h"

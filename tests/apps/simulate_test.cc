@@ -59,7 +59,7 @@ TEST_P(SimulateOnBackend, PassiveHumanoidCollapsesOntoTheGround) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, SimulateOnBackend, ::testing::ValuesIn(backend_names()),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& p) { return p.param; });
 
 TEST(Simulate, WritesTheTrajectoryOfEveryControlStep) {
   const std::filesystem::path out =
