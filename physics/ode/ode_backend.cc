@@ -262,6 +262,7 @@ void OdeBackend::DoReset(const RobotDescription& robot, const WorldSettings& set
   joints_.assign(robot.joints.size(), JointRec{});
   for (std::size_t j = 0; j < robot.joints.size(); ++j) build_joint(robot.joints[j], joints_[j]);
 
+  // A fixed body stays where the description puts it; `initial` moves only moving bodies.
   // Joints are made in the description's pose (ODE measures hinge angles from the pose at
   // attach time); only then are the bodies moved to the initial pose, if one is given.
   if (!initial.empty()) {

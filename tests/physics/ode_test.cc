@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -371,6 +372,39 @@ TEST(OdeBackend, HumanoidStandsOnItsSprings) {
   EXPECT_GT(sim.state().bodies[head].y, 0.9 * head_y0);
   EXPECT_LT(max_z, 1e-6);
   EXPECT_LT(max_tilt, 1e-6);
+}
+
+// QuickStep's iterations leave Plane2D's rows unconverged: the humanoid still stands, and what
+// leaks out of the plane is reported in z and tilt, not hidden by the correction.
+TEST(OdeBackend, QuickStepHumanoidStandsAndItsLeakIsReported) {
+  if (!std::filesystem::exists(humanoid_file())) GTEST_SKIP() << "no humanoid.toml yet";
+  const RobotDescription robot = load_robot(humanoid_file());
+  Simulation sim(make_ode_backend());
+  WorldSettings settings = with_defaults(WorldSettings{}, robot.world);
+  settings.ode_stepper = OdeStepper::kQuickStep;
+  sim.reset(robot, settings);
+  for (std::size_t j = 0; j < robot.joints.size(); ++j) {
+    sim.springs()[j] = {robot.joints[j].max_stiffness, 0.0};
+  }
+  const int head = robot.body_with_role(BodyRole::kHead);
+  const double head_y0 = sim.state().bodies[head].y;
+  double max_z = 0.0, max_tilt = 0.0;
+  for (int i = 0; i < 600; ++i) {
+    sim.step();
+    for (const BodyState& body : sim.state().bodies) {
+      max_z = std::max(max_z, std::abs(body.z));
+      max_tilt = std::max(max_tilt, body.tilt);
+    }
+  }
+  std::printf(
+      "[ measured ] ode quickstep humanoid standing 10 s: largest |z| m = %g, tilt rad = %g, "
+      "head / start = %g\n",
+      max_z, max_tilt, sim.state().bodies[head].y / head_y0);
+  EXPECT_GT(sim.state().bodies[head].y, 0.9 * head_y0);
+  EXPECT_GT(max_tilt, 0.0) << "quickstep's tilt is reported";
+  // Measured 4.3e-5 m and 7.5e-4 rad; bounds about ten times that.
+  EXPECT_LT(max_z, 5e-4);
+  EXPECT_LT(max_tilt, 1e-2);
 }
 
 }  // namespace
