@@ -4,6 +4,7 @@ add_executable(control_test
   controller_file_test.cc
   controller_test.cc
   features_test.cc
+  humanoid_test.cc
   network_test.cc
 )
 target_link_libraries(control_test PRIVATE gaitlab_control gaitlab_robots GTest::gtest_main)
