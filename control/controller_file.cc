@@ -1,9 +1,6 @@
 #include "control/controller_file.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
 #include <toml++/toml.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <charconv>
@@ -12,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 #include <string_view>
+
+#include "util/atomic_file.h"
 
 namespace gaitlab {
 namespace {
@@ -153,49 +152,10 @@ std::string errno_text() {
 }
 
 void write_atomically(const fs::path& path, const std::string& content) {
-  const std::string name = path.string();
-  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  std::string temp_name = ".";
-  temp_name += path.filename().string();
-  temp_name += ".tmp.XXXXXX";  // mkstemp's pattern: a unique name, created exclusively
-  std::string temp = (dir / temp_name).string();
-  const int fd = ::mkstemp(temp.data());
-  if (fd < 0) {
-    throw ControllerError(name + ": cannot create a temporary file in '" + dir.string() +
-                          "': " + errno_text());
-  }
-  auto fail = [&](const std::string& what) {
-    const std::string reason = errno_text();
-    ::close(fd);
-    ::unlink(temp.c_str());
-    throw ControllerError(name + ": " + what + ": " + reason);
-  };
-  ::fchmod(fd, 0644);
-  std::size_t written = 0;
-  while (written < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail("cannot write");
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) fail("cannot flush to disk");
-  if (::close(fd) != 0) {
-    const std::string reason = errno_text();
-    ::unlink(temp.c_str());
-    throw ControllerError(name + ": cannot close the temporary file: " + reason);
-  }
-  if (::rename(temp.c_str(), name.c_str()) != 0) {
-    const std::string reason = errno_text();
-    ::unlink(temp.c_str());
-    throw ControllerError(name + ": cannot rename the temporary file into place: " + reason);
-  }
-  // Make the rename itself durable; a failure here loses nothing already written.
-  const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
-  if (dir_fd >= 0) {
-    ::fsync(dir_fd);
-    ::close(dir_fd);
+  try {
+    write_file_atomically(path, content);
+  } catch (const std::runtime_error& e) {
+    throw ControllerError(e.what());
   }
 }
 

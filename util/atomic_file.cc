@@ -1,46 +1,65 @@
 #include "util/atomic_file.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <string>
 
 namespace gaitlab {
 
-namespace {
-[[noreturn]] void fail(const std::filesystem::path& path, const char* what, int err) {
-  throw std::runtime_error(path.string() + ": cannot " + what + ": " + std::strerror(err));
-}
-}  // namespace
+namespace fs = std::filesystem;
 
-void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
-  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail(path, "write", errno);
-  std::size_t done = 0;
-  while (done < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+void write_file_atomically(const fs::path& path, std::string_view content) {
+  const std::string name = path.string();
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  // mkstemp's pattern: a unique name, created exclusively, so two threads or processes saving
+  // the same path never share a temporary file.
+  std::string temp_name = ".";  // built by appends: GCC 12 warns falsely on "." + string
+  temp_name += path.filename().string();
+  temp_name += ".tmp.XXXXXX";
+  std::string temp = (dir / temp_name).string();
+  const int fd = ::mkstemp(temp.data());
+  if (fd < 0) {
+    throw std::runtime_error(name + ": cannot create a temporary file in '" + dir.string() +
+                             "': " + std::strerror(errno));
+  }
+  auto fail = [&](const char* what) {
+    const std::string reason = std::strerror(errno);
+    ::close(fd);
+    ::unlink(temp.c_str());
+    throw std::runtime_error(name + ": " + what + ": " + reason);
+  };
+  ::fchmod(fd, 0644);
+  std::size_t written = 0;
+  while (written < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
     if (n < 0) {
       if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      fail(path, "write", err);
+      fail("cannot write");
     }
-    done += static_cast<std::size_t>(n);
+    written += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    fail(path, "flush", err);
+  if (::fsync(fd) != 0) fail("cannot flush to disk");
+  if (::close(fd) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(temp.c_str());
+    throw std::runtime_error(name + ": cannot close the temporary file: " + reason);
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    fail(path, "rename into place", err);
+  if (::rename(temp.c_str(), name.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(temp.c_str());
+    throw std::runtime_error(name + ": cannot rename the temporary file into place: " + reason);
+  }
+  // Make the rename itself durable; a failure here loses nothing already written.
+  const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (dir_fd >= 0) {
+    ::fsync(dir_fd);
+    ::close(dir_fd);
   }
 }
 
