@@ -54,12 +54,16 @@
 // reset, SOLVER_RANDMIZE_ORDER off, no sleeping, one thread per world.
 #include "physics/bullet/bullet_backend.h"
 
+#include <BulletDynamics/ConstraintSolver/btNNCGConstraintSolver.h>
+#include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
+#include <BulletDynamics/MLCPSolvers/btMLCPSolver.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "physics/bullet/bullet_options.h"
@@ -127,10 +131,27 @@ std::vector<Vec2> inset_polygon(const std::vector<Vec2>& v, double d) {
   return out;
 }
 
-// Sets each contact's friction and restitution to the mixed values (stored on the robot body's
-// btCollisionObject) just before Bullet turns the contacts into solver rows. Bullet would use
-// the product of the two bodies' values, clamped at 10.
-class MixingSolver final : public btSequentialImpulseConstraintSolver {
+// The hinge rows one btHingeConstraint can have: 3 linear, 2 angular, 1 limit (or motor).
+constexpr int kHingeRows = 6;
+
+// Bullet's sequential-impulse solver with two changes, both made where Bullet turns contacts and
+// joints into solver rows:
+// - each contact's friction and restitution become the mixed values (stored on the robot
+//   body's btCollisionObject); Bullet would use the product of the two bodies', clamped at 10;
+// - optionally (BulletOptions::joint_warmstarting_factor, off by default), joint rows are
+//   warm-started from the impulses of the previous step, as contact rows already are; Bullet
+//   starts every joint row at zero impulse. Tried against the foot skating: it carries the
+//   weight (the stored ankle impulse is the shin's weight times dt) but does not stop the
+//   skating, so it stays off and Bullet's own behaviour is what is measured.
+template <class Base>
+class PlanarSolver final : public Base {
+ public:
+  template <class... Args>
+  explicit PlanarSolver(int hinges, double joint_warmstart, Args&&... args)
+      : Base(std::forward<Args>(args)...),
+        joint_warmstart_(joint_warmstart),
+        impulses_(static_cast<std::size_t>(hinges) * kHingeRows, 0.0) {}
+
  protected:
   void convertContacts(btPersistentManifold** manifolds, int count,
                        const btContactSolverInfo& info) override {
@@ -144,8 +165,55 @@ class MixingSolver final : public btSequentialImpulseConstraintSolver {
         point.m_combinedRestitution = robot->getRestitution();
       }
     }
-    btSequentialImpulseConstraintSolver::convertContacts(manifolds, count, info);
+    Base::convertContacts(manifolds, count, info);
   }
+
+  void convertJoints(btTypedConstraint** constraints, int count,
+                     const btContactSolverInfo& info) override {
+    Base::convertJoints(constraints, count, info);
+    if (joint_warmstart_ <= 0.0) return;
+    for_each_row([&](btSolverConstraint& row, double& stored) {
+      const double impulse =
+          std::clamp(stored * joint_warmstart_, double(row.m_lowerLimit), double(row.m_upperLimit));
+      row.m_appliedImpulse = impulse;
+      btSolverBody& a = this->m_tmpSolverBodyPool[row.m_solverBodyIdA];
+      btSolverBody& b = this->m_tmpSolverBodyPool[row.m_solverBodyIdB];
+      a.internalApplyImpulse(row.m_contactNormal1 * a.internalGetInvMass(), row.m_angularComponentA,
+                             impulse);
+      b.internalApplyImpulse(row.m_contactNormal2 * b.internalGetInvMass(), row.m_angularComponentB,
+                             impulse);
+    });
+  }
+
+  btScalar solveGroupCacheFriendlyFinish(btCollisionObject** bodies, int count,
+                                         const btContactSolverInfo& info) override {
+    if (joint_warmstart_ > 0.0) {
+      std::fill(impulses_.begin(), impulses_.end(), 0.0);
+      for_each_row([](btSolverConstraint& row, double& stored) { stored = row.m_appliedImpulse; });
+    }
+    return Base::solveGroupCacheFriendlyFinish(bodies, count, info);
+  }
+
+ private:
+  // Calls f(row, stored impulse) for every joint row; a hinge's rows are contiguous and in a
+  // fixed order, so (hinge id, row within the hinge) names a row from one step to the next.
+  template <class F>
+  void for_each_row(F f) {
+    const btTypedConstraint* current = nullptr;
+    int within = 0;
+    for (int r = 0; r < this->m_tmpSolverNonContactConstraintPool.size(); ++r) {
+      btSolverConstraint& row = this->m_tmpSolverNonContactConstraintPool[r];
+      const auto* c = static_cast<const btTypedConstraint*>(row.m_originalContactPoint);
+      within = c == current ? within + 1 : 0;
+      current = c;
+      const int id = c->getUserConstraintId();
+      if (id < 0 || within >= kHingeRows) continue;
+      f(row, impulses_[static_cast<std::size_t>(id) * kHingeRows + within]);
+    }
+  }
+
+  double joint_warmstart_;
+  std::vector<double> impulses_;  // per hinge and row: the impulse of the last step
 };
 
 // One episode's engine objects. Members are declared in construction order; the destructor
@@ -154,7 +222,8 @@ struct World {
   std::unique_ptr<btDefaultCollisionConfiguration> config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btBroadphaseInterface> broadphase;
-  std::unique_ptr<MixingSolver> solver;
+  std::unique_ptr<btDantzigSolver> mlcp;  // used by the btMLCPSolver, outlives it
+  std::unique_ptr<btConstraintSolver> solver;
   std::unique_ptr<btDiscreteDynamicsWorld> world;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;  // children before compounds
   std::unique_ptr<btRigidBody> ground;
@@ -285,7 +354,21 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
   }
   world.dispatcher = std::make_unique<btCollisionDispatcher>(world.config.get());
   world.broadphase = std::make_unique<btDbvtBroadphase>();
-  world.solver = std::make_unique<MixingSolver>();
+  const int hinges = static_cast<int>(robot.joints.size());
+  const double warm = options_.joint_warmstarting_factor;
+  switch (options_.solver) {
+    case BulletSolver::kSequentialImpulse:
+      world.solver =
+          std::make_unique<PlanarSolver<btSequentialImpulseConstraintSolver>>(hinges, warm);
+      break;
+    case BulletSolver::kNNCG:
+      world.solver = std::make_unique<PlanarSolver<btNNCGConstraintSolver>>(hinges, warm);
+      break;
+    case BulletSolver::kDantzig:
+      world.mlcp = std::make_unique<btDantzigSolver>();
+      world.solver = std::make_unique<PlanarSolver<btMLCPSolver>>(hinges, 0.0, world.mlcp.get());
+      break;
+  }
   world.world = std::make_unique<btDiscreteDynamicsWorld>(
       world.dispatcher.get(), world.broadphase.get(), world.solver.get(), world.config.get());
   btDiscreteDynamicsWorld& dw = *world.world;
@@ -299,7 +382,12 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
   info.m_erp2 = options_.contact_erp;  // contacts resolved by the split impulse
   info.m_linearSlop = options_.linear_slop;
   info.m_restitutionVelocityThreshold = settings.restitution_threshold;
-  info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD;
+  info.m_solverMode = SOLVER_SIMD;
+  if (options_.warmstarting) info.m_solverMode |= SOLVER_USE_WARMSTARTING;
+  info.m_warmstartingFactor = options_.warmstarting_factor;
+  if (options_.interleave_contact_and_friction) {
+    info.m_solverMode |= SOLVER_INTERLEAVE_CONTACT_AND_FRICTION_CONSTRAINTS;
+  }
   if (options_.two_friction_directions) info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
   if (options_.friction_direction_caching) {
     info.m_solverMode |= SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
@@ -324,7 +412,7 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
     ci.m_startWorldTransform = t;
     world.ground = std::make_unique<btRigidBody>(ci);
     world.ground->setUserIndex(-1);
-    // The robot body's collision object carries the contact's mixed values; see MixingSolver.
+    // The robot body's collision object carries the contact's mixed values; see PlanarSolver.
     world.ground->setFriction(1.0);
     world.ground->setRestitution(0.0);
     dw.addRigidBody(world.ground.get(), kGroundGroup, kRobotGroup);
@@ -364,8 +452,10 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
     body->setUserIndex(static_cast<int>(b));
     body->setActivationState(DISABLE_DEACTIVATION);
     body->setFlags(body->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
-    body->setLinearFactor(btVector3(1.0, 1.0, 0.0));
-    body->setAngularFactor(btVector3(0.0, 0.0, 1.0));
+    if (options_.planar_factors) {
+      body->setLinearFactor(btVector3(1.0, 1.0, 0.0));
+      body->setAngularFactor(btVector3(0.0, 0.0, 1.0));
+    }
     if (!desc.fixed) {
       // Velocity of the centre of mass from that of the origin: v + omega x r.
       const Vec2 r = rotate(desc.mass.center, pose.angle);
@@ -405,6 +495,10 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
     // rbA = child, rbB = parent: Bullet's hinge angle is then child - parent - reference.
     auto hinge =
         std::make_unique<btHingeConstraint>(child, *parent, frame_child, frame_parent, false);
+    hinge->setUserConstraintId(static_cast<int>(j));
+    if (options_.joint_iterations > 0) {
+      hinge->setOverrideNumSolverIterations(options_.joint_iterations);
+    }
     if (desc.limited) {
       hinge->setLimit(desc.lower, desc.upper, 0.9, 0.3, 0.0);
     }
