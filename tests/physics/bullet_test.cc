@@ -356,6 +356,28 @@ TEST(BulletHumanoid, StandsTenSecondsUnderItsSprings) {
   }
 }
 
+// Localises the skating: with both feet made static bodies (welded to the world) the same
+// springs hold the rest of the humanoid up at Bullet's default 10 iterations, so the hinges,
+// the springs and the planar factors are sound; the fault is in the foot-ground contacts.
+TEST(BulletHumanoid, StandsWithFeetWelded) {
+  RobotDescription robot = humanoid();
+  robot.bodies[static_cast<std::size_t>(robot.body_with_role(BodyRole::kLeftFoot))].fixed = true;
+  robot.bodies[static_cast<std::size_t>(robot.body_with_role(BodyRole::kRightFoot))].fixed = true;
+  const WorldSettings settings = with_defaults(WorldSettings{}, robot.world);
+  Simulation sim(make_bullet_backend());
+  sim.reset(robot, settings);
+  for (SpringCommand& s : sim.springs()) s = {800.0, 0.0};
+  const int head = robot.body_with_role(BodyRole::kHead);
+  const double head0 = sim.state().bodies[static_cast<std::size_t>(head)].y;
+  double lowest = 1.0;
+  for (int i = 0; i < 600; ++i) {
+    sim.step();
+    lowest = std::min(lowest, sim.state().bodies[static_cast<std::size_t>(head)].y / head0);
+  }
+  std::printf("[bullet] humanoid with welded feet, k=800, 10 s: head min %.4f of start\n", lowest);
+  EXPECT_GT(lowest, 0.99);
+}
+
 // The skating study: ENGINES.md measured the feet sliding 1.0-1.8 m in 10 s in a bare Bullet
 // program. Each variant changes one knob; the figures are printed for the report.
 TEST(BulletHumanoid, SkatingStudy) {
