@@ -217,6 +217,14 @@ class OdeBackend final : public PhysicsBackend {
 void OdeBackend::DoReset(const RobotDescription& robot, const WorldSettings& settings,
                          std::span<const BodyState> initial) {
   ensure_ode_thread();
+  // Checked before anything is torn down, so that a bad input leaves the last episode intact.
+  if (!(settings.slab_depth > 0.0)) throw SimulationError("backend ode: slab_depth must be > 0");
+  for (const BodyDesc& desc : robot.bodies) {
+    if (!desc.fixed && (!(desc.mass.mass > 0.0) || !(desc.mass.inertia > 0.0))) {
+      throw SimulationError("backend ode: body '" + desc.name +
+                            "' needs a positive mass and moment of inertia");
+    }
+  }
   world_.reset();  // the previous episode's world goes first
   auto w = std::make_unique<OdeWorld>();
   w->world = dWorldCreate();
@@ -282,11 +290,6 @@ void OdeBackend::build_body(const BodyDesc& desc, BodyRec& rec, int index, doubl
   rec.angle = desc.angle;
   rec.fixed_position = desc.position;
   if (desc.fixed) return;
-  if (!(desc.mass.mass > 0.0) || !(desc.mass.inertia > 0.0)) {
-    throw SimulationError("backend ode: body '" + desc.name +
-                          "' needs a positive mass and moment of inertia");
-  }
-  if (!(depth > 0.0)) throw SimulationError("backend ode: slab_depth must be > 0");
   OdeWorld& w = *world_;
   rec.body = dBodyCreate(w.world);
 

@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "physics/error.h"
 #include "physics/ode/ode_backend.h"
 #include "physics/ode/ode_testing.h"
 #include "physics/registry.h"
@@ -405,6 +406,29 @@ TEST(OdeBackend, QuickStepHumanoidStandsAndItsLeakIsReported) {
   // Measured 4.3e-5 m and 7.5e-4 rad; bounds about ten times that.
   EXPECT_LT(max_z, 5e-4);
   EXPECT_LT(max_tilt, 1e-2);
+}
+
+// A body ODE cannot simulate is refused by name; the backend is left with no world (the
+// interface's rule) and can be reset again.
+TEST(OdeBackend, MasslessBodyIsRefusedByName) {
+  auto b = make_ode_backend();
+  const RobotDescription good = scenes::box_scene(0.2, 0.2, 1.0, 0.8);
+  b->reset(good, WorldSettings{});
+  RobotDescription bad = good;
+  bad.bodies[0].name = "ghost";
+  bad.bodies[0].mass.mass = 0.0;
+  try {
+    b->reset(bad, WorldSettings{});
+    FAIL() << "no error";
+  } catch (const SimulationError& e) {
+    EXPECT_STREQ(e.what(), "backend ode: body 'ghost' needs a positive mass and moment of inertia");
+  }
+  EXPECT_THROW(run(*b, {}, 1), SimulationError);
+  b->reset(good, WorldSettings{});
+  run(*b, {}, 10);
+  State s;
+  b->read_state(s);
+  EXPECT_EQ(s.bodies.size(), 1u);
 }
 
 }  // namespace
