@@ -217,7 +217,7 @@ class OdeBackend final : public PhysicsBackend {
 void OdeBackend::DoReset(const RobotDescription& robot, const WorldSettings& settings,
                          std::span<const BodyState> initial) {
   ensure_ode_thread();
-  // Checked before anything is torn down, so that a bad input leaves the last episode intact.
+  // Checked before any ODE object is made, so that a bad input never leaves half a world.
   if (!(settings.slab_depth > 0.0)) throw SimulationError("backend ode: slab_depth must be > 0");
   for (const BodyDesc& desc : robot.bodies) {
     if (!desc.fixed && (!(desc.mass.mass > 0.0) || !(desc.mass.inertia > 0.0))) {
