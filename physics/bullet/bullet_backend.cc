@@ -500,7 +500,11 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
       hinge->setOverrideNumSolverIterations(options_.joint_iterations);
     }
     if (desc.limited) {
-      hinge->setLimit(desc.lower, desc.upper, 0.9, 0.3, 0.0);
+      // Bias 1 and a stop ERP of 0.8: the limit row only starts once the joint is past its
+      // limit, and Bullet's defaults (bias 0.3 x ERP 0.2) leave a pendulum driven by 10x its
+      // strength 0.07 rad beyond it.
+      hinge->setLimit(desc.lower, desc.upper, 0.9, 1.0, 0.0);
+      hinge->setParam(BT_CONSTRAINT_STOP_ERP, 0.8);
     }
     dw.addConstraint(hinge.get(), false);
     world.hinges.push_back(std::move(hinge));
