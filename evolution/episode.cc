@@ -31,10 +31,14 @@ ControllerSpec controller_spec(const NetworkConfig& network) {
 
 EpisodeRunner::EpisodeRunner(const RobotDescription& robot, std::string_view backend,
                              const EvolutionConfig& config)
+    : EpisodeRunner(robot, make_backend(backend), config) {}
+
+EpisodeRunner::EpisodeRunner(const RobotDescription& robot, std::unique_ptr<PhysicsBackend> backend,
+                             const EvolutionConfig& config)
     : robot_(robot),
       config_(config),
       settings_(world_settings(config, robot)),
-      sim_(make_backend(backend)),
+      sim_(std::move(backend)),
       controller_(robot, controller_spec(config.network)) {
   steps_ = static_cast<int>(std::lround(config.episode.seconds / settings_.control_dt));
   // A world that cannot even be built is a setup error, reported now, not a genome's failure.

@@ -32,6 +32,9 @@ class EpisodeRunner {
   // cannot be built for the robot.
   EpisodeRunner(const RobotDescription& robot, std::string_view backend,
                 const EvolutionConfig& config);
+  // The same with a backend already made (tests give a fake one).
+  EpisodeRunner(const RobotDescription& robot, std::unique_ptr<PhysicsBackend> backend,
+                const EvolutionConfig& config);
 
   int parameter_count() const { return controller_.parameter_count(); }
   Controller& controller() { return controller_; }

@@ -267,6 +267,12 @@ int run_evolve(const RunOptions& options, std::ostream& out) {
 
   // --- The run folder. ---
   fs::create_directories(dir);
+  // Temporaries of a killed session's atomic writes ("NAME.tmp.PID") are never complete.
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().filename().string().find(".tmp.") != std::string::npos) {
+      fs::remove(entry.path());
+    }
+  }
   if (checkpoint) {
     cut_csv(log_path, kLogHeader, first);
     cut_csv(report_path, kReportHeader, first);
@@ -298,7 +304,8 @@ int run_evolve(const RunOptions& options, std::ostream& out) {
       << (checkpoint ? " (resumed)" : "") << ", into " << dir.string() << "\n";
   out.flush();
 
-  const auto loop_start = Clock::now();
+  double per_gen = 0.0;
+  Stage previous_stage = stage_for_generation(config.fitness, first);
   for (int g = first; g < total; ++g) {
     const auto gen_start = Clock::now();
     const Stage stage = stage_for_generation(config.fitness, g);
@@ -350,8 +357,10 @@ int run_evolve(const RunOptions& options, std::ostream& out) {
 
     // Progress.
     const double gen_s = std::chrono::duration<double>(Clock::now() - gen_start).count();
-    const double per_gen =
-        std::chrono::duration<double>(Clock::now() - loop_start).count() / (g - first + 1);
+    // Time left from a moving average of recent generations (the stand stage's generations
+    // end early and are much cheaper than the walk stage's).
+    per_gen = g == first || stage != previous_stage ? gen_s : 0.7 * per_gen + 0.3 * gen_s;
+    previous_stage = stage;
     std::ostringstream line;
     line << "gen " << g + 1 << "/" << total << " " << stage_name(stage) << " | best "
          << short_num(stats.best) << " median " << short_num(stats.median) << " | "

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -158,6 +159,65 @@ TEST(Episode, HumanoidStandAndWalkFitness) {
   EXPECT_TRUE(std::isfinite(walk.fitness));
   // The same genome gives the same fitness on a fresh world.
   EXPECT_EQ(runner.run(evo.ask()[0], Stage::kWalk, 1).fitness, walk.fitness);
+}
+
+// A backend whose world holds the initial pose and, from step `blow_up_at` on, reports NaN:
+// the physics blowing up, as an engine may do under a violent controller.
+class BlowingUpBackend final : public PhysicsBackend {
+ public:
+  explicit BlowingUpBackend(int blow_up_at) : blow_up_at_(blow_up_at) {}
+
+ private:
+  std::string_view DoName() const override { return "blowing-up"; }
+  Capabilities DoCapabilities() const override { return {}; }
+  void DoReset(const RobotDescription& robot, const WorldSettings&,
+               std::span<const BodyState>) override {
+    robot_ = &robot;
+    steps_ = 0;
+  }
+  void DoReadJoints(std::span<JointState> out) const override {
+    for (JointState& j : out) j = {};
+  }
+  void DoStep(std::span<const double>, double) override { ++steps_; }
+  void DoReadState(State& out) const override {
+    out.bodies.resize(robot_->bodies.size());
+    for (std::size_t b = 0; b < out.bodies.size(); ++b) {
+      out.bodies[b] = {};
+      out.bodies[b].x = robot_->bodies[b].position.x;
+      out.bodies[b].y = steps_ >= blow_up_at_ ? std::numeric_limits<double>::quiet_NaN()
+                                              : robot_->bodies[b].position.y;
+    }
+    out.joints.assign(robot_->joints.size(), JointState{});
+    out.contacts.clear();
+  }
+  void DoSetExternalForce(int, Vec2) override {}
+
+  int blow_up_at_;
+  int steps_ = 0;
+  const RobotDescription* robot_ = nullptr;
+};
+
+TEST(Episode, APhysicsBlowUpGetsTheWorstFitness) {
+  const RobotDescription robot = load_robot(kHumanoid);
+  EvolutionConfig config;
+  config.episode.seconds = 1.0;
+  config.network.hidden = {8};
+  resolve_physics(config, robot);
+  // Blows up in the 10th control step (8 substeps each).
+  EpisodeRunner runner(robot, std::make_unique<BlowingUpBackend>(8 * 9 + 1), config);
+  const std::vector<double> genome(runner.parameter_count(), 0.1);
+  for (Stage stage : {Stage::kStand, Stage::kWalk}) {
+    const EpisodeResult r = runner.run(genome, stage, 1);
+    EXPECT_TRUE(r.failed);
+    EXPECT_EQ(r.fitness, -std::numeric_limits<double>::infinity());
+    EXPECT_EQ(r.steps, 9);
+    EXPECT_NE(r.error.find("non-finite"), std::string::npos) << r.error;
+  }
+  // A world that holds still scores the whole second standing.
+  EpisodeRunner calm(robot, std::make_unique<BlowingUpBackend>(1 << 30), config);
+  const EpisodeResult ok = calm.run(genome, Stage::kStand, 1);
+  EXPECT_FALSE(ok.failed);
+  EXPECT_NEAR(ok.fitness, 1.0, 1e-9);
 }
 
 TEST(Evaluator, OneAndTwoThreadsGiveIdenticalFitness) {

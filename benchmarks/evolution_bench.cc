@@ -1,0 +1,104 @@
+// evolution_bench: what evolution costs.
+//   1. One humanoid episode (default 40 simulated seconds, the paper's, walk stage so it is
+//      never cut short) per registered backend, with the paper's 26-74-26 network: the minimum
+//      wall time of --repeats runs, and the real-time factor.
+//   2. One generation (default pool 60, the paper's) evaluated at 1 thread and at all cores:
+//      evaluations per second and the speed-up (read the ratio, not the milliseconds).
+// Usage: evolution_bench [--robot FILE] [--backend NAME|all] [--seconds S] [--pool N]
+//                        [--repeats R] [--threads N]
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+
+#include "evolution/evaluator.h"
+#include "evolution/simple_evolution.h"
+#include "physics/registry.h"
+#include "robots/loader.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace gaitlab;
+  CLI::App app("Times evolution episodes per backend and a generation's parallel speed-up.",
+               "evolution_bench");
+  std::string robot_path = std::string(GAITLAB_SOURCE_DIR) + "/robots/models/humanoid.toml";
+  std::string backend = "all";
+  double seconds = 40.0;
+  int pool = 60, repeats = 3, threads = 0;
+  app.add_option("--robot", robot_path, "Robot file");
+  app.add_option("--backend", backend,
+                 "Backend for the episodes, or all (generation: box2d "
+                 "or the one given)");
+  app.add_option("--seconds", seconds, "Simulated seconds per episode (40)");
+  app.add_option("--pool", pool, "Genomes per generation (60)");
+  app.add_option("--repeats", repeats, "Runs per measurement; the minimum is kept (3)");
+  app.add_option("--threads", threads, "Threads of the parallel generation (0 = all cores)");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    const RobotDescription robot = load_robot(robot_path);
+    EvolutionConfig config;  // the paper's: 26-74-26 sigmoid network
+    config.episode.seconds = seconds;
+    resolve_physics(config, robot);
+    std::vector<std::string> backends = backend_names();
+    if (backend != "all") backends = {backend};
+
+    std::printf("robot %s, %g s episodes, network hidden %d, %d physics substeps\n",
+                robot.name.c_str(), seconds, config.network.hidden[0], *config.physics.substeps);
+    std::printf("\n%-8s %12s %12s %10s\n", "backend", "episode_ms", "realtime_x", "failed");
+    for (const std::string& name : backends) {
+      EpisodeRunner runner(robot, name, config);
+      SimpleEvolution evo(SimpleEvolutionParams{}, runner.parameter_count(), 1);
+      double best = std::numeric_limits<double>::infinity();
+      bool failed = false;
+      for (int r = 0; r < repeats; ++r) {
+        const auto start = Clock::now();
+        const EpisodeResult result = runner.run(evo.ask()[0], Stage::kWalk, 1);
+        best = std::min(best, seconds_since(start));
+        failed = failed || result.failed;
+      }
+      std::printf("%-8s %12.1f %12.0f %10s\n", name.c_str(), best * 1e3, seconds / best,
+                  failed ? "yes" : "no");
+    }
+
+    const std::string gen_backend = backend == "all" ? "box2d" : backend;
+    SimpleEvolutionParams params;
+    params.pool = pool;
+    params.elite = std::max(1, std::min(params.elite, pool / 2));
+    params.mutated = std::min(params.mutated, pool);
+    const int all = resolve_threads(threads);
+    std::printf("\ngeneration: pool %d on %s, walk stage (full episodes)\n", pool,
+                gen_backend.c_str());
+    std::printf("%-8s %12s %12s %10s\n", "threads", "gen_s", "evals_per_s", "speedup");
+    double single = 0.0;
+    for (int t : {1, all}) {
+      if (t == 1 && single > 0.0) continue;
+      PopulationEvaluator evaluator(robot, gen_backend, config, t);
+      SimpleEvolution evo(params, evaluator.parameter_count(), 1);
+      double best = std::numeric_limits<double>::infinity();
+      for (int r = 0; r < repeats; ++r) {
+        const auto start = Clock::now();
+        evaluator.evaluate(evo.ask(), 60, Stage::kWalk);
+        best = std::min(best, seconds_since(start));
+      }
+      if (t == 1) single = best;
+      std::printf("%-8d %12.3f %12.1f %10.2f\n", t, best, pool / best, single / best);
+      if (all == 1) break;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "evolution_bench: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
