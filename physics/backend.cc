@@ -1,5 +1,6 @@
 #include "physics/backend.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -33,6 +34,11 @@ void PhysicsBackend::reset(const RobotDescription& robot, const WorldSettings& s
     }
   }
   robot_ = &robot;
+  anchor_bodies_.clear();
+  anchor_points_.clear();
+  // Two feet; reserved so that anchoring a foot while stepping does not allocate.
+  anchor_bodies_.reserve(std::max<std::size_t>(2, robot.bodies.size()));
+  anchor_points_.reserve(std::max<std::size_t>(2, robot.bodies.size()));
   body_count_ = static_cast<int>(robot.bodies.size());
   joint_count_ = static_cast<int>(robot.joints.size());
   time_ = 0.0;
@@ -72,6 +78,12 @@ void PhysicsBackend::read_state(State& out) const {
   require_world("read_state");
   DoReadState(out);
   out.time = time_;
+  read_anchors(out);
+}
+
+void PhysicsBackend::read_anchors(State& out) const {
+  out.anchors.assign(anchor_points_.begin(), anchor_points_.end());
+  out.anchor_bodies.assign(anchor_bodies_.begin(), anchor_bodies_.end());
 }
 
 void PhysicsBackend::set_external_force(int body, Vec2 force) {
@@ -88,7 +100,18 @@ void PhysicsBackend::add_anchor(int body, Vec2 ground_point) {
   if (!capabilities().foot_anchoring) {
     throw SimulationError(where(name(), "add_anchor: this backend has no foot anchoring"));
   }
+  if (!std::isfinite(ground_point.x) || !std::isfinite(ground_point.y)) {
+    throw SimulationError(where(name(), "add_anchor: body '") + robot_->bodies[body].name +
+                          "' gets a non-finite anchor point");
+  }
+  if (robot_->bodies[body].fixed) {
+    throw SimulationError(where(name(), "add_anchor: body '") + robot_->bodies[body].name +
+                          "' is fixed");
+  }
+  remove_anchor(body);
   DoAddAnchor(body, ground_point);
+  anchor_bodies_.push_back(body);
+  anchor_points_.push_back(ground_point);
 }
 
 void PhysicsBackend::remove_anchor(int body) {
@@ -96,7 +119,16 @@ void PhysicsBackend::remove_anchor(int body) {
   if (!capabilities().foot_anchoring) {
     throw SimulationError(where(name(), "remove_anchor: this backend has no foot anchoring"));
   }
+  const auto it = std::find(anchor_bodies_.begin(), anchor_bodies_.end(), body);
+  if (it == anchor_bodies_.end()) return;
   DoRemoveAnchor(body);
+  const auto i = it - anchor_bodies_.begin();
+  anchor_bodies_.erase(it);
+  anchor_points_.erase(anchor_points_.begin() + i);
+}
+
+bool PhysicsBackend::has_anchor(int body) const {
+  return std::find(anchor_bodies_.begin(), anchor_bodies_.end(), body) != anchor_bodies_.end();
 }
 
 void PhysicsBackend::DoAddAnchor(int, Vec2) {}

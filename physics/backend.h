@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "physics/settings.h"
 #include "physics/state.h"
@@ -52,8 +53,22 @@ class PhysicsBackend {
 
   // Foot anchoring primitives. When to anchor is decided in physics/ (FootAnchoring); the
   // backend only makes and removes its engine's joint. Requires capabilities().foot_anchoring.
+  //
+  // add_anchor(body, p): from the next step on, the point of `body` that is at the world point
+  // p now (p is on the ground, at or just below the body) keeps x = p.x: its horizontal
+  // motion is blocked; its vertical motion and the body's rotation about it stay free (no
+  // vertical force, no torque from the anchor). The horizontal force is limited to
+  // settings.anchoring.max_force when that is finite (beyond it the body slides, resisted by
+  // max_force), unlimited otherwise. The body keeps colliding with the ground. Anchoring a
+  // body that already has an anchor replaces it (the old one is removed first). Called
+  // between steps only.
+  // remove_anchor(body): the body is free again; a body without an anchor is left alone.
+  // reset() drops every anchor. read_state() lists the anchors in force in State::anchors.
   void add_anchor(int body, Vec2 ground_point);
   void remove_anchor(int body);
+  bool has_anchor(int body) const;
+  // Writes State::anchors and State::anchor_bodies (read_state does this too).
+  void read_anchors(State& out) const;
 
   int body_count() const { return body_count_; }
   int joint_count() const { return joint_count_; }
@@ -71,6 +86,9 @@ class PhysicsBackend {
   virtual void DoStep(std::span<const double> torques, double dt) = 0;
   virtual void DoReadState(State& out) const = 0;
   virtual void DoSetExternalForce(int body, Vec2 force) = 0;
+  // Called by add_anchor / remove_anchor after their checks: DoAddAnchor only for a body that
+  // has no anchor, DoRemoveAnchor only for one that has (the one DoAddAnchor made), never
+  // during DoStep. DoReset must forget all anchors with the old world.
   virtual void DoAddAnchor(int body, Vec2 ground_point);
   virtual void DoRemoveAnchor(int body);
 
@@ -82,6 +100,8 @@ class PhysicsBackend {
   int joint_count_ = 0;
   double time_ = 0.0;
   bool built_ = false;
+  std::vector<int> anchor_bodies_;   // bodies with an anchor, in the order they got it
+  std::vector<Vec2> anchor_points_;  // their ground points
 };
 
 }  // namespace gaitlab

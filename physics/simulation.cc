@@ -17,6 +17,13 @@ void Simulation::reset(const RobotDescription& robot, const WorldSettings& setti
     throw SimulationError("backend " + std::string(backend_->name()) +
                           ": foot anchoring is not supported by this backend");
   }
+  anchoring_.reset();
+  robot_ = nullptr;
+  if (settings.anchoring.enabled) {
+    // The ground's height at x: flat now; a terrain will give its own function here.
+    anchoring_.emplace(robot, settings.anchoring,
+                       FootAnchoring::flat_ground(settings.ground_height));
+  }
   robot_ = &robot;
   settings_ = settings;
   backend_->reset(robot, settings, initial);
@@ -26,6 +33,21 @@ void Simulation::reset(const RobotDescription& robot, const WorldSettings& setti
   joints_.assign(joints, JointState{});
   torques_.assign(joints, 0.0);
   backend_->read_state(state_);
+  update_anchors();
+}
+
+void Simulation::update_anchors() {
+  if (!anchoring_) return;
+  const std::span<const AnchorChange> changes = anchoring_->update(state_);
+  if (changes.empty()) return;
+  for (const AnchorChange& c : changes) {
+    if (c.kind == AnchorChange::Kind::kAdd) {
+      backend_->add_anchor(c.body, c.ground_point);
+    } else {
+      backend_->remove_anchor(c.body);
+    }
+  }
+  backend_->read_anchors(state_);
 }
 
 void Simulation::substep(double dt) {
@@ -33,8 +55,8 @@ void Simulation::substep(double dt) {
   const std::vector<JointDesc>& descs = robot_->joints;
   for (std::size_t j = 0; j < descs.size(); ++j) {
     const SpringCommand& s = springs_[j];
-    const double spring = s.stiffness * (s.rest - joints_[j].angle) -
-                          settings_.spring_damping * joints_[j].rate;
+    const double spring =
+        s.stiffness * (s.rest - joints_[j].angle) - settings_.spring_damping * joints_[j].rate;
     const double limit = descs[j].max_torque;
     torques_[j] = std::clamp(spring, -limit, limit) + extra_torques_[j];
   }
@@ -47,6 +69,7 @@ void Simulation::step() {
   for (int i = 0; i < settings_.substeps; ++i) substep(dt);
   backend_->read_state(state_);
   check_finite();
+  update_anchors();
 }
 
 void Simulation::check_finite() const {

@@ -7,10 +7,12 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "physics/backend.h"
+#include "physics/foot_anchoring.h"
 
 namespace gaitlab {
 
@@ -34,6 +36,11 @@ class Simulation {
 
   // Advances one control step (settings.substeps physics substeps), then reads the State and
   // checks it: a non-finite value throws SimulationError naming backend, body and time.
+  // With settings.anchoring.enabled, FootAnchoring then decides from that State which feet to
+  // anchor or release, the backend makes and removes its joints (between steps, never inside
+  // one), and State::anchors lists the anchors in force for the next control step. reset()
+  // does the same after reading the initial State, so a robot that starts standing starts
+  // anchored.
   void step();
 
   const State& state() const { return state_; }
@@ -45,6 +52,7 @@ class Simulation {
  private:
   void substep(double dt);
   void check_finite() const;
+  void update_anchors();
 
   std::unique_ptr<PhysicsBackend> backend_;
   const RobotDescription* robot_ = nullptr;
@@ -54,6 +62,7 @@ class Simulation {
   std::vector<JointState> joints_;  // scratch, reused every substep
   std::vector<double> torques_;     // scratch, reused every substep
   State state_;
+  std::optional<FootAnchoring> anchoring_;  // when settings.anchoring.enabled
 };
 
 }  // namespace gaitlab

@@ -9,7 +9,7 @@
 namespace gaitlab {
 
 struct BodyState {
-  double x = 0.0, y = 0.0, angle = 0.0;  // position of the body origin, world angle
+  double x = 0.0, y = 0.0, angle = 0.0;    // position of the body origin, world angle
   double vx = 0.0, vy = 0.0, omega = 0.0;  // velocity of the body origin, angular velocity
   // What a 3D engine lets leak out of the plane: z of the body origin and the tilt, the angle
   // between the body's z axis and the world's. Zero in 2D engines.
@@ -22,8 +22,8 @@ struct JointState {
 };
 
 struct ContactPoint {
-  int body = 0;      // index of the robot body touching the ground
-  Vec2 point;        // world position
+  int body = 0;               // index of the robot body touching the ground
+  Vec2 point;                 // world position
   double normal_force = 0.0;  // N, the ground's push on the body (>= 0)
 };
 
@@ -32,7 +32,8 @@ struct State {
   std::vector<BodyState> bodies;
   std::vector<JointState> joints;
   std::vector<ContactPoint> contacts;
-  std::vector<Vec2> anchors;  // ground points of the foot anchors in force now
+  std::vector<Vec2> anchors;       // ground points of the foot anchors in force now
+  std::vector<int> anchor_bodies;  // the body of each anchor, in the same order
 
   // Sum of the normal forces on one body.
   double normal_force(int body) const;

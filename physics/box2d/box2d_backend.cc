@@ -19,6 +19,22 @@
 // - Bodies of the robot never collide with each other: all their fixtures share the
 //   negative collision group -1 (the seed paper's choice). They collide only with the ground.
 // - Sleeping is off: a sleeping body would hide drift and make results depend on its timer.
+// - Foot anchors (add_anchor): a b2WheelJoint between the ground and the foot, its axis
+//   vertical (translation along it is free: no spring, stiffness 0, no limit), anchored at the
+//   ground point on the ground and at the foot's point there on the foot; its motor is off, so
+//   the foot turns freely about that point. Only the point-to-line constraint remains: the
+//   pinned point keeps its x, with Box2D's position correction, so it does not creep. The
+//   joint keeps collideConnected so that the foot still stands on the ground's contacts.
+//   Box2D's wheel joint cannot bound its perpendicular (horizontal) force, so a finite
+//   anchoring.max_force uses a chain instead: a fixture-less slider body on the ground point,
+//   held to a horizontal line by a b2PrismaticJoint (axis x) whose motor at zero speed with
+//   maxMotorForce = max_force is the bounded horizontal hold, and the same vertical wheel joint
+//   from the slider to the foot. (A b2FrictionJoint or b2MotorJoint would bound the force, but
+//   they resist vertical motion too, within the same bound; the chain keeps it free.) The
+//   slider weighs kSliderMassFraction of the foot: it adds that much horizontal inertia to the
+//   foot while the anchor slides, and nothing while it holds. Anchors are made and destroyed
+//   only between steps (PhysicsBackend calls DoAddAnchor / DoRemoveAnchor outside DoStep),
+//   never in a callback.
 #include "physics/box2d/box2d_backend.h"
 
 #include <box2d/box2d.h>
@@ -44,8 +60,11 @@ constexpr float kMaxFriction = 1.0e4f;
 // The ground: a static box this wide (half extent, m) and deep.
 constexpr float kGroundHalfWidth = 1000.0f;
 constexpr float kGroundHalfDepth = 10.0f;
-// Marks the ground body in b2BodyUserData::pointer; robot bodies store index + 1.
+// Marks the ground body (and the anchors' sliders) in b2BodyUserData::pointer; robot bodies
+// store index + 1.
 constexpr std::uintptr_t kGroundTag = 0;
+// The slider of a force-limited anchor weighs this fraction of its foot.
+constexpr double kSliderMassFraction = 0.05;
 
 b2Vec2 to_b2(Vec2 v) {
   return b2Vec2(static_cast<float>(v.x), static_cast<float>(v.y));
@@ -101,7 +120,7 @@ bool shrink_polygon(const std::vector<Vec2>& v, double r, std::array<b2Vec2, 8>&
 class Box2dBackend final : public PhysicsBackend, private b2ContactListener {
  private:
   std::string_view DoName() const override { return "box2d"; }
-  Capabilities DoCapabilities() const override { return Capabilities{}; }
+  Capabilities DoCapabilities() const override { return Capabilities{.foot_anchoring = true}; }
 
   void DoReset(const RobotDescription& robot, const WorldSettings& settings,
                std::span<const BodyState> initial) override;
@@ -109,6 +128,8 @@ class Box2dBackend final : public PhysicsBackend, private b2ContactListener {
   void DoStep(std::span<const double> torques, double dt) override;
   void DoReadState(State& out) const override;
   void DoSetExternalForce(int body, Vec2 force) override { forces_[body] = to_b2(force); }
+  void DoAddAnchor(int body, Vec2 ground_point) override;
+  void DoRemoveAnchor(int body) override;
 
   // b2ContactListener: a contact between a robot body and the ground begins.
   void BeginContact(b2Contact* contact) override;
@@ -128,7 +149,13 @@ class Box2dBackend final : public PhysicsBackend, private b2ContactListener {
   std::vector<b2Body*> joint_parent_;  // nullptr for a joint to the ground
   std::vector<b2Body*> joint_child_;
   std::vector<b2Vec2> forces_;  // held external forces, at the centre of mass
-  double last_dt_ = 0.0;        // of the last step, to turn impulses into forces
+  struct AnchorJoints {
+    b2Joint* wheel = nullptr;      // ground (or slider) to foot, axis vertical
+    b2Body* slider = nullptr;      // only with a finite max_force
+    b2Joint* prismatic = nullptr;  // ground to slider, axis x, motor bounded by max_force
+  };
+  std::vector<AnchorJoints> anchors_;  // per robot body
+  double last_dt_ = 0.0;               // of the last step, to turn impulses into forces
 };
 
 void Box2dBackend::DoReset(const RobotDescription& robot, const WorldSettings& settings,
@@ -145,6 +172,7 @@ void Box2dBackend::DoReset(const RobotDescription& robot, const WorldSettings& s
   const std::size_t n = robot.bodies.size();
   bodies_.assign(n, nullptr);
   forces_.assign(n, b2Vec2(0.0f, 0.0f));
+  anchors_.assign(n, AnchorJoints{});  // the old world took its joints with it
   for (std::size_t i = 0; i < n; ++i) {
     build_body(static_cast<int>(i), robot.bodies[i], initial.empty() ? nullptr : &initial[i]);
   }
@@ -301,6 +329,60 @@ void Box2dBackend::build_joint(const JointDesc& desc) {
   joints_.push_back(static_cast<b2RevoluteJoint*>(world_->CreateJoint(&def)));
   joint_parent_.push_back(parent->GetType() == b2_dynamicBody ? parent : nullptr);
   joint_child_.push_back(child->GetType() == b2_dynamicBody ? child : nullptr);
+}
+
+void Box2dBackend::DoAddAnchor(int body, Vec2 ground_point) {
+  b2Body* foot = bodies_[body];
+  const b2Vec2 p = to_b2(ground_point);
+  AnchorJoints& a = anchors_[body];
+  b2WheelJointDef wheel;
+  wheel.bodyB = foot;
+  wheel.localAnchorB = foot->GetLocalPoint(p);
+  wheel.localAxisA.Set(0.0f, 1.0f);  // vertical: the foot moves freely up and down
+  wheel.enableLimit = false;
+  wheel.enableMotor = false;  // no torque: the foot turns freely about the pinned point
+  wheel.stiffness = 0.0f;     // no spring along the axis
+  wheel.damping = 0.0f;
+  wheel.collideConnected = true;  // the foot keeps standing on the ground's contacts
+  const double max_force = settings_.anchoring.max_force;
+  if (std::isfinite(max_force)) {
+    b2BodyDef def;
+    def.type = b2_dynamicBody;
+    def.position = p;
+    def.gravityScale = 0.0f;
+    def.userData.pointer = kGroundTag;
+    a.slider = world_->CreateBody(&def);
+    b2MassData md;
+    md.mass = static_cast<float>(kSliderMassFraction * robot_->bodies[body].mass.mass);
+    md.center.SetZero();
+    md.I = md.mass * 0.01f;  // its rotation is held by the prismatic joint anyway
+    a.slider->SetMassData(&md);
+    b2PrismaticJointDef slide;
+    slide.bodyA = ground_;
+    slide.bodyB = a.slider;
+    slide.localAnchorA = p;  // ground frame = world frame
+    slide.localAnchorB.SetZero();
+    slide.localAxisA.Set(1.0f, 0.0f);
+    slide.referenceAngle = 0.0f;
+    slide.enableMotor = true;
+    slide.motorSpeed = 0.0f;
+    slide.maxMotorForce = static_cast<float>(max_force);
+    a.prismatic = world_->CreateJoint(&slide);
+    wheel.bodyA = a.slider;
+    wheel.localAnchorA.SetZero();
+  } else {
+    wheel.bodyA = ground_;
+    wheel.localAnchorA = p;  // ground frame = world frame
+  }
+  a.wheel = world_->CreateJoint(&wheel);
+}
+
+void Box2dBackend::DoRemoveAnchor(int body) {
+  AnchorJoints& a = anchors_[body];
+  if (a.wheel != nullptr) world_->DestroyJoint(a.wheel);
+  if (a.prismatic != nullptr) world_->DestroyJoint(a.prismatic);
+  if (a.slider != nullptr) world_->DestroyBody(a.slider);
+  a = AnchorJoints{};
 }
 
 int Box2dBackend::robot_index(const b2Body* body) const {

@@ -3,6 +3,7 @@
 add_executable(physics_test
   allocation_counter.cc
   conformance_test.cc
+  foot_anchoring_test.cc
 )
 target_link_libraries(physics_test PRIVATE gaitlab_physics gaitlab_robots GTest::gtest_main)
 # The humanoid stability-limit test runs many 10 s episodes; discovery itself is quick.
