@@ -357,6 +357,9 @@ void Box2dBackend::DoAddAnchor(int body, Vec2 ground_point) {
     md.center.SetZero();
     md.I = md.mass * 0.01f;  // its rotation is held by the prismatic joint anyway
     a.slider->SetMassData(&md);
+    // Moving with the foot's pinned point: a slider made at rest would take momentum from a
+    // sliding foot each time its anchor is moved.
+    a.slider->SetLinearVelocity(b2Vec2(foot->GetLinearVelocityFromWorldPoint(p).x, 0.0f));
     b2PrismaticJointDef slide;
     slide.bodyA = ground_;
     slide.bodyB = a.slider;

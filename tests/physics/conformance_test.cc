@@ -1003,6 +1003,268 @@ TEST_P(Conformance, HumanoidStabilityLimit) {
                       "smallest substeps that stand, against the default");
 }
 
+// ---------------------------------------------------------------------------------------------
+// Foot anchoring (Simulation + FootAnchoring + the backend's joint). Each test runs on every
+// backend with the capability; the others skip.
+
+#define REQUIRE_FOOT_ANCHORING()                                                    \
+  do {                                                                              \
+    if (!make_backend(backend_name())->capabilities().foot_anchoring) {             \
+      GTEST_SKIP() << "backend " << backend_name() << " has no foot anchoring yet"; \
+    }                                                                               \
+  } while (false)
+
+// A box foot (role left_foot, 1 kg, 25 x 6 cm) standing on the ground, friction 0.4 in every
+// engine (0.4 on the foot and on the ground: the mix is 0.4).
+constexpr double kFootMass = 1.0, kFootLength = 0.25, kFootThick = 0.06, kFootMu = 0.4;
+
+RobotDescription foot_scene(double gap = 0.0) {
+  RobotDescription r = scenes::box_scene(kFootLength, kFootThick, kFootMass, kFootMu, gap);
+  r.name = "foot";
+  r.bodies[0].name = "foot";
+  r.bodies[0].role = BodyRole::kLeftFoot;
+  return r;
+}
+
+WorldSettings anchoring(bool on) {
+  WorldSettings s;
+  s.ground_friction = kFootMu;
+  s.anchoring.enabled = on;
+  return s;
+}
+
+// The foot pushed sideways at its centre of mass by half its weight, 1.25 times what friction
+// holds: free, it accelerates at (0.5 - 0.4) g; anchored, it must not move.
+struct PushResult {
+  double travel = 0.0;          // |x - x0| of the foot at the end, m
+  bool always_anchored = true;  // State::anchors named the foot at every control step
+};
+
+PushResult push_foot(std::string_view backend, const RobotDescription& r, WorldSettings settings,
+                     double seconds) {
+  Simulation sim(make_backend(backend));
+  sim.reset(r, settings);
+  for (int i = 0; i < 30; ++i) sim.step();  // settle on the ground first
+  const double x0 = sim.state().bodies[0].x;
+  sim.backend().set_external_force(0, {0.5 * kFootMass * kG, 0.0});
+  PushResult out;
+  const int steps = static_cast<int>(std::lround(seconds / settings.control_dt));
+  for (int i = 0; i < steps; ++i) {
+    sim.step();
+    const State& s = sim.state();
+    if (s.anchors.size() != 1 || s.anchor_bodies.size() != 1 || s.anchor_bodies[0] != 0) {
+      out.always_anchored = false;
+    }
+  }
+  out.travel = std::abs(sim.state().bodies[0].x - x0);
+  return out;
+}
+
+TEST_P(Conformance, AnchorHoldsAPushedFoot) {
+  REQUIRE_FOOT_ANCHORING();
+  const RobotDescription r = foot_scene();
+  const PushResult off = push_foot(backend_name(), r, anchoring(false), 2.0);
+  const PushResult on = push_foot(backend_name(), r, anchoring(true), 10.0);
+  measured("free foot travel in 2 s m", off.travel);
+  measured("anchored foot travel in 10 s m", on.travel);
+  // Free: 0.5 (0.5 - 0.4) g t^2 = 1.96 m in 2 s; friction alone must not hold it.
+  EXPECT_GT(off.travel, 0.5) << "the push must make a free foot slide, or the test proves nothing";
+  EXPECT_TRUE(on.always_anchored);
+  EXPECT_WITHIN_BOUND(on.travel, 1e-3, "anchored foot travel in 10 s");
+}
+
+// With a finite max_force the anchor holds up to it and gives way beyond: friction 0.4 W plus
+// an anchor of 0.05 W against a push of 0.5 W leaves 0.05 W to accelerate the foot.
+TEST_P(Conformance, AnchorForceIsLimited) {
+  REQUIRE_FOOT_ANCHORING();
+  const RobotDescription r = foot_scene();
+  const double weight = kFootMass * kG;
+  WorldSettings weak = anchoring(true);
+  weak.anchoring.max_force = 0.05 * weight;
+  WorldSettings strong = anchoring(true);
+  strong.anchoring.max_force = 0.3 * weight;
+  const double t = 2.0;
+  const PushResult slides = push_foot(backend_name(), r, weak, t);
+  const PushResult holds = push_foot(backend_name(), r, strong, t);
+  const double expected = 0.5 * 0.05 * kG * t * t;  // 0.98 m
+  measured("travel with max_force 0.05 W m", slides.travel);
+  measured("travel with max_force 0.3 W m", holds.travel);
+  EXPECT_WITHIN_BOUND(std::abs(slides.travel - expected) / expected, 0.15,
+                      "relative error of the travel against the force limit");
+  EXPECT_WITHIN_BOUND(holds.travel, 1e-3, "travel under the force limit");
+}
+
+// A foot pushed up by `lift` times its weight: its sole height at every control step while the
+// anchor is on and off, and whether each State listed an anchor.
+struct LiftTrace {
+  std::vector<double> height;
+  std::vector<bool> anchored;
+};
+
+LiftTrace lift_foot(std::string_view backend, bool on, double lift, double seconds) {
+  const RobotDescription r = foot_scene();
+  WorldSettings settings = anchoring(on);
+  Simulation sim(make_backend(backend));
+  sim.reset(r, settings);
+  for (int i = 0; i < 30; ++i) sim.step();
+  sim.backend().set_external_force(0, {0.0, lift * kFootMass * kG});
+  LiftTrace out;
+  const int steps = static_cast<int>(std::lround(seconds / settings.control_dt));
+  for (int i = 0; i < steps; ++i) {
+    sim.step();
+    const State& s = sim.state();
+    out.height.push_back(lowest_point(r.bodies[0], s.bodies[0]).y);
+    out.anchored.push_back(!s.anchors.empty());
+  }
+  return out;
+}
+
+// A raised foot is released: once its sole is past the release distance no anchor is listed;
+// and the anchor leaves the vertical motion free: a small net upward force (2% of the weight)
+// lifts the anchored foot as it lifts the free one.
+TEST_P(Conformance, AnchorReleasesALiftedFootAndLeavesItFreeToRise) {
+  REQUIRE_FOOT_ANCHORING();
+  const double release = AnchoringSettings{}.release_distance;
+  const double t = 1.0;
+  const LiftTrace on = lift_foot(backend_name(), true, 1.02, t);
+  const LiftTrace off = lift_foot(backend_name(), false, 1.02, t);
+  ASSERT_FALSE(on.anchored.empty());
+  EXPECT_TRUE(on.anchored.front()) << "the foot starts anchored";
+  double worst = 0.0, held_above = 0.0;
+  for (std::size_t i = 0; i < on.height.size(); ++i) {
+    worst = std::max(worst, std::abs(on.height[i] - off.height[i]));
+    if (on.anchored[i]) held_above = std::max(held_above, on.height[i]);
+  }
+  measured("sole height at 1 s, anchored m", on.height.back());
+  measured("sole height at 1 s, free m", off.height.back());
+  measured("largest height difference m", worst);
+  measured("highest sole still anchored m", held_above);
+  // 0.5 * 0.02 g t^2 = 98 mm in 1 s.
+  EXPECT_GT(off.height.back(), 0.05);
+  EXPECT_FALSE(on.anchored.back()) << "released after rising past the release distance";
+  EXPECT_LE(held_above, release) << "an anchor held a foot above the release distance";
+  EXPECT_WITHIN_BOUND(worst, 1e-3, "height difference anchored against free");
+}
+
+// Anchoring never holds a foot that is not near the ground: a foot 5 cm up, in zero gravity and
+// moving sideways, is never anchored and moves as a free body.
+TEST_P(Conformance, AnchorNeverHoldsAFootAboveTheGround) {
+  REQUIRE_FOOT_ANCHORING();
+  const RobotDescription r = foot_scene(0.05);
+  WorldSettings settings = anchoring(true);
+  settings.gravity = {0.0, 0.0};
+  std::vector<BodyState> initial(1);
+  initial[0] = BodyState{0.0, r.bodies[0].position.y, 0.0, 0.3, 0.0, 0.0};
+  Simulation sim(make_backend(backend_name()));
+  sim.reset(r, settings, initial);
+  EXPECT_TRUE(sim.state().anchors.empty());
+  std::size_t anchored_steps = 0;
+  for (int i = 0; i < 60; ++i) {
+    sim.step();
+    anchored_steps += sim.state().anchors.size();
+  }
+  const double x = sim.state().bodies[0].x;
+  measured("x after 1 s at 0.3 m/s m", x);
+  EXPECT_EQ(anchored_steps, 0u);
+  EXPECT_NEAR(x, 0.3, 1e-4);
+  // With gravity the same foot falls, lands and is anchored only then.
+  Simulation drop(make_backend(backend_name()));
+  drop.reset(r, anchoring(true));
+  double highest_anchored = -1.0;
+  for (int i = 0; i < 60; ++i) {
+    const double before = lowest_point(r.bodies[0], drop.state().bodies[0]).y;
+    drop.step();
+    if (!drop.state().anchors.empty() && highest_anchored < 0.0) highest_anchored = before;
+  }
+  measured("sole height when first anchored m", highest_anchored);
+  EXPECT_GE(highest_anchored, -0.01) << "it was anchored after it landed";
+  EXPECT_FALSE(drop.state().anchors.empty());
+  EXPECT_LE(drop.state().anchors.front().y, 1e-12);
+}
+
+// A foot with a flywheel: a disc (2 kg, radius 10 cm, 0.01 kg m^2) held by an axle 20 cm above
+// the foot's centre, clear of the ground. A joint torque on the flywheel turns the foot the
+// other way: a pure torque on the foot, with the flywheel's weight on the axle.
+RobotDescription foot_with_flywheel() {
+  RobotDescription r = foot_scene();
+  r.bodies[0].friction = 1.0;
+  const Vec2 axle = r.bodies[0].position + Vec2{0.0, 0.2};
+  scenes::add_body(r, "flywheel", scenes::circle(0.1), 2.0, axle, 0.0, 1.0);
+  scenes::add_joint(r, "axle", 0, 1, axle);
+  r.joints[0].max_torque = 100.0;
+  return r;
+}
+
+// Rotation stays free while anchored: a torque tipping the foot up onto its heel turns it as it
+// turns the free foot, and the anchor moves to the heel once the pinned middle of the sole has
+// risen past the release distance.
+TEST_P(Conformance, AnchorLeavesRotationFree) {
+  REQUIRE_FOOT_ANCHORING();
+  const RobotDescription r = foot_with_flywheel();
+  // Tipping about the heel takes 3 kg g 0.125 m = 3.7 N m.
+  const double torque = 4.5, until = 0.4;  // rad of the free foot
+  std::vector<double> angle[2];
+  Vec2 last_anchor{1e9, 1e9};
+  std::size_t moves = 0;
+  for (int on = 0; on < 2; ++on) {
+    WorldSettings settings = anchoring(on == 1);
+    settings.ground_friction = 1.0;
+    settings.spring_damping = 0.0;  // the spinning flywheel would be braked by the damper
+    Simulation sim(make_backend(backend_name()));
+    sim.reset(r, settings);
+    for (int i = 0; i < 30; ++i) sim.step();
+    sim.extra_torques()[0] = -torque;  // the flywheel clockwise, the foot counter-clockwise
+    Vec2 anchor = sim.state().anchors.empty() ? Vec2{} : sim.state().anchors.front();
+    for (int i = 0; i < 120; ++i) {
+      if (on == 1 && i >= static_cast<int>(angle[0].size())) break;
+      sim.step();
+      angle[on].push_back(sim.state().bodies[0].angle);
+      if (on == 0 && angle[0].back() > until) break;
+      if (on == 1 && !sim.state().anchors.empty()) {
+        if (!(sim.state().anchors.front() == anchor)) ++moves;
+        anchor = sim.state().anchors.front();
+      }
+    }
+    if (on == 1) last_anchor = anchor;
+  }
+  ASSERT_EQ(angle[0].size(), angle[1].size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < angle[0].size(); ++i) {
+    worst = std::max(worst, std::abs(angle[1][i] - angle[0][i]));
+  }
+  measured("seconds to tip the free foot 0.4 rad", angle[0].size() / 60.0);
+  measured("foot angle then, free rad", angle[0].back());
+  measured("foot angle then, anchored rad", angle[1].back());
+  measured("largest angle difference rad", worst);
+  measured("anchor moves", static_cast<double>(moves));
+  measured("anchor x at the end m", last_anchor.x);
+  EXPECT_GT(angle[0].back(), until) << "the torque must tip the free foot";
+  // Measured 0.035 rad (box2d): the anchored foot lags a little, since its pin at the middle
+  // of the sole must move 1.6 mm sideways as the foot turns about its heel, until the pin has
+  // risen 2 cm and the anchor moves to the heel.
+  EXPECT_WITHIN_BOUND(worst, 0.15 * until, "angle difference");
+  EXPECT_NEAR(last_anchor.x, -0.5 * kFootLength, 0.01) << "the anchor moved to the heel";
+}
+
+// The humanoid standing 10 s: anchoring takes foot slip down to a tenth (or both under 0.1 mm).
+TEST_P(Conformance, HumanoidStandsAnchored) {
+  REQUIRE_FOOT_ANCHORING();
+  const auto r = humanoid();
+  if (!r) GTEST_SKIP() << "robots/models/humanoid.toml does not exist yet";
+  WorldSettings settings = with_defaults(WorldSettings{}, r->world);
+  const StandResult off = stand(backend_name(), *r, settings, 10.0);
+  settings.anchoring.enabled = true;
+  const StandResult on = stand(backend_name(), *r, settings, 10.0);
+  measured("foot slip off m", off.foot_slip);
+  measured("foot slip on m", on.foot_slip);
+  measured("steps per second off", off.steps_per_s);
+  measured("steps per second on", on.steps_per_s);
+  EXPECT_TRUE(on.stood) << "fell after " << on.seconds << " s";
+  if (!(off.foot_slip < 1e-4 && on.foot_slip < 1e-4)) {
+    EXPECT_WITHIN_BOUND(on.foot_slip, 0.1 * off.foot_slip, "foot slip anchored");
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, Conformance, ::testing::ValuesIn(backend_names()),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
