@@ -43,6 +43,21 @@
 // by default, Box2D's; set as btContactSolverInfo::m_restitutionVelocityThreshold, whose own
 // default is 0.2 m/s).
 //
+// Joint torques (the cause of the foot skating that ENGINES.md left open): they are given to
+// Bullet as angular impulses tau dt before each step, not with btRigidBody::applyTorque. Bullet
+// 3.24 turns an applied torque into a velocity change (btSolverBody::m_externalTorqueImpulse)
+// that its contact and joint rows include in their relative velocity but its friction rows do
+// not (setupFrictionConstraint reads the solver body's m_angularVelocity alone; forces, in
+// m_externalForceImpulse, are included). An ankle spring turns the foot about its centre of
+// mass, 3.5 cm above the sole, which moves the sole sideways by omega x r; friction, blind to
+// that velocity, lets it happen, every substep: the humanoid's feet travelled 1.1 m and it fell
+// within 2 s (any solver, 10-400 iterations). With impulses: 1.4e-5 m in 10 s, standing.
+// Second, smaller cause: Bullet's split-impulse pass (penetration recovery by a position-only
+// pseudo-velocity) solves the contact rows without friction or joints, so the turn it applies
+// slides the contact points too (4.5e-3 m of foot travel with every penetration split and
+// Bullet's turn ERP 0.1); see BulletOptions::split_impulse_threshold and
+// split_impulse_turn_erp for the figures behind the defaults (-1 mm, turn ERP 0).
+//
 // Joints: btHingeConstraint about z with rbA = the child and rbB = the parent (or the ground
 // body), frames chosen so that its hinge angle is the DESIGN.md joint angle (child angle -
 // parent angle - reference angle): with rbA = parent Bullet's angle has the opposite sign, as
@@ -378,6 +393,7 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
   info.m_numIterations = options_.solver_iterations;
   info.m_splitImpulse = options_.split_impulse ? 1 : 0;
   info.m_splitImpulsePenetrationThreshold = options_.split_impulse_threshold;
+  info.m_splitImpulseTurnErp = options_.split_impulse_turn_erp;
   info.m_erp = options_.joint_erp;     // joints, and contacts resolved without the split
   info.m_erp2 = options_.contact_erp;  // contacts resolved by the split impulse
   info.m_linearSlop = options_.linear_slop;
@@ -524,20 +540,35 @@ void BulletBackend::update_angles() {
 
 void BulletBackend::DoStep(std::span<const double> torques, double dt) {
   World& world = *w_;
+  // The spring torques as angular impulses tau dt, not as applyTorque: Bullet's friction rows
+  // ignore an external torque's effect on the velocity (see BulletOptions::torques_as_impulses;
+  // with applyTorque the humanoid's feet skate 1.1 m and it falls, with impulses a foot moves
+  // 1.4e-5 m in 10 s). The result is the same semi-implicit Euler step that Bullet makes of a
+  // force (velocity first, then the constraint solve, then the positions), now seen by all rows.
+  // applyTorqueImpulse multiplies by the angular factor, as applyTorque does.
+  const bool impulses = options_.torques_as_impulses;
+  auto apply = [&](btRigidBody& body, const btVector3& tau) {
+    if (impulses) {
+      body.applyTorqueImpulse(tau * dt);
+    } else {
+      body.applyTorque(tau);
+    }
+  };
   for (std::size_t j = 0; j < torques.size(); ++j) {
     const btVector3 tau(0.0, 0.0, torques[j]);
     btRigidBody& child = *world.bodies[static_cast<std::size_t>(joint_child_[j])];
-    child.applyTorque(tau);
+    if (!child.isStaticObject()) apply(child, tau);
     if (joint_parent_[j] != kGround) {
       btRigidBody& parent = *world.bodies[static_cast<std::size_t>(joint_parent_[j])];
-      if (!parent.isStaticObject()) parent.applyTorque(-tau);
+      if (!parent.isStaticObject()) apply(parent, -tau);
     }
   }
   for (std::size_t b = 0; b < external_force_.size(); ++b) {
     if (!external_force_[b].isZero()) world.bodies[b]->applyCentralForce(external_force_[b]);
   }
   // maxSubSteps = 0: exactly one internal step of dt, no interpolation; forces are cleared
-  // after it, so the torques above act for this step only.
+  // after it, so the forces above act for this step only. (External forces, unlike torques,
+  // are seen by Bullet's friction rows: m_externalForceImpulse is in every row's velocity.)
   const int steps = world.world->stepSimulation(dt, 0, dt);
   if (steps != 1) throw SimulationError("backend bullet: stepSimulation did not take one step");
   last_dt_ = dt;

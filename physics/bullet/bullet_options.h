@@ -29,8 +29,20 @@ struct BulletOptions {
   bool split_impulse = true;
   // Penetration deeper than this (negative, m) is recovered by the split (position-only)
   // impulse, shallower by Baumgarte in the velocity impulse. Bullet's default is -0.04; 0 always
-  // splits, so penetration recovery never adds velocity (no bounce, less jitter).
-  double split_impulse_threshold = 0.0;
+  // splits. The split pass solves the contact rows alone (no friction rows, no joints), so any
+  // rotation it applies turns a body about its centre of mass and moves its contact points
+  // sideways with nothing to hold them. Measured on the humanoid standing 10 s (k = 800, 8
+  // substeps, spring torques as impulses): threshold 0 with Bullet's turn ERP 0.1 lets a foot
+  // travel 4.5e-3 m; threshold 0 and turn ERP 0, 4.4e-5 m; -0.0005 to -0.04, 1.4e-5 m (its
+  // feet never sink 1 mm, so only Baumgarte acts). A box dropped flat from 0.3 m creeps 4.8e-8 m
+  // at thresholds 0 to -0.001, 7.5e-5 m at -0.002 and 1.4e-3 m (and bounces 3.9 mm) at -0.04:
+  // a deep impact is best recovered by the split. -0.001 takes the best of both.
+  double split_impulse_threshold = -0.001;
+  // Fraction of the split impulse's turn (angular pseudo-velocity) applied to the position
+  // (btContactSolverInfo::m_splitImpulseTurnErp, Bullet's default 0.1). 0: the split pass only
+  // pushes along the contact normals, which on flat ground cannot slide a foot (see above);
+  // the velocity solve, with friction and joints, does the turning.
+  double split_impulse_turn_erp = 0.0;
   double contact_erp = 0.2;  // erp2: fraction of the penetration removed per step (default 0.2)
   double joint_erp = 0.2;    // erp: fraction of joint drift removed per step (default 0.2)
   double linear_slop = 0.0;  // m of penetration tolerated without correction (default 0)
@@ -46,6 +58,17 @@ struct BulletOptions {
   // Linear factor (1,1,0) and angular factor (0,0,1) on every body. Off only to study what the
   // factors do (a z-symmetric scene then stays in the plane by symmetry alone, up to round-off).
   bool planar_factors = true;
+  // How the joint torques reach Bullet. true (the fix of the skating): as angular impulses
+  // tau dt added to the bodies' angular velocities before the step, so that every constraint
+  // row of the step sees the velocity they cause. false: btRigidBody::applyTorque, Bullet's own
+  // external torque, which its solver adds to the velocity (m_externalTorqueImpulse) for the
+  // contact and joint rows but NOT for the friction rows (btSequentialImpulseConstraintSolver::
+  // setupFrictionConstraint takes the body's angular velocity without it, in 3.24 as in
+  // Bullet's master). An ankle torque then turns the foot about its centre of mass and friction
+  // does not resist the sideways motion of the sole that this causes: the feet skate (the
+  // humanoid's feet travel 1.1 m and it falls within 2 s; ENGINES.md's bare program, which also
+  // used applyTorque, measured 1.0-1.8 m). Kept only to reproduce that in bullet_test.cc.
+  bool torques_as_impulses = true;
 };
 
 std::unique_ptr<PhysicsBackend> make_bullet_backend(const BulletOptions& options);

@@ -342,23 +342,58 @@ TEST(BulletHumanoid, StandsTenSecondsUnderItsSprings) {
       "[bullet] humanoid k=800, 10 s: head min %.4f of start, foot travel %.3e m, "
       "probe slip %.3e m, penetration %.3e m, joint separation %.3e m\n",
       r.head_min_fraction, r.foot_travel, r.foot_slip, r.max_penetration, r.joint_separation);
-  if (r.head_min_fraction <= 0.9 || r.foot_travel >= 0.01) {
-    // Measured, not assumed: see SkatingStudy. No Bullet setting tried (solver iterations up to
-    // 400, NNCG, MLCP/Dantzig, split impulse on/off and its threshold, contact and joint ERP,
-    // plane or box ground, multipoint plane contacts, friction directions and caching, joint
-    // warm starting, 32 substeps) keeps the humanoid standing.
-    GTEST_SKIP() << "bullet: the humanoid does not stand: head falls to " << r.head_min_fraction
-                 << " of its start height and a foot slides " << r.foot_travel
-                 << " m in 10 s (bounds 0.9, 0.01 m); the feet skate from the "
-                 << "first step (a light foot between a heavy shin and the ground: Bullet's "
-                 << "sequential-impulse solve of hinge + contact rows leaves the contacts "
-                 << "unconverged); unresolved";
+  // Measured 0.9996, 1.4e-5 m (foot travel), 1.0e-4 m (penetration).
+  EXPECT_GT(r.head_min_fraction, 0.99);
+  EXPECT_LT(r.foot_travel, 5e-4);
+  EXPECT_LT(r.max_penetration, 2e-3);
+}
+
+// The cause of the skating, isolated: a box resting on the ground under a torque well below the
+// one that would tip it (m g w / 2 = 19.6 N m) must not move: the normal forces shift towards
+// one edge and friction holds. With btRigidBody::applyTorque Bullet's friction rows do not see
+// the velocity the torque gives the box, which turns about its centre of mass and slides; with
+// the torque as an impulse (the backend's default) it stays put.
+double resting_box_slide_under_torque(bool torques_as_impulses) {
+  RobotDescription r = scenes::box_scene(0.4, 0.2, 10.0, 1.0);
+  // A 5 kg disc pivoted at the box's centre (it never reaches the ground); the joint's torque
+  // acts on the box and its reaction on the disc, so the box gets a pure torque.
+  const int disc = scenes::add_body(r, "disc", scenes::circle(0.09), 5.0, {0.0, 0.1});
+  scenes::add_joint(r, "axle", disc, 0, {0.0, 0.1});
+  BulletOptions o;
+  o.torques_as_impulses = torques_as_impulses;
+  auto backend = make_bullet_backend(o);
+  const WorldSettings settings = settings_480();
+  backend->reset(r, settings);
+  const double dt = settings.physics_dt();
+  double slide = 0.0;
+  State s;
+  for (int i = 0; i < 2 * 480; ++i) {
+    const double t = i * dt;
+    const std::vector<double> torque = {5.0 * std::sin(2.0 * std::numbers::pi * 2.0 * t)};
+    backend->step(torque, dt);
+    backend->read_state(s);
+    slide = std::max(slide, std::abs(s.bodies[0].x));
   }
+  return slide;
+}
+
+TEST(Bullet, TorqueOnARestingBoxDoesNotSlideIt) {
+  const double as_impulses = resting_box_slide_under_torque(true);
+  const double apply_torque = resting_box_slide_under_torque(false);
+  std::printf(
+      "[bullet] resting box, 5 N m at 2 Hz for 2 s: slides %.3e m with torque impulses, "
+      "%.3e m with applyTorque\n",
+      as_impulses, apply_torque);
+  EXPECT_LT(as_impulses, 1e-6);
+  // Bullet's behaviour, kept as evidence of the cause: if a Bullet release fixes its friction
+  // rows this starts failing, and the impulses can go.
+  EXPECT_GT(apply_torque, 1e-4);
 }
 
 // Localises the skating: with both feet made static bodies (welded to the world) the same
 // springs hold the rest of the humanoid up at Bullet's default 10 iterations, so the hinges,
-// the springs and the planar factors are sound; the fault is in the foot-ground contacts.
+// the springs and the planar factors are sound; the fault is in the foot-ground contacts (their
+// friction rows, blind to applyTorque: see TorqueOnARestingBoxDoesNotSlideIt).
 TEST(BulletHumanoid, StandsWithFeetWelded) {
   RobotDescription robot = humanoid();
   robot.bodies[static_cast<std::size_t>(robot.body_with_role(BodyRole::kLeftFoot))].fixed = true;
@@ -379,14 +414,38 @@ TEST(BulletHumanoid, StandsWithFeetWelded) {
 }
 
 // The skating study: ENGINES.md measured the feet sliding 1.0-1.8 m in 10 s in a bare Bullet
-// program. Each variant changes one knob; the figures are printed for the report.
+// program. Each variant changes one knob from the default; the figures are printed for the
+// report. The cause was the spring torques given with applyTorque (see bullet_options.h).
 TEST(BulletHumanoid, SkatingStudy) {
   struct Variant {
     const char* name;
     BulletOptions options;
   };
   std::vector<Variant> variants;
-  variants.push_back({"default (box ground, split threshold 0)", BulletOptions{}});
+  variants.push_back({"default (box ground, impulses, split -1 mm)", BulletOptions{}});
+  {
+    BulletOptions o;
+    o.torques_as_impulses = false;
+    variants.push_back({"applyTorque (the cause)", o});
+  }
+  {
+    BulletOptions o;
+    o.torques_as_impulses = false;
+    o.split_impulse_threshold = 0.0;
+    o.split_impulse_turn_erp = 0.1;
+    variants.push_back({"applyTorque, split 0, turn ERP 0.1 (before)", o});
+  }
+  {
+    BulletOptions o;
+    o.split_impulse_threshold = 0.0;
+    o.split_impulse_turn_erp = 0.1;
+    variants.push_back({"split threshold 0, turn ERP 0.1", o});
+  }
+  {
+    BulletOptions o;
+    o.split_impulse_threshold = 0.0;
+    variants.push_back({"split threshold 0, turn ERP 0", o});
+  }
   {
     BulletOptions o;
     o.box_ground = false;
