@@ -3,9 +3,13 @@
 //      never cut short) per registered backend, with the paper's 26-74-26 network: the minimum
 //      wall time of --repeats runs, and the real-time factor.
 //   2. One generation (default pool 60, the paper's) evaluated at 1 thread and at all cores:
-//      evaluations per second and the speed-up (read the ratio, not the milliseconds).
+//      evaluations per second and the speed-up (read the ratio, not the milliseconds), and
+//      cpu_used, CPU seconds per wall second: on a shared machine a speed-up below the thread
+//      count with cpu_used as low shows the cores were busy, not that evaluation scales poorly.
 // Usage: evolution_bench [--robot FILE] [--backend NAME|all] [--seconds S] [--pool N]
 //                        [--repeats R] [--threads N]
+#include <sys/resource.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -24,6 +28,14 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// CPU seconds of the whole process (all threads), to tell a busy machine from poor scaling.
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 }  // namespace
@@ -80,20 +92,28 @@ int main(int argc, char** argv) {
     const int all = resolve_threads(threads);
     std::printf("\ngeneration: pool %d on %s, walk stage (full episodes)\n", pool,
                 gen_backend.c_str());
-    std::printf("%-8s %12s %12s %10s\n", "threads", "gen_s", "evals_per_s", "speedup");
+    std::printf("%-8s %12s %12s %10s %10s\n", "threads", "gen_s", "evals_per_s", "speedup",
+                "cpu_used");
     double single = 0.0;
     for (int t : {1, all}) {
       if (t == 1 && single > 0.0) continue;
       PopulationEvaluator evaluator(robot, gen_backend, config, t);
       SimpleEvolution evo(params, evaluator.parameter_count(), 1);
       double best = std::numeric_limits<double>::infinity();
+      double cpu_ratio = 0.0;  // CPU seconds per wall second in the fastest run: the cores we got
       for (int r = 0; r < repeats; ++r) {
         const auto start = Clock::now();
+        const double cpu_start = cpu_seconds();
         evaluator.evaluate(evo.ask(), 60, Stage::kWalk);
-        best = std::min(best, seconds_since(start));
+        const double wall = seconds_since(start);
+        if (wall < best) {
+          best = wall;
+          cpu_ratio = (cpu_seconds() - cpu_start) / wall;
+        }
       }
       if (t == 1) single = best;
-      std::printf("%-8d %12.3f %12.1f %10.2f\n", t, best, pool / best, single / best);
+      std::printf("%-8d %12.3f %12.1f %10.2f %10.2f\n", t, best, pool / best, single / best,
+                  cpu_ratio);
       if (all == 1) break;
     }
   } catch (const std::exception& e) {
