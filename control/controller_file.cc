@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -36,10 +37,9 @@ std::string shape_text(std::span<const int> layers) {
 }
 
 std::string hash_text(std::uint64_t hash) {
-  char buf[19] = "0x";
-  const auto result = std::to_chars(buf + 2, buf + sizeof buf, hash, 16);
-  const std::string digits(buf + 2, result.ptr);
-  return "0x" + std::string(16 - digits.size(), '0') + digits;
+  char buf[19];
+  std::snprintf(buf, sizeof buf, "0x%016llx", static_cast<unsigned long long>(hash));
+  return buf;
 }
 
 // A TOML basic string.
