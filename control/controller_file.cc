@@ -36,6 +36,14 @@ std::string shape_text(std::span<const int> layers) {
   return out + "]";
 }
 
+// 'key', built by appends (GCC 12 warns falsely on "'" + std::string(...)).
+std::string quoted(std::string_view key) {
+  std::string out = "'";
+  out += key;
+  out += '\'';
+  return out;
+}
+
 std::string hash_text(std::uint64_t hash) {
   char buf[19];
   std::snprintf(buf, sizeof buf, "0x%016llx", static_cast<unsigned long long>(hash));
@@ -176,37 +184,37 @@ class Reader {
 
   const toml::node& require(std::string_view key) const {
     const toml::node* node = root_.at_path(key).node();
-    if (node == nullptr) fail(nullptr, "missing key '" + std::string(key) + "'");
+    if (node == nullptr) fail(nullptr, "missing key " + quoted(key));
     return *node;
   }
 
   std::string string(std::string_view key) const {
     const toml::node& node = require(key);
-    if (!node.is_string()) fail(&node, "'" + std::string(key) + "' must be a string");
+    if (!node.is_string()) fail(&node, quoted(key) + " must be a string");
     return node.as_string()->get();
   }
 
   std::int64_t integer(std::string_view key) const {
     const toml::node& node = require(key);
-    if (!node.is_integer()) fail(&node, "'" + std::string(key) + "' must be an integer");
+    if (!node.is_integer()) fail(&node, quoted(key) + " must be an integer");
     return node.as_integer()->get();
   }
 
   bool boolean(std::string_view key) const {
     const toml::node& node = require(key);
-    if (!node.is_boolean()) fail(&node, "'" + std::string(key) + "' must be true or false");
+    if (!node.is_boolean()) fail(&node, quoted(key) + " must be true or false");
     return node.as_boolean()->get();
   }
 
   std::vector<int> sizes(std::string_view key) const {
     const toml::node& node = require(key);
     const toml::array* array = node.as_array();
-    if (array == nullptr) fail(&node, "'" + std::string(key) + "' must be an array of sizes");
+    if (array == nullptr) fail(&node, quoted(key) + " must be an array of sizes");
     std::vector<int> out;
     for (const toml::node& element : *array) {
       const auto* value = element.as_integer();
       if (value == nullptr || value->get() < 1 || value->get() > 1'000'000) {
-        fail(&element, "'" + std::string(key) + "' must hold layer sizes from 1 to 1000000");
+        fail(&element, quoted(key) + " must hold layer sizes from 1 to 1000000");
       }
       out.push_back(static_cast<int>(value->get()));
     }
