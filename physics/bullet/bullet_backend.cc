@@ -146,6 +146,15 @@ std::vector<Vec2> inset_polygon(const std::vector<Vec2>& v, double d) {
   return out;
 }
 
+// Hinge limit parameters (btHingeConstraint::setLimit): softness (Bullet's default), bias 1
+// instead of 0.3 and no relaxation (no bounce at the stop); see engage_stops_early.
+constexpr double kLimitSoftness = 0.9;
+constexpr double kLimitBias = 1.0;
+constexpr double kLimitRelaxation = 0.0;
+// How far inside the current angle a stop engaged early is put, so that Bullet's limit test
+// (strictly past the limit) sees it as reached; it sets a target speed of 1e-9 x 0.8 / dt.
+constexpr double kEarlyStopInset = 1.0e-9;
+
 // The hinge rows one btHingeConstraint can have: 3 linear, 2 angular, 1 limit (or motor).
 constexpr int kHingeRows = 6;
 
@@ -286,6 +295,7 @@ class BulletBackend final : public PhysicsBackend {
 
   btCollisionShape* make_shape(const BodyDesc& body, const WorldSettings& settings);
   void update_angles();
+  void engage_stops_early(double dt);
 
   BulletOptions options_;
   const RobotDescription* robot_ = nullptr;
@@ -295,6 +305,9 @@ class BulletBackend final : public PhysicsBackend {
   std::vector<double> angle_;                    // per body: unwrapped world angle
   std::vector<int> joint_child_, joint_parent_;  // body indices (parent may be kGround)
   std::vector<double> joint_reference_;
+  std::vector<double> joint_lower_, joint_upper_;  // limits (Bullet hinge angles), if limited
+  std::vector<char> joint_limited_;
+  std::vector<char> stop_early_;  // the limit is moved to the current angle for this step
   double last_dt_ = 0.0;
 };
 
@@ -489,6 +502,10 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
   joint_child_.assign(nj, 0);
   joint_parent_.assign(nj, kGround);
   joint_reference_.assign(nj, 0.0);
+  joint_lower_.assign(nj, 0.0);
+  joint_upper_.assign(nj, 0.0);
+  joint_limited_.assign(nj, 0);
+  stop_early_.assign(nj, 0);
   world.hinges.reserve(nj);
   for (std::size_t j = 0; j < nj; ++j) {
     const JointDesc& desc = robot.joints[j];
@@ -519,8 +536,11 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
       // Bias 1 and a stop ERP of 0.8: the limit row only starts once the joint is past its
       // limit, and Bullet's defaults (bias 0.3 x ERP 0.2) leave a pendulum driven by 10x its
       // strength 0.07 rad beyond it.
-      hinge->setLimit(desc.lower, desc.upper, 0.9, 1.0, 0.0);
+      hinge->setLimit(desc.lower, desc.upper, kLimitSoftness, kLimitBias, kLimitRelaxation);
       hinge->setParam(BT_CONSTRAINT_STOP_ERP, 0.8);
+      joint_lower_[j] = desc.lower;
+      joint_upper_[j] = desc.upper;
+      joint_limited_[j] = 1;
     }
     dw.addConstraint(hinge.get(), false);
     world.hinges.push_back(std::move(hinge));
@@ -546,6 +566,7 @@ void BulletBackend::DoStep(std::span<const double> torques, double dt) {
   // 1.4e-5 m in 10 s). The result is the same semi-implicit Euler step that Bullet makes of a
   // force (velocity first, then the constraint solve, then the positions), now seen by all rows.
   // applyTorqueImpulse multiplies by the angular factor, as applyTorque does.
+  engage_stops_early(dt);
   const bool impulses = options_.torques_as_impulses;
   auto apply = [&](btRigidBody& body, const btVector3& tau) {
     if (impulses) {
@@ -573,6 +594,41 @@ void BulletBackend::DoStep(std::span<const double> torques, double dt) {
   if (steps != 1) throw SimulationError("backend bullet: stepSimulation did not take one step");
   last_dt_ = dt;
   update_angles();
+  for (std::size_t j = 0; j < stop_early_.size(); ++j) {
+    if (!stop_early_[j]) continue;
+    world.hinges[j]->setLimit(joint_lower_[j], joint_upper_[j], kLimitSoftness, kLimitBias,
+                              kLimitRelaxation);
+    stop_early_[j] = 0;
+  }
+}
+
+// Bullet's hinge limit engages only once the joint is past it (btAngularLimit::test), so a
+// joint that reaches its limit fast overshoots by up to rate dt in that step (0.026 rad
+// measured on the conformance pendulum under 300 N m at 1/480 s, bound 0.02). As in the ODE
+// backend: when the joint would pass a limit within this step (at its rate before this step's
+// torque), the limit is moved to the current angle for this step only: it engages now and
+// ends the motion towards it, short of the limit by less than rate dt; the next steps close
+// the rest (the torque then overshoots by at most torque dt^2 / I, which the limit removes).
+void BulletBackend::engage_stops_early(double dt) {
+  for (std::size_t j = 0; j < joint_limited_.size(); ++j) {
+    if (!joint_limited_[j]) continue;
+    btHingeConstraint& hinge = *w_->hinges[j];
+    const auto c = static_cast<std::size_t>(joint_child_[j]);
+    double rate = w_->bodies[c]->getAngularVelocity().z();
+    if (joint_parent_[j] != kGround) {
+      rate -= w_->bodies[static_cast<std::size_t>(joint_parent_[j])]->getAngularVelocity().z();
+    }
+    const double angle = hinge.getHingeAngle();
+    const double next = angle + rate * dt;
+    const double lo = joint_lower_[j], hi = joint_upper_[j];
+    if (angle < hi && next > hi && angle >= lo) {
+      hinge.setLimit(lo, angle - kEarlyStopInset, kLimitSoftness, kLimitBias, kLimitRelaxation);
+      stop_early_[j] = 1;
+    } else if (angle > lo && next < lo && angle <= hi) {
+      hinge.setLimit(angle + kEarlyStopInset, hi, kLimitSoftness, kLimitBias, kLimitRelaxation);
+      stop_early_[j] = 1;
+    }
+  }
 }
 
 void BulletBackend::DoReadJoints(std::span<JointState> out) const {
