@@ -108,6 +108,21 @@ Result finish(pid_t pid, const fs::path& io) {
   return r;
 }
 
+// Waits until `log` has at least `n` rows. False if the process ended first, or after 2 min.
+bool wait_for_rows(pid_t pid, const fs::path& log, int n) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (fs::exists(log) && rows(log) >= n) return true;
+    siginfo_t info{};
+    if (waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+        info.si_pid == pid) {
+      return false;  // ended (not reaped: finish() does that)
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
 Result evolve(const std::vector<std::string>& args, const fs::path& io) {
   return finish(start(args, io), io);
 }
@@ -289,11 +304,7 @@ TEST_F(EvolveProgram, KilledAndResumedEndsIdenticalToUninterrupted) {
 
   const fs::path out = root_ / "killed";
   const pid_t pid = start(args(out, more), root_);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (std::chrono::steady_clock::now() < deadline &&
-         !(fs::exists(out / "log.csv") && rows(out / "log.csv") >= 5)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
+  EXPECT_TRUE(wait_for_rows(pid, out / "log.csv", 5));
   ::kill(pid, SIGKILL);
   const Result killed = finish(pid, root_);
   ASSERT_EQ(killed.code, 128 + SIGKILL) << "the run ended before it could be killed";
@@ -317,9 +328,7 @@ TEST_F(EvolveProgram, InterruptStopsAfterAGenerationAndResumes) {
   ASSERT_EQ(evolve(args(root_ / "whole", more), root_).code, 0);
   const fs::path out = root_ / "interrupted";
   const pid_t pid = start(args(out, more), root_);
-  while (!(fs::exists(out / "log.csv") && rows(out / "log.csv") >= 3)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
+  EXPECT_TRUE(wait_for_rows(pid, out / "log.csv", 3));
   ::kill(pid, SIGINT);
   const Result r = finish(pid, root_);
   if (r.code == 0) GTEST_SKIP() << "the run finished before the interrupt arrived";
