@@ -26,6 +26,7 @@ find_package(box2d REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 # Bullet: the float64 build (see physics/bullet/bullet_backend.cc for why).
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # render draws its frames with it
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)

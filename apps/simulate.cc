@@ -2,6 +2,7 @@
 // and reports where every body ended up (a table, or one JSON object with --json).
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <optional>
@@ -9,6 +10,7 @@
 #include <toml++/toml.h>
 
 #include "apps/cli.h"
+#include "apps/viz/trajectory.h"
 #include "control/controller.h"
 #include "control/controller_file.h"
 #include "physics/registry.h"
@@ -29,23 +31,22 @@ struct Options {
   bool json = false;
 };
 
-void write_trajectory_header(std::ostringstream& out, const RobotDescription& robot) {
-  out << "t";
-  for (const BodyDesc& b : robot.bodies) {
-    for (const char* field : {"x", "y", "angle", "vx", "vy", "omega"}) {
-      out << ',' << b.name << '.' << field;
-    }
-  }
-  out << '\n';
+// The trajectory file (format in apps/TRAJECTORY.md): what render needs to draw the episode.
+void write_trajectory_header(std::ostringstream& out, const Options& o,
+                             const RobotDescription& robot, const WorldSettings& settings) {
+  TrajectoryInfo info;
+  info.robot = std::filesystem::absolute(o.robot);
+  info.robot_hash = robot.hash;
+  info.backend = o.backend;
+  info.control_dt = settings.control_dt;
+  info.anchoring = settings.anchoring.enabled;
+  info.ground_height = settings.ground_height;
+  gaitlab::write_trajectory_header(out, info, robot);
 }
 
-void write_trajectory_row(std::ostringstream& out, const State& state) {
-  out << state.time;
-  for (const BodyState& s : state.bodies) {
-    out << ',' << s.x << ',' << s.y << ',' << s.angle << ',' << s.vx << ',' << s.vy << ','
-        << s.omega;
-  }
-  out << '\n';
+void write_trajectory_row(std::ostringstream& out, const RobotDescription& robot,
+                          const State& state) {
+  gaitlab::write_trajectory_row(out, robot, state);
 }
 
 void print_json(const Options& o, const RobotDescription& robot, const Simulation& sim,
@@ -104,15 +105,15 @@ void run(const Options& o) {
   std::ostringstream trajectory;
   trajectory << std::setprecision(9);
   if (!o.trajectory.empty()) {
-    write_trajectory_header(trajectory, robot);
-    write_trajectory_row(trajectory, sim.state());
+    write_trajectory_header(trajectory, o, robot, settings);
+    write_trajectory_row(trajectory, robot, sim.state());
   }
 
   const auto start = std::chrono::steady_clock::now();
   for (long i = 0; i < steps; ++i) {
     if (controller) controller->act(sim.state(), sim.springs());
     sim.step();
-    if (!o.trajectory.empty()) write_trajectory_row(trajectory, sim.state());
+    if (!o.trajectory.empty()) write_trajectory_row(trajectory, robot, sim.state());
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

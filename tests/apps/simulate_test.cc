@@ -69,10 +69,16 @@ TEST(Simulate, WritesTheTrajectoryOfEveryControlStep) {
                               "--seconds", "0.5", "--trajectory", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(out);
-  std::string header;
+  // apps/TRAJECTORY.md: what the episode was, then the columns.
+  std::string info, header;
+  std::getline(in, info);
+  EXPECT_EQ(info.rfind("# gaitlab trajectory 1 robot=" + kHumanoid + " hash=0x", 0), 0u) << info;
+  EXPECT_NE(info.find(" backend=box2d control_dt="), std::string::npos) << info;
+  EXPECT_NE(info.find(" anchoring=off"), std::string::npos) << info;
   std::getline(in, header);
-  EXPECT_EQ(header.rfind("t,", 0), 0u);
-  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 14 * 6);
+  EXPECT_EQ(header.rfind("t,foot_l.x,", 0), 0u);
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 14 * 6 + 2);  // + contacts, anchors
+  EXPECT_TRUE(header.ends_with(",contacts,anchors")) << header;
   int rows = 0;
   for (std::string line; std::getline(in, line);) ++rows;
   EXPECT_EQ(rows, 31);  // the initial state and 30 control steps of 1/60 s

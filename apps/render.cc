@@ -1,0 +1,118 @@
+// render: draws a robot as it moved, frame by frame, into an animated GIF, an MP4 or a PNG
+// filmstrip; from a trajectory file (simulate --trajectory), or by simulating a robot, passive
+// or driven by a controller, on one backend or on every backend side by side.
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "apps/cli.h"
+#include "apps/viz/movie.h"
+#include "apps/viz/trajectory.h"
+#include "control/controller_file.h"
+#include "physics/registry.h"
+#include "robots/loader.h"
+
+namespace gaitlab {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Options {
+  std::vector<std::string> trajectories;
+  std::string robot;
+  std::string controller;
+  std::string backend;
+  double seconds = 0.0;
+  bool anchoring = false;
+  std::string out;
+  MovieOptions movie;
+};
+
+void run(const Options& o) {
+  const fs::path out_dir = fs::path(o.out).parent_path();
+  if (!out_dir.empty() && !fs::is_directory(out_dir)) {
+    throw std::runtime_error("--out: directory " + out_dir.string() + " does not exist");
+  }
+  std::vector<Track> tracks;
+  if (!o.trajectories.empty()) {
+    for (const std::string& file : o.trajectories) {
+      tracks.push_back(track_from_trajectory(read_trajectory(file)));
+    }
+  } else {
+    const RobotDescription robot = load_robot(o.robot);
+    WorldSettings settings = with_defaults(WorldSettings{}, robot.world);
+    settings.anchoring.enabled = o.anchoring;
+    std::optional<ControllerFile> controller;
+    if (!o.controller.empty()) controller = load_controller(o.controller, robot);
+    const std::vector<std::string> backends =
+        o.backend == "all" ? backend_names() : std::vector<std::string>{o.backend};
+    for (const std::string& backend : backends) {
+      tracks.push_back(
+          record_track(robot, settings, backend, controller ? &*controller : nullptr, o.seconds));
+    }
+  }
+  render_movie(tracks, o.movie, o.out);
+}
+
+}  // namespace
+}  // namespace gaitlab
+
+int main(int argc, char** argv) {
+  using namespace gaitlab;
+  Options o;
+  CLI::App app{
+      "Draw a robot as it moved, frame by frame, as an animated GIF, an MP4 or a PNG "
+      "filmstrip: from trajectory files (simulate --trajectory), or by simulating a "
+      "robot, passive or with a controller, on one backend or on all of them side by "
+      "side.",
+      "render"};
+  CLI::Option* trajectory =
+      app.add_option("--trajectory", o.trajectories,
+                     "Trajectory file(s) written by simulate --trajectory; several are drawn "
+                     "side by side")
+          ->check(CLI::ExistingFile);
+  CLI::Option* robot = app.add_option("--robot", o.robot, "Robot or scene file (TOML) to simulate")
+                           ->check(CLI::ExistingFile);
+  CLI::Option* controller =
+      app.add_option("--controller", o.controller,
+                     "Controller file (from evolve); without it the robot is passive")
+          ->check(CLI::ExistingFile);
+  CLI::Option* backend = add_backend_option(app, o.backend, true)->required(false);
+  CLI::Option* seconds = app.add_option("--seconds", o.seconds, "Simulated time in seconds")
+                             ->check(CLI::PositiveNumber);
+  CLI::Option* anchoring = add_anchoring_option(app, o.anchoring);
+  app.add_option("--out", o.out, "Output file: .gif, .mp4 or .png (a filmstrip)")
+      ->required()
+      ->check(CLI::Validator(
+          [](std::string& path) -> std::string {
+            if (output_kind(path)) return "";
+            return "unknown output extension '" + fs::path(path).extension().string() +
+                   "' (expected .gif, .mp4 or .png)";
+          },
+          "FILE.gif|.mp4|.png"));
+  app.add_option("--fps", o.movie.fps,
+                 "Frames per second of a video (default: the control rate, 60, or 50 for a "
+                 "GIF, the most a GIF can show; lower values subsample)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--width", o.movie.panel_width, "Width of one panel in pixels (default 640)")
+      ->check(CLI::Range(16, 8192));
+  app.add_option("--height", o.movie.panel_height, "Height of a panel in pixels (default 360)")
+      ->check(CLI::Range(16, 8192));
+  app.add_option("--frames", o.movie.filmstrip_frames,
+                 "PNG filmstrip: frames per episode, evenly spaced (default 6)")
+      ->check(CLI::Range(1, 100));
+  for (CLI::Option* opt : {robot, controller, backend, seconds, anchoring}) {
+    trajectory->excludes(opt);
+  }
+  controller->needs(robot);
+  robot->needs(backend);
+  robot->needs(seconds);
+  backend->needs(robot);
+  app.callback([&] {
+    if (o.trajectories.empty() && o.robot.empty()) {
+      throw CLI::RequiredError("--trajectory FILE, or --robot FILE --backend NAME --seconds T,");
+    }
+  });
+  return run_program(app, argc, argv, [&] { run(o); });
+}
