@@ -1,0 +1,176 @@
+// The throughput scene on bare Bullet 3.24 (float64), built as physics/bullet/bullet_backend.cc
+// builds it with its default options: btDiscreteDynamicsWorld with the stock sequential-impulse
+// solver (10 iterations, split impulse with threshold 0, erp 0.2, erp2 0.2, warm starting,
+// SIMD), a thick static box ground with polyhedral features, each body at its centre of mass
+// with a btBoxShape of slab_depth (2 mm margin, polyhedral features), an isotropic inertia, the
+// planar factors, no deactivation, no implicit gyroscopic force; hinges rbA = child, rbB =
+// parent with limits (softness 0.9, bias 0.3, relaxation 0); one internal step of dt per call.
+// Friction: the backend sets each contact's friction to mix_friction; here the ground carries
+// friction 1 and each body the mixed value, so Bullet's own product gives the same number.
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+#include "benchmarks/raw_loops.h"
+
+namespace gaitlab::bench {
+
+namespace {
+btVector3 v3(Vec2 v) {
+  return btVector3(v.x, v.y, 0.0);
+}
+btTransform planar(Vec2 p, double angle) {
+  btTransform t;
+  t.setIdentity();
+  t.setOrigin(v3(p));
+  t.setRotation(btQuaternion(btVector3(0, 0, 1), angle));
+  return t;
+}
+}  // namespace
+
+RawRun raw_bullet(const RobotDescription& robot, const WorldSettings& settings,
+                  std::span<const SpringCommand> schedule, int control_steps) {
+  check_raw_supported(robot);
+  constexpr int kGround = 1, kRobot = 2;
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher(&config);
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
+  world.setGravity(v3(settings.gravity));
+  btContactSolverInfo& info = world.getSolverInfo();
+  info.m_numIterations = 10;
+  info.m_splitImpulse = 1;
+  info.m_splitImpulsePenetrationThreshold = 0.0;
+  info.m_erp = 0.2;
+  info.m_erp2 = 0.2;
+  info.m_linearSlop = 0.0;
+  info.m_restitutionVelocityThreshold = settings.restitution_threshold;
+  info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD;
+
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  std::vector<std::unique_ptr<btHingeConstraint>> hinges;
+
+  auto* gbox = new btBoxShape(btVector3(1000.0, 1.0, std::max(settings.slab_depth, 1.0)));
+  gbox->initializePolyhedralFeatures();
+  shapes.emplace_back(gbox);
+  btRigidBody::btRigidBodyConstructionInfo gci(0.0, nullptr, gbox);
+  gci.m_startWorldTransform = planar({0.0, settings.ground_height - 1.0}, 0.0);
+  auto ground = std::make_unique<btRigidBody>(gci);
+  ground->setFriction(1.0);
+  ground->setRestitution(1.0);  // the product with the body's mixed value is that value
+  world.addRigidBody(ground.get(), kGround, kRobot);
+
+  const double half_depth = 0.5 * settings.slab_depth;
+  for (const BodyDesc& d : robot.bodies) {
+    const Vec2 h = d.shape.half_extents;
+    auto* box = new btBoxShape(btVector3(h.x, h.y, half_depth));
+    box->setMargin(std::min(0.002, 0.25 * std::min({h.x, h.y, half_depth})));
+    box->initializePolyhedralFeatures();
+    shapes.emplace_back(box);
+    const double I = d.mass.inertia;
+    btRigidBody::btRigidBodyConstructionInfo ci(d.mass.mass, nullptr, box, btVector3(I, I, I));
+    ci.m_startWorldTransform = planar(to_world(d.mass.center, d.position, d.angle), d.angle);
+    ci.m_friction = mix_friction(d.friction, settings.ground_friction);
+    ci.m_restitution = mix_restitution(d.restitution, settings.ground_restitution);
+    auto body = std::make_unique<btRigidBody>(ci);
+    body->setActivationState(DISABLE_DEACTIVATION);
+    body->setFlags(body->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
+    body->setLinearFactor(btVector3(1, 1, 0));
+    body->setAngularFactor(btVector3(0, 0, 1));
+    world.addRigidBody(body.get(), kRobot, kGround);
+    bodies.push_back(std::move(body));
+  }
+
+  struct Hinge {
+    btHingeConstraint* hinge;
+    btRigidBody* parent;  // nullptr: the ground
+    btRigidBody* child;
+    int parent_index;  // -1: the ground
+    int child_index;
+    double reference;
+    double max_torque;
+  };
+  std::vector<Hinge> joints;
+  for (const JointDesc& j : robot.joints) {
+    btRigidBody& child = *bodies[static_cast<std::size_t>(j.child)];
+    btTransform fc;
+    fc.setIdentity();
+    fc.setOrigin(v3(j.local_anchor_child - robot.bodies[j.child].mass.center));
+    btRigidBody* parent = ground.get();
+    btTransform fp;
+    if (j.parent == kGround) {
+      fp = ground->getCenterOfMassTransform().inverse() *
+           planar(j.local_anchor_parent, j.reference_angle);
+    } else {
+      parent = bodies[static_cast<std::size_t>(j.parent)].get();
+      fp = planar(j.local_anchor_parent - robot.bodies[j.parent].mass.center, j.reference_angle);
+    }
+    auto hinge = std::make_unique<btHingeConstraint>(child, *parent, fc, fp, false);
+    if (j.limited) {
+      hinge->setLimit(j.lower, j.upper, 0.9, 1.0, 0.0);
+      hinge->setParam(BT_CONSTRAINT_STOP_ERP, 0.8);
+    }
+    world.addConstraint(hinge.get(), false);
+    joints.push_back({hinge.get(), j.parent == kGround ? nullptr : parent, &child, j.parent,
+                      j.child, j.reference_angle, j.max_torque});
+    hinges.push_back(std::move(hinge));
+  }
+
+  // Joint angles from the bodies' unwrapped angles, as the backend reads them: getHingeAngle()
+  // wraps at +-pi, inside the shoulders' range (up to 180 degrees), and a spring fed a wrapped
+  // angle throws the body about.
+  std::vector<double> angle;
+  for (const BodyDesc& d : robot.bodies) angle.push_back(d.angle);
+  const auto update_angles = [&] {
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      const btMatrix3x3& r = bodies[b]->getCenterOfMassTransform().getBasis();
+      angle[b] += std::remainder(std::atan2(r[1][0], r[0][0]) - angle[b], 2.0 * std::numbers::pi);
+    }
+  };
+
+  const std::size_t nj = joints.size();
+  const double dt = settings.physics_dt();
+  const double c = settings.spring_damping;
+  const auto control_step = [&](int i) {
+    const SpringCommand* springs = schedule.data() + static_cast<std::size_t>(i) * nj;
+    for (int sub = 0; sub < settings.substeps; ++sub) {
+      for (std::size_t j = 0; j < nj; ++j) {
+        const Hinge& h = joints[j];
+        const double parent_a = h.parent_index >= 0 ? angle[h.parent_index] : 0.0;
+        const double a = angle[h.child_index] - parent_a - h.reference;
+        const double parent_w = h.parent != nullptr ? h.parent->getAngularVelocity().z() : 0.0;
+        const double w = h.child->getAngularVelocity().z() - parent_w;
+        const double spring = springs[j].stiffness * (springs[j].rest - a) - c * w;
+        const btVector3 tau(0, 0, std::clamp(spring, -h.max_torque, h.max_torque));
+        h.child->applyTorque(tau);
+        if (h.parent != nullptr) h.parent->applyTorque(-tau);
+      }
+      world.stepSimulation(dt, 0, dt);
+      update_angles();
+    }
+  };
+
+  control_step(0);
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 1; i < control_steps; ++i) control_step(i);
+  RawRun out;
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.timed_steps = static_cast<long>(control_steps - 1) * settings.substeps;
+  for (const auto& b : bodies) {
+    const btVector3 p = b->getCenterOfMassPosition();
+    out.com.push_back({p.x(), p.y()});
+  }
+
+  for (auto& h : hinges) world.removeConstraint(h.get());
+  for (auto& b : bodies) world.removeRigidBody(b.get());
+  world.removeRigidBody(ground.get());
+  return out;
+}
+
+}  // namespace gaitlab::bench

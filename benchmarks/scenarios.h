@@ -1,0 +1,128 @@
+// The standard scenarios of the artefact study, shared by bench-physics and the tests: each
+// runs on any registered backend, with foot anchoring off or on, and returns one RunResult
+// (the row of bench-physics' table, JSON and CSV).
+//
+//   drop        the humanoid, lifted 0.3 m, falls passively (zero springs, joint damping only):
+//               settling time, rebound, bounce, penetration
+//   stand       the humanoid held by its springs (k = joint max_stiffness, rest 0), 10 s:
+//               foot bounce, contact events, slip, whether it stays up
+//   push        the same with 150 N horizontal on the upper torso from t = 1 s to 2 s, 6 s:
+//               slip, fall or not
+//   slide       a 1 kg box under gravity tilted by 40 degrees, mu = 0.5, 2 s: distance against
+//               the analytic g (sin a - mu cos a) t^2 / 2
+//   pendulum    a 1 m rod released horizontal from a ground pivot, 10 s: period against the
+//               exact large-amplitude period, energy drift
+//   gait        the open-loop walking pattern of gait_pattern(), or a controller file, 10 s:
+//               distance, time upright, falls, slip per step
+//   throughput  random springs every control step (fixed seed), 40 s: physics steps per second
+//               through gaitlab and through a bare loop over the engine's own API
+//               (benchmarks/raw_loops.h) in the same run; overhead = raw / gaitlab
+//
+// "steps" are physics substeps (settings.physics_dt() each) everywhere.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "physics/simulation.h"
+#include "robots/description.h"
+
+namespace gaitlab::bench {
+
+// A metric's value, or nothing where it does not apply (null in JSON, empty in CSV).
+using Metric = std::optional<double>;
+
+// The keys every row carries, in this order (the bench-physics contract), before the
+// scenario's own.
+const std::vector<std::string>& standard_metric_keys();
+
+// One control step of an episode, for plots.
+struct TracePoint {
+  double t = 0.0;
+  double foot_x = 0.0;  // left foot's centre of mass x minus its start, m
+  double foot_y = 0.0;  // left foot's lowest point above the ground, m
+  double head_y = 0.0;  // head's y, m
+  double angle = 0.0;   // the first joint's angle, rad (the pendulum's)
+};
+
+struct ScenarioOptions {
+  double seconds = 0.0;  // > 0: replaces every scenario's own duration (tests use it)
+  int repeats = 3;       // throughput: timed runs of each loop; the minimum time is kept
+  std::filesystem::path robot = default_robot_path();  // the humanoid
+  std::filesystem::path controller;  // gait: replay this controller instead of the pattern
+  std::uint64_t seed = 1;            // throughput: the random springs
+
+  static std::filesystem::path default_robot_path();
+};
+
+struct RunResult {
+  std::string backend;
+  std::string scenario;
+  bool anchoring = false;
+  std::string skipped;    // not empty: the row was not run, and this is why
+  double timestep = 0.0;  // physics step, s
+  int substeps = 0;       // physics steps per control step
+  double seconds = 0.0;   // simulated
+  long steps = 0;         // physics steps timed
+  double wall_s = 0.0;    // throughput: the fastest of the repeats; otherwise the episode loop
+  double steps_per_s = 0.0;
+  std::vector<std::pair<std::string, Metric>> metrics;  // standard keys first
+  std::string summary;                                  // a few words for the table
+  std::vector<TracePoint> trace;
+
+  Metric metric(std::string_view key) const;  // nothing if absent or null
+};
+
+struct ScenarioInfo {
+  std::string name;
+  std::string what;
+};
+// Every scenario, in the order bench-physics runs them.
+const std::vector<ScenarioInfo>& scenarios();
+bool is_scenario(std::string_view name);
+
+// Runs one scenario. Anchoring on a backend without Capabilities::foot_anchoring gives a row
+// with `skipped` set. Throws std::invalid_argument for an unknown scenario or backend, and
+// whatever loading the robot or controller throws; a physics blow-up is a result (metric
+// blew_up = 1), not an exception.
+RunResult run_scenario(std::string_view scenario, std::string_view backend, bool anchoring,
+                       const ScenarioOptions& options);
+
+// The open-loop gait (scenario gait without a controller): f = 1 Hz, phase p = 2 pi f t, the
+// right leg half a cycle behind the left (p + pi), amplitudes ramped in linearly over the first
+// second; every joint's spring has k = max_stiffness; rest angles (rad, DESIGN.md's signs):
+//   hip       0.20 sin p                 (flexion forward, extension back)
+//   knee     -0.40 max(0, cos p)         (flexes while the hip swings forward)
+//   ankle     0.05 + 0.10 max(0, cos p) - 0.05 max(0, -cos p)
+//             (a slight forward lean; toes up in swing, push-off in stance)
+//   shoulder -0.30 sin p (against the same side's hip), elbow 0.30, waist -0.05, neck, head 0
+// It has no feedback: on every engine it takes a few steps and falls within about 2 s (of the
+// variants tried, this one stayed up longest on Box2D). What it measures is how the engines
+// differ under the same open-loop drive, not walking. Throws std::invalid_argument naming a
+// joint the robot lacks.
+struct GaitPattern {
+  double frequency = 1.0;  // Hz
+  double hip = 0.20;
+  double knee = 0.40;
+  double ankle_lean = 0.05;
+  double ankle_swing = 0.10;
+  double ankle_push = 0.05;
+  double shoulder = 0.30;
+  double elbow = 0.30;
+  double waist = -0.05;
+  double ramp_s = 1.0;
+};
+void gait_pattern(const RobotDescription& robot, double t, std::span<SpringCommand> springs,
+                  const GaitPattern& pattern = {});
+
+// The scenes, as RobotDescription values (the same as tests/data/box.toml, pendulum.toml).
+RobotDescription slide_box();
+RobotDescription pendulum_rod();
+
+}  // namespace gaitlab::bench

@@ -1,0 +1,92 @@
+// The scenario library directly: analytic answers and the shape of a row.
+#include "benchmarks/scenarios.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "physics/registry.h"
+
+namespace gaitlab::bench {
+namespace {
+
+class ScenarioOnBackend : public ::testing::TestWithParam<std::string> {};
+
+// The check: the box under tilted gravity slides g (sin a - mu cos a) t^2 / 2 within 5%
+// on every backend (measured 0.10% on all three over 2 s).
+TEST_P(ScenarioOnBackend, SlideMatchesTheAnalyticDistance) {
+  ScenarioOptions o;
+  o.seconds = 1.0;
+  const RunResult r = run_scenario("slide", GetParam(), false, o);
+  ASSERT_TRUE(r.skipped.empty()) << r.skipped;
+  const Metric distance = r.metric("distance_m"), analytic = r.metric("analytic_m");
+  ASSERT_TRUE(distance && analytic);
+  EXPECT_GT(*analytic, 1.0);  // 0.5 * 9.81 * (sin 40 - 0.5 cos 40) = 1.27 m in 1 s
+  EXPECT_NEAR(*distance, *analytic, 0.05 * *analytic);
+  EXPECT_NEAR(*r.metric("relative_error"), (*distance - *analytic) / *analytic, 1e-12);
+}
+
+// A passive rod conserves energy to within a few per cent and swings with the exact
+// large-amplitude period (measured: ode, bullet 0.01%; box2d 1.6% short, -3.4% energy in 10 s).
+TEST_P(ScenarioOnBackend, PendulumPeriodAndEnergy) {
+  ScenarioOptions o;
+  o.seconds = 4.5;  // two full periods of 1.93 s
+  const RunResult r = run_scenario("pendulum", GetParam(), false, o);
+  ASSERT_TRUE(r.metric("period_s")) << r.summary;
+  EXPECT_NEAR(*r.metric("analytic_period_s"), 1.9337, 1e-3);
+  EXPECT_NEAR(*r.metric("period_s"), *r.metric("analytic_period_s"), 0.03 * 1.9337);
+  ASSERT_TRUE(r.metric("energy_drift"));
+  EXPECT_LT(std::abs(*r.metric("energy_drift")), 0.05);
+  EXPECT_FALSE(r.metric("foot_slip_m"));  // no feet: does not apply
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, ScenarioOnBackend, ::testing::ValuesIn(backend_names()),
+                         [](const auto& p) { return p.param; });
+
+TEST(Scenarios, EveryRowCarriesTheStandardKeysFirst) {
+  ScenarioOptions o;
+  o.seconds = 0.2;
+  const RunResult r = run_scenario("stand", "box2d", false, o);
+  const auto& keys = standard_metric_keys();
+  ASSERT_GE(r.metrics.size(), keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) EXPECT_EQ(r.metrics[i].first, keys[i]);
+  EXPECT_TRUE(r.metric("foot_slip_m"));
+  EXPECT_FALSE(r.metric("energy_drift"));  // a driven scene: does not apply
+  EXPECT_EQ(r.steps, 12L * r.substeps);    // 0.2 s of 1/60 s control steps
+}
+
+TEST(Scenarios, AnchoringWithoutTheCapabilityIsASkippedRow) {
+  for (const std::string& backend : backend_names()) {
+    if (make_backend(backend)->capabilities().foot_anchoring) continue;
+    ScenarioOptions o;
+    o.seconds = 0.1;
+    const RunResult r = run_scenario("stand", backend, true, o);
+    EXPECT_NE(r.skipped.find("no foot anchoring"), std::string::npos) << backend;
+    EXPECT_EQ(r.steps, 0);
+  }
+}
+
+TEST(Scenarios, UnknownScenarioNamesTheKnownOnes) {
+  try {
+    run_scenario("hop", "box2d", false, {});
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown scenario 'hop' (known: drop, stand"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// The bare Box2D loop builds the very scene the backend builds: same bits at the end.
+TEST(Scenarios, ThroughputBareBox2dLoopReproducesGaitlab) {
+  ScenarioOptions o;
+  o.seconds = 1.0;
+  o.repeats = 1;
+  const RunResult r = run_scenario("throughput", "box2d", false, o);
+  ASSERT_TRUE(r.metric("raw_steps_per_s")) << r.summary;
+  EXPECT_GT(*r.metric("overhead"), 0.0);
+  EXPECT_EQ(*r.metric("raw_final_com_diff_m"), 0.0);
+}
+
+}  // namespace
+}  // namespace gaitlab::bench
