@@ -41,7 +41,9 @@
 // Bullet converts the contacts into constraint rows. Infinite friction becomes kLargeFriction.
 // Restitution applies only above WorldSettings::restitution_threshold of approach speed (1 m/s
 // by default, Box2D's; set as btContactSolverInfo::m_restitutionVelocityThreshold, whose own
-// default is 0.2 m/s).
+// default is 0.2 m/s). A bounce off a contact found at a positive distance is not slowed by
+// Bullet's speculative term (PlanarSolver::bounce_without_speculation): the conformance ball
+// (e = 0.5, 1 m) rebounded 0.074 m with it, 0.253 m without (analytic 0.25 m).
 //
 // Joint torques (the cause of the foot skating that ENGINES.md left open): they are given to
 // Bullet as angular impulses tau dt before each step, not with btRigidBody::applyTorque. Bullet
@@ -158,15 +160,17 @@ constexpr double kEarlyStopInset = 1.0e-9;
 // The hinge rows one btHingeConstraint can have: 3 linear, 2 angular, 1 limit (or motor).
 constexpr int kHingeRows = 6;
 
-// Bullet's sequential-impulse solver with two changes, both made where Bullet turns contacts and
-// joints into solver rows:
+// Bullet's sequential-impulse solver with three changes, all made where Bullet turns contacts
+// and joints into solver rows:
 // - each contact's friction and restitution become the mixed values (stored on the robot
 //   body's btCollisionObject); Bullet would use the product of the two bodies', clamped at 10;
+// - a contact that bounces gets its full restitution velocity (bounce_without_speculation);
 // - optionally (BulletOptions::joint_warmstarting_factor, off by default), joint rows are
 //   warm-started from the impulses of the previous step, as contact rows already are; Bullet
-//   starts every joint row at zero impulse. Tried against the foot skating: it carries the
-//   weight (the stored ankle impulse is the shin's weight times dt) but does not stop the
-//   skating, so it stays off and Bullet's own behaviour is what is measured.
+//   starts every joint row at zero impulse. Tried against the foot skating (before its cause
+//   was found): it carries the weight (the stored ankle impulse is the shin's weight times dt)
+//   but did not stop the skating, so it stays off and Bullet's own behaviour is what is
+//   measured.
 template <class Base>
 class PlanarSolver final : public Base {
  public:
@@ -189,7 +193,55 @@ class PlanarSolver final : public Base {
         point.m_combinedRestitution = robot->getRestitution();
       }
     }
+    const int first = this->m_tmpSolverContactConstraintPool.size();
     Base::convertContacts(manifolds, count, info);
+    for (int r = first; r < this->m_tmpSolverContactConstraintPool.size(); ++r) {
+      bounce_without_speculation(this->m_tmpSolverContactConstraintPool[r], info);
+    }
+  }
+
+  // Bullet makes contacts as soon as the bodies are within the contact threshold, and for a
+  // contact at a positive distance d it sets the row's target velocity to (restitution
+  // velocity) - d / dt, so that a body reaches the surface at the end of the step. With a
+  // bounce that is wrong twice: a ball d above the ground at the start of the step rebounds
+  // d / dt slower than e v (measured: 1.18 m/s instead of 2.21 m/s from a 1 m drop, e = 0.5, d =
+  // 2.1 mm at 1/480 s; rebound 0.074 m instead of 0.25 m), and one further than v dt away is
+  // slowed before it arrives, and then bounces off the lower speed. Here, for a contact whose
+  // restitution applies (Bullet's own test: approach faster than the threshold): if the body
+  // reaches the surface within this step (d <= v dt) the -d/dt is taken out, so it rebounds at
+  // e v from where it is (at most v dt above the surface: one step's travel); otherwise the
+  // restitution is taken out, so the row only stops the body from passing the surface, as a
+  // contact without restitution would.
+  void bounce_without_speculation(btSolverConstraint& row, const btContactSolverInfo& info) {
+    auto* cp = static_cast<btManifoldPoint*>(row.m_originalContactPoint);
+    if (cp == nullptr || cp->m_combinedRestitution <= 0.0) return;
+    const double penetration = cp->getDistance() + info.m_linearSlop;
+    if (penetration <= 0.0) return;
+    const btSolverBody& a = this->m_tmpSolverBodyPool[row.m_solverBodyIdA];
+    const btSolverBody& b = this->m_tmpSolverBodyPool[row.m_solverBodyIdB];
+    // The approach speed as setupContactConstraint computes it for the restitution (from the
+    // bodies' velocities at the start of the step) ...
+    auto point_velocity = [](const btRigidBody* body, const btVector3& point) {
+      if (body == nullptr) return btVector3(0, 0, 0);
+      return body->getVelocityInLocalPoint(point - body->getWorldTransform().getOrigin());
+    };
+    const btVector3& n = cp->m_normalWorldOnB;
+    const double rel_vel = n.dot(point_velocity(a.m_originalBody, cp->getPositionWorldOnA()) -
+                                 point_velocity(b.m_originalBody, cp->getPositionWorldOnB()));
+    if (std::abs(rel_vel) < info.m_restitutionVelocityThreshold) return;
+    const double restitution = cp->m_combinedRestitution * -rel_vel;
+    if (restitution <= 0.0) return;
+    // ... and as the row sees it (with this step's gravity).
+    const double approach =
+        -(row.m_contactNormal1.dot(a.m_linearVelocity + a.m_externalForceImpulse) +
+          row.m_relpos1CrossNormal.dot(a.m_angularVelocity + a.m_externalTorqueImpulse) +
+          row.m_contactNormal2.dot(b.m_linearVelocity + b.m_externalForceImpulse) +
+          row.m_relpos2CrossNormal.dot(b.m_angularVelocity + b.m_externalTorqueImpulse));
+    if (penetration <= approach * info.m_timeStep) {
+      row.m_rhs += penetration / info.m_timeStep * row.m_jacDiagABInv;
+    } else {
+      row.m_rhs -= restitution * row.m_jacDiagABInv;
+    }
   }
 
   void convertJoints(btTypedConstraint** constraints, int count,
