@@ -10,6 +10,7 @@
 #include "apps/viz/movie.h"
 #include "apps/viz/trajectory.h"
 #include "control/controller_file.h"
+#include "physics/error.h"
 #include "physics/registry.h"
 #include "robots/loader.h"
 
@@ -48,8 +49,15 @@ void run(const Options& o) {
     const std::vector<std::string> backends =
         o.backend == "all" ? backend_names() : std::vector<std::string>{o.backend};
     for (const std::string& backend : backends) {
-      tracks.push_back(
-          record_track(robot, settings, backend, controller ? &*controller : nullptr, o.seconds));
+      try {
+        tracks.push_back(
+            record_track(robot, settings, backend, controller ? &*controller : nullptr, o.seconds));
+      } catch (const SimulationError& e) {
+        // With every backend, one that cannot run this world still gets its panel, saying why.
+        if (o.backend != "all") throw;
+        std::cerr << "render: warning: " << e.what() << "; its panel shows the initial pose\n";
+        tracks.push_back(unrun_track(robot, settings, backend, e.what()));
+      }
     }
   }
   render_movie(tracks, o.movie, o.out);

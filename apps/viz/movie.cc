@@ -55,9 +55,7 @@ class Painter {
     caption.backend = track.backend;
     caption.time = state.time;
     caption.distance = robot_center_of_mass(track.robot, state).x - starts_[k];
-    if (!track.failure.empty() && &state == &track.states.back()) {
-      caption.note = "stopped: " + track.failure;
-    }
+    if (!track.failure.empty() && &state == &track.states.back()) caption.note = track.failure;
     draw_frame(cr, follow(cameras_[k], track.robot, state), track.robot, state, grounds_[k],
                caption);
   }
@@ -119,8 +117,26 @@ Track record_track(const RobotDescription& robot, const WorldSettings& settings,
     }
   } catch (const SimulationError& e) {
     if (track.states.empty()) throw;
-    track.failure = e.what();
+    char when[32];
+    std::snprintf(when, sizeof when, "%.2f", track.states.back().time);
+    track.failure = std::string("stopped at t ") + when + " s: " + e.what();
   }
+  return track;
+}
+
+Track unrun_track(const RobotDescription& robot, const WorldSettings& settings,
+                  const std::string& backend, const std::string& reason) {
+  Track track;
+  track.robot = robot;
+  track.backend = backend;
+  track.control_dt = settings.control_dt;
+  track.ground_height = settings.ground_height;
+  State initial;
+  for (const BodyDesc& b : robot.bodies) {
+    initial.bodies.push_back({.x = b.position.x, .y = b.position.y, .angle = b.angle});
+  }
+  track.states.push_back(initial);
+  track.failure = "not run: " + reason;
   return track;
 }
 

@@ -24,7 +24,7 @@ struct Track {
   double control_dt = 1.0 / 60.0;
   double ground_height = 0.0;
   std::vector<State> states;  // in time order; states[0] is the initial state
-  std::string failure;        // why the episode stopped early, or empty
+  std::string failure;        // why the episode stopped early (shown on its last frame), or empty
 
   double duration() const { return states.empty() ? 0.0 : states.back().time; }
   // The state shown at time t: the last one at or before t (the first before the start, the
@@ -37,6 +37,11 @@ struct Track {
 // message in Track::failure rather than throwing: the movie then shows what happened.
 Track record_track(const RobotDescription& robot, const WorldSettings& settings,
                    const std::string& backend, const ControllerFile* controller, double seconds);
+
+// A track for an episode that could not run on `backend` (e.g. foot anchoring on an engine
+// without it): the robot in its initial pose, with `reason` shown on the panel.
+Track unrun_track(const RobotDescription& robot, const WorldSettings& settings,
+                  const std::string& backend, const std::string& reason);
 
 Track track_from_trajectory(const Trajectory& trajectory);
 

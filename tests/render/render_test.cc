@@ -361,6 +361,17 @@ TEST_F(RenderTest, ControlledRobotRenders) {
   EXPECT_EQ(probe(file("c.mp4")).frames, 16);
 }
 
+TEST_F(RenderTest, AnchoringOnEveryBackendGivesEveryBackendAPanel) {
+  // A backend without foot anchoring cannot run this world; its panel says so instead.
+  const ProgramResult r =
+      render({"--robot", kBox, "--backend", "all", "--seconds", "0.1", "--anchoring", "on",
+              "--width", "160", "--height", "90", "--out", file("a.mp4").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const VideoInfo v = probe(file("a.mp4"));
+  EXPECT_EQ(v.width, 160 * static_cast<int>(backend_names().size()));
+  EXPECT_EQ(v.frames, 7);
+}
+
 // ---------------------------------------------------------------------------- trajectories
 
 TEST_F(RenderTest, TrajectoryFromSimulateRendersFrameForFrame) {
@@ -381,6 +392,18 @@ TEST_F(RenderTest, TrajectoryFromSimulateRendersFrameForFrame) {
                                   "--height", "180", "--out", file("walk.mp4").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(probe(file("walk.mp4")).frames, 31);
+}
+
+TEST_F(RenderTest, SeveralTrajectoriesAreDrawnSideBySide) {
+  record(kBox, "a.csv", "0.2");
+  record(kHumanoid, "b.csv", "0.3");
+  const ProgramResult r =
+      render({"--trajectory", file("a.csv").string(), file("b.csv").string(), "--width", "160",
+              "--height", "120", "--out", file("ab.mp4").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const VideoInfo v = probe(file("ab.mp4"));
+  EXPECT_EQ(v.width, 2 * 160);
+  EXPECT_EQ(v.frames, 19);  // as long as the longer one; the shorter holds its last frame
 }
 
 TEST_F(RenderTest, TrajectoryRowsReadBackBitForBit) {
