@@ -47,7 +47,8 @@ struct BulletOptions {
   double joint_erp = 0.2;    // erp: fraction of joint drift removed per step (default 0.2)
   double linear_slop = 0.0;  // m of penetration tolerated without correction (default 0)
   // Joint rows start each step from this fraction of their last impulse; 0 (the default) is
-  // Bullet's behaviour, which starts them at zero. Measured: does not stop the skating.
+  // Bullet's behaviour, which starts them at zero. Measured before the skating's cause was
+  // found: did not stop it.
   double joint_warmstarting_factor = 0.0;
   bool warmstarting = true;           // contacts
   double warmstarting_factor = 0.85;  // Bullet's default

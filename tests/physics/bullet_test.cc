@@ -436,6 +436,16 @@ TEST(BulletHumanoid, SkatingStudy) {
     variants.push_back({"applyTorque, split 0, turn ERP 0.1 (before)", o});
   }
   {
+    // As close to ENGINES.md's bare program as the options go (it used Bullet's defaults).
+    BulletOptions o;
+    o.torques_as_impulses = false;
+    o.box_ground = false;
+    o.split_impulse_threshold = -0.04;
+    o.split_impulse_turn_erp = 0.1;
+    o.margin = 0.04;
+    variants.push_back({"applyTorque, Bullet defaults (plane, 4 cm)", o});
+  }
+  {
     BulletOptions o;
     o.split_impulse_threshold = 0.0;
     o.split_impulse_turn_erp = 0.1;
