@@ -35,10 +35,23 @@ void outputs_to_springs(std::span<const double> outputs, std::span<const JointDe
     const double o1 = unit(outputs[2 * j + 1]);
     const double lower = joint.limited ? joint.lower : -std::numbers::pi;
     const double upper = joint.limited ? joint.upper : std::numbers::pi;
+    const double neutral = std::clamp(0.0, lower, upper);
     springs[j].stiffness = o0 * joint.max_stiffness;
-    // o1 = 1 is exactly upper; otherwise clamped, since lower + o1 (upper - lower) can round
-    // past upper.
-    springs[j].rest = o1 == 1.0 ? upper : std::clamp(lower + o1 * (upper - lower), lower, upper);
+    // The ends and the middle are exact; elsewhere clamped, since the products can round past
+    // the limits.
+    double rest;
+    if (o1 == 0.0) {
+      rest = lower;
+    } else if (o1 == 1.0) {
+      rest = upper;
+    } else if (o1 == 0.5) {
+      rest = neutral;
+    } else if (o1 < 0.5) {
+      rest = std::clamp(neutral - (1.0 - 2.0 * o1) * (neutral - lower), lower, neutral);
+    } else {
+      rest = std::clamp(neutral + (2.0 * o1 - 1.0) * (upper - neutral), neutral, upper);
+    }
+    springs[j].rest = rest;
   }
 }
 

@@ -13,8 +13,24 @@ namespace gaitlab {
 // outputs[2j + 1] the rest angle of joint j. Each output is clamped to [0, 1] (a NaN counts as
 // 0), then
 //   k = o0 * max_stiffness                     (so k is in [0, max_stiffness])
-//   r = lower + o1 * (upper - lower)           (limited joint: r within its limits)
-//   r = -pi + o1 * 2 pi                        (unlimited joint: r in [-pi, pi])
+// and the rest angle is piecewise linear in o1 around the joint's neutral angle
+// n = clamp(0, lower, upper), the angle of the robot's start pose:
+//   r = n - (1 - 2 o1) (n - lower)   for o1 <= 0.5   ([0, 0.5] -> [lower, n])
+//   r = n + (2 o1 - 1) (upper - n)   for o1 >= 0.5   ([0.5, 1] -> [n, upper])
+// so o1 = 0 is the lower limit, 0.5 the neutral angle and 1 the upper limit, and r is always
+// within the joint's limits (the paper's "resting joint angle" is a rest angle within the
+// limits; it does not say how the output maps onto them). An unlimited joint has lower = -pi,
+// upper = pi, n = 0: r = -pi + o1 2 pi.
+//
+// Why not the plain linear map r = lower + o1 (upper - lower): a network that has not learnt
+// anything yet outputs about 0.5 (a sigmoid of small sums), which that map sends to the MIDDLE
+// of each joint's range: knees at -72.5 deg, hips at +45 deg, ankles at -15 deg. Measured on
+// the humanoid (Box2D, constant outputs 0.5): the head drops below 90% of its height after
+// 0.07 s. With the same constant outputs and this map (k = max/2, r = 0, the start pose) it
+// stands 20 s of 20 s, head never low, feet still. So evolution starts from a robot that
+// stands and has to learn to move, rather than from one that collapses at once and has to
+// learn, first, a posture the map hides at an arbitrary output value per joint. Half the
+// maximum stiffness holds the pose; a quarter does not (falls after 3.2 s).
 // Throws ControllerError unless outputs.size() == 2 * joints and springs.size() == joints.
 void outputs_to_springs(std::span<const double> outputs, const RobotDescription& robot,
                         std::span<SpringCommand> springs);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -25,15 +26,50 @@ std::vector<JointDesc> two_joints() {
   return joints;
 }
 
-TEST(ActuationTest, MapsOutputsLinearly) {
+TEST(ActuationTest, MapsOutputsPiecewiseLinearlyAroundTheNeutralAngle) {
+  // Joint 0 has limits [-0.5, 1.5]: [0, 0.5] -> [-0.5, 0], [0.5, 1] -> [0, 1.5].
   const std::vector<JointDesc> joints = two_joints();
   const double outputs[] = {0.25, 0.75, 0.5, 0.5};
   SpringCommand springs[2];
   outputs_to_springs(outputs, joints, springs);
   EXPECT_DOUBLE_EQ(springs[0].stiffness, 200.0);
-  EXPECT_DOUBLE_EQ(springs[0].rest, -0.5 + 0.75 * 2.0);
+  EXPECT_DOUBLE_EQ(springs[0].rest, 0.5 * 1.5);
   EXPECT_DOUBLE_EQ(springs[1].stiffness, 50.0);
-  EXPECT_DOUBLE_EQ(springs[1].rest, 0.0);
+  EXPECT_EQ(springs[1].rest, 0.0);
+  const double lower_half[] = {0.5, 0.25, 0.1, 0.25};
+  outputs_to_springs(lower_half, joints, springs);
+  EXPECT_DOUBLE_EQ(springs[0].stiffness, 400.0);
+  EXPECT_DOUBLE_EQ(springs[0].rest, -0.5 * 0.5);
+  EXPECT_DOUBLE_EQ(springs[1].stiffness, 10.0);
+  EXPECT_DOUBLE_EQ(springs[1].rest, -0.5 * std::numbers::pi);  // unlimited: still linear
+}
+
+TEST(ActuationTest, HalfIsExactlyTheNeutralAngle) {
+  // 0.5 is the start pose's angle 0 when the limits contain it, else the nearer limit.
+  std::vector<JointDesc> joints(3);
+  for (JointDesc& j : joints) j.limited = true;
+  joints[0].lower = -2.5307274153917776;  // the humanoid's knee: [-145 deg, 0]
+  joints[0].upper = 0.0;
+  joints[1].lower = 0.1;  // limits above 0: neutral 0.1
+  joints[1].upper = 0.3;
+  joints[2].lower = -0.4;  // limits below 0: neutral -0.2
+  joints[2].upper = -0.2;
+  const double outputs[] = {1.0, 0.5, 1.0, 0.5, 1.0, 0.5};
+  SpringCommand springs[3];
+  outputs_to_springs(outputs, joints, springs);
+  EXPECT_EQ(springs[0].rest, 0.0);
+  EXPECT_EQ(springs[1].rest, 0.1);
+  EXPECT_EQ(springs[2].rest, -0.2);
+  const double quarters[] = {1.0, 0.25, 1.0, 0.75, 1.0, 0.25};
+  outputs_to_springs(quarters, joints, springs);
+  EXPECT_DOUBLE_EQ(springs[0].rest, -0.5 * 2.5307274153917776);
+  EXPECT_DOUBLE_EQ(springs[1].rest, 0.2);
+  EXPECT_DOUBLE_EQ(springs[2].rest, -0.3);
+  const double upper_quarter[] = {1.0, 0.75, 1.0, 0.25, 1.0, 0.75};
+  outputs_to_springs(upper_quarter, joints, springs);
+  EXPECT_EQ(springs[0].rest, 0.0);  // the knee's upper limit is its neutral angle
+  EXPECT_EQ(springs[1].rest, 0.1);  // the lower half maps onto [0.1, 0.1]
+  EXPECT_EQ(springs[2].rest, -0.2);
 }
 
 TEST(ActuationTest, EndsOfTheRangeGiveTheLimits) {
@@ -76,23 +112,48 @@ TEST(ActuationTest, NaNGivesALimpSpringNotANaN) {
   EXPECT_EQ(springs[1].rest, -std::numbers::pi);
 }
 
-TEST(ActuationTest, RestAngleNeverLeavesTheLimits) {
-  // lower + o (upper - lower) can round past upper for o just below 1; it must not.
+TEST(ActuationTest, RestAngleNeverLeavesTheLimitsAndNeverDecreases) {
+  // The products can round past a limit (or past the neutral angle) for o near 0, 0.5 or 1;
+  // they must not, and r must not decrease as o grows.
   for (const auto& [lower, upper] :
        {std::pair{-0.7853981633974483, 0.5235987755982988}, std::pair{-2.6179938779914944, 0.0},
-        std::pair{0.1, 0.30000000000000004}}) {
+        std::pair{0.1, 0.30000000000000004}, std::pair{-0.30000000000000004, -0.1},
+        std::pair{-0.8726646259971648, 0.3490658503988659}}) {
     JointDesc joint;
     joint.limited = true;
     joint.lower = lower;
     joint.upper = upper;
+    const double neutral = std::clamp(0.0, lower, upper);
     const std::vector<JointDesc> joints = {joint};
-    double o = 1.0;
-    for (int i = 0; i < 20000; ++i, o = std::nextafter(o, 0.0)) {
+    auto rest = [&](double o) {
       const double outputs[] = {1.0, o};
       SpringCommand spring[1];
       outputs_to_springs(outputs, joints, spring);
-      ASSERT_LE(spring[0].rest, upper) << o;
-      ASSERT_GE(spring[0].rest, lower) << o;
+      return spring[0].rest;
+    };
+    for (const double start : {0.0, 0.5, 1.0}) {
+      for (const double toward : {0.0, 1.0}) {
+        if (start == toward) continue;
+        double o = start;
+        double previous = rest(o);
+        for (int i = 0; i < 20000; ++i) {
+          o = std::nextafter(o, toward);
+          const double r = rest(o);
+          ASSERT_LE(r, upper) << o;
+          ASSERT_GE(r, lower) << o;
+          if (o < 0.5) {
+            ASSERT_LE(r, neutral) << o;
+          } else if (o > 0.5) {
+            ASSERT_GE(r, neutral) << o;
+          }
+          if (toward > start) {
+            ASSERT_GE(r, previous) << o;
+          } else {
+            ASSERT_LE(r, previous) << o;
+          }
+          previous = r;
+        }
+      }
     }
   }
 }
@@ -105,6 +166,14 @@ TEST(ActuationTest, UsesTheRobotsJoints) {
   for (std::size_t j = 0; j < robot.joints.size(); ++j) {
     EXPECT_EQ(springs[j].stiffness, robot.joints[j].max_stiffness);
     EXPECT_EQ(springs[j].rest, robot.joints[j].limited ? robot.joints[j].upper : std::numbers::pi);
+  }
+  // 0.5 everywhere: half the stiffness and the start pose (every humanoid joint's limits
+  // contain 0), the springs that hold the humanoid standing.
+  std::fill(outputs.begin(), outputs.end(), 0.5);
+  outputs_to_springs(outputs, robot, springs);
+  for (std::size_t j = 0; j < robot.joints.size(); ++j) {
+    EXPECT_EQ(springs[j].stiffness, 0.5 * robot.joints[j].max_stiffness);
+    EXPECT_EQ(springs[j].rest, 0.0) << robot.joints[j].name;
   }
 }
 

@@ -91,14 +91,16 @@ TEST(ControllerTest, PlainControlIsFeaturesThenNetworkThenActuation) {
 TEST(ControllerTest, TanhOutputsAreMappedToTheUnitInterval) {
   const RobotDescription robot = test_humanoid();
   Controller c(robot, ControllerSpec{.activation = Activation::kTanh});
-  // All weights and biases zero: tanh gives 0, which must mean the middle of the range.
+  // All weights and biases zero: tanh gives 0, which must mean the middle of the output range:
+  // half the stiffness and the neutral angle (0, the start pose, inside every joint's limits).
   c.set_parameters(std::vector<double>(c.parameter_count(), 0.0));
   std::vector<SpringCommand> springs(13);
   c.act(random_state(robot, 3), springs);
   for (int j = 0; j < 13; ++j) {
     const JointDesc& joint = robot.joints[j];
     EXPECT_DOUBLE_EQ(springs[j].stiffness, 0.5 * joint.max_stiffness) << j;
-    EXPECT_NEAR(springs[j].rest, joint.limited ? 0.5 * (joint.lower + joint.upper) : 0.0, 1e-15);
+    ASSERT_TRUE(!joint.limited || (joint.lower <= 0.0 && joint.upper >= 0.0)) << j;
+    EXPECT_EQ(springs[j].rest, 0.0) << j;
   }
 }
 
