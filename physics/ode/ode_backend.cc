@@ -46,6 +46,30 @@
 //   seed; each world keeps its own seed (reset per episode) and swaps it in and out around
 //   each quickstep under one process-wide mutex, so parallel quickstep episodes stay
 //   bit-reproducible, at the price of stepping one quickstep world at a time.
+// - Foot anchors (add_anchor). What ODE 0.16 offers, and why none of its named joints is used:
+//   an LMotor, or Plane2D's x motor, acts on the centre of mass, so holding x there would also
+//   hold the foot's rotation about the pinned point; a PR joint attached to the world
+//   (prismatic axis y, rotoide axis z at the point) has the right freedoms, but two of its rows
+//   (z and the x/y tilt) duplicate the Plane2D rows, which makes dWorldStep's LCP singular, and
+//   it has no force limit, for which it would need a second light body on a slider joint with a
+//   force-limited motor (Box2D's chain). What the anchor needs is one constraint row: the
+//   velocity along x of the foot's point at p, with the force bounded. ODE has exactly that row
+//   in its contact joint: a friction direction. So an anchor is one contact joint per step,
+//   made in the contact group after the ground contacts, at the pinned point's current world
+//   position (z that of the centre of mass, so the row pushes no torque about x or y), with
+//   fdir1 = +x and dContactAxisDep: mu = max_force (without dContactApprox1 the friction
+//   bound is the force mu itself, not a coefficient; dInfinity when unlimited) and mu2 = 0 (no
+//   second row), and dContactMotion1, the row's target velocity, set to -kAnchorErp err / dt
+//   for the pin's x error: ODE's own ERP-style position correction, so the pin does not creep.
+//   The contact joint's compulsory normal row (+y) is made inert with dContactMotionN: its
+//   target is -kInertNormalVelocity, so it could act only on a point moving down faster than
+//   that, and never does: the anchor makes no vertical force. Its torque is the x force at the
+//   pin's lever arm, nothing else, so the foot turns freely about the pin. The ground contacts
+//   are untouched. It lives for one step, like every contact: DoAddAnchor / DoRemoveAnchor
+//   only set a record, and DoReset drops the anchors with the old world. With a finite
+//   max_force, a step in which the row reached its bound means the anchor gave way: its
+//   reference x moves to where the pin is now, so a foot that slid is held where it stopped,
+//   not pulled back (the Box2D slider behaves so).
 // The step path allocates nothing and builds no strings.
 #include "physics/ode/ode_backend.h"
 
@@ -74,6 +98,10 @@ namespace {
 constexpr int kMaxContactsPerGeom = 16;
 // The quickstep seed every episode starts from.
 constexpr unsigned long kEpisodeSeed = 0;
+// The share of an anchored pin's x error that its target velocity removes per step.
+constexpr double kAnchorErp = 0.2;
+// The anchor's contact normal row acts only on a pin moving down faster than this (m/s).
+constexpr double kInertNormalVelocity = 1.0e6;
 
 // dInitODE2 once per process; ODE's per-thread data once per thread (released by ODE itself
 // when the thread ends, since dInitFlagManualThreadCleanup is not given).
@@ -157,6 +185,14 @@ struct JointRec {
   bool early = false;         // a stop is moved to the current angle for this step
 };
 
+// A foot anchor: the pinned point and where its x is held.
+struct AnchorRec {
+  bool active = false;
+  Vec2 pin;            // the pinned point, from the centre of mass, in the body frame
+  double x_ref = 0.0;  // the pin's x is held here
+  dJointFeedback feedback{};
+};
+
 struct ContactRec {
   int body = 0;
   Vec2 point;
@@ -177,7 +213,7 @@ class OdeBackend final : public PhysicsBackend {
  private:
   std::string_view DoName() const override { return "ode"; }
   Capabilities DoCapabilities() const override {
-    return Capabilities{.foot_anchoring = false, .three_dimensional = true};
+    return Capabilities{.foot_anchoring = true, .three_dimensional = true};
   }
 
   void DoReset(const RobotDescription& robot, const WorldSettings& settings,
@@ -190,6 +226,10 @@ class OdeBackend final : public PhysicsBackend {
     b.force = force;
     b.pushed = force.x != 0.0 || force.y != 0.0;
   }
+  void DoAddAnchor(int body, Vec2 ground_point) override;
+  void DoRemoveAnchor(int body) override {
+    anchors_[static_cast<std::size_t>(body)].active = false;
+  }
 
   void build_body(const BodyDesc& desc, BodyRec& rec, int index, double depth);
   void build_joint(const JointDesc& desc, JointRec& rec);
@@ -201,10 +241,15 @@ class OdeBackend final : public PhysicsBackend {
 
   static void near_callback(void* data, dGeomID o1, dGeomID o2);
   void collide(dGeomID robot_geom);
+  Vec2 pin_position(const BodyRec& b, const AnchorRec& a) const;
+  void make_anchor_rows(double dt);
+  void update_anchor_references();
 
   std::unique_ptr<OdeWorld> world_;
   std::vector<BodyRec> bodies_;
   std::vector<JointRec> joints_;
+  std::vector<AnchorRec> anchors_;  // one per body
+  double anchor_max_force_ = 0.0;
   std::vector<ConvexData> convex_;        // reserved once per episode, never reallocated
   std::vector<dJointFeedback> feedback_;  // one per possible contact
   std::vector<ContactRec> contacts_;      // the first contact_count_ are the last step's
@@ -244,9 +289,11 @@ void OdeBackend::DoReset(const RobotDescription& robot, const WorldSettings& set
 
   quickstep_ = settings.ode_stepper == OdeStepper::kQuickStep;
   seed_ = kEpisodeSeed;
+  anchor_max_force_ = settings.anchoring.max_force;
 
   const std::size_t n = robot.bodies.size();
   bodies_.assign(n, BodyRec{});
+  anchors_.assign(n, AnchorRec{});  // the old world's anchors went with its contact group
   convex_.clear();
   convex_.reserve(n);
   int moving = 0;
@@ -459,6 +506,7 @@ void OdeBackend::DoStep(std::span<const double> torques, double dt) {
   dJointGroupEmpty(w.contacts);
   contact_count_ = 0;
   dSpaceCollide2(reinterpret_cast<dGeomID>(w.space), w.ground, this, &near_callback);
+  make_anchor_rows(dt);
 
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     JointRec& rec = joints_[j];
@@ -484,11 +532,68 @@ void OdeBackend::DoStep(std::span<const double> torques, double dt) {
   for (BodyRec& b : bodies_) {
     if (b.body != nullptr) hold_to_plane(b);
   }
+  update_anchor_references();
   for (JointRec& rec : joints_) {
     if (rec.early) {
       dJointSetHingeParam(rec.joint, dParamLoStop, rec.lo);
       dJointSetHingeParam(rec.joint, dParamHiStop, rec.hi);
       rec.early = false;
+    }
+  }
+}
+
+void OdeBackend::DoAddAnchor(int body, Vec2 ground_point) {
+  const BodyRec& b = bodies_[static_cast<std::size_t>(body)];
+  AnchorRec& a = anchors_[static_cast<std::size_t>(body)];
+  const dReal* p = dBodyGetPosition(b.body);
+  const dReal* r = dBodyGetRotation(b.body);  // a pure z rotation after hold_to_plane
+  const double dx = ground_point.x - p[0], dy = ground_point.y - p[1];
+  a.pin = {r[0] * dx + r[4] * dy, r[1] * dx + r[5] * dy};  // R^T (point - centre of mass)
+  a.x_ref = ground_point.x;
+  a.feedback = dJointFeedback{};
+  a.active = true;
+}
+
+Vec2 OdeBackend::pin_position(const BodyRec& b, const AnchorRec& a) const {
+  const dReal* p = dBodyGetPosition(b.body);
+  const dReal* r = dBodyGetRotation(b.body);
+  return {p[0] + r[0] * a.pin.x + r[1] * a.pin.y, p[1] + r[4] * a.pin.x + r[5] * a.pin.y};
+}
+
+// One contact joint per anchor, for this step only (see the header comment).
+void OdeBackend::make_anchor_rows(double dt) {
+  for (std::size_t i = 0; i < anchors_.size(); ++i) {
+    AnchorRec& a = anchors_[i];
+    if (!a.active) continue;
+    const BodyRec& b = bodies_[i];
+    const Vec2 pin = pin_position(b, a);
+    dContact c{};
+    c.surface.mode = dContactAxisDep | dContactFDir1 | dContactMotion1 | dContactMotionN;
+    c.surface.mu = ode_real(anchor_max_force_);  // a force bound: no dContactApprox1
+    c.surface.mu2 = 0;                           // no second friction row
+    c.surface.motion1 = -kAnchorErp * (pin.x - a.x_ref) / dt;
+    c.surface.motionN = -kInertNormalVelocity;
+    c.geom.pos[0] = pin.x;
+    c.geom.pos[1] = pin.y;
+    c.geom.pos[2] = dBodyGetPosition(b.body)[2];
+    c.geom.normal[1] = 1;
+    c.geom.depth = 0;
+    c.fdir1[0] = 1;
+    dJointID joint = dJointCreateContact(world_->world, world_->contacts, &c);
+    dJointAttach(joint, b.body, nullptr);
+    dJointSetFeedback(joint, &a.feedback);
+  }
+}
+
+// A force-limited anchor whose row reached its bound in this step gave way: it holds the pin
+// where it is now.
+void OdeBackend::update_anchor_references() {
+  if (std::isinf(anchor_max_force_)) return;
+  for (std::size_t i = 0; i < anchors_.size(); ++i) {
+    AnchorRec& a = anchors_[i];
+    if (!a.active) continue;
+    if (std::abs(a.feedback.f1[0]) >= anchor_max_force_ * (1.0 - 1e-9)) {
+      a.x_ref = pin_position(bodies_[i], a).x;
     }
   }
 }
@@ -589,7 +694,6 @@ void OdeBackend::DoReadState(State& out) const {
     o.point = c.point;
     o.normal_force = std::max(0.0, normal);
   }
-  out.anchors.clear();
 }
 
 }  // namespace

@@ -1,14 +1,17 @@
 // Tests of what only the ODE backend has: the signs of ODE's hinges in each way a hinge is
 // attached, the Plane2D correction and what it reports, the 3D shapes' resting heights, the
-// quickstep random-seed guard, and reproducibility across threads. The physics every backend
-// must get right is in conformance_test.cc.
+// quickstep random-seed guard, reproducibility across threads, and the foot anchor's contact-joint
+// row (both steppers, not a ground contact, no pull-back after giving way). The physics every
+// backend must get right is in conformance_test.cc.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <random>
@@ -81,7 +84,7 @@ TEST(OdeBackend, IsRegistered) {
   auto b = make_backend("ode");
   EXPECT_EQ(b->name(), "ode");
   EXPECT_TRUE(b->capabilities().three_dimensional);
-  EXPECT_FALSE(b->capabilities().foot_anchoring);
+  EXPECT_TRUE(b->capabilities().foot_anchoring);
 }
 
 // gaitlab reads joint angles from the bodies' unwrapped angles; ODE enforces the stops on its
@@ -406,6 +409,128 @@ TEST(OdeBackend, QuickStepHumanoidStandsAndItsLeakIsReported) {
   // Measured 4.3e-5 m and 7.5e-4 rad; bounds about ten times that.
   EXPECT_LT(max_z, 5e-4);
   EXPECT_LT(max_tilt, 1e-2);
+}
+
+// Foot anchors. The ODE anchor is one friction row of a contact joint made every step (see
+// ode_backend.cc); these check what follows from that and is not in the conformance suite.
+
+// A 1 kg box foot, 25 x 6 cm, role left_foot, on the ground with friction `mu`.
+RobotDescription anchor_foot(double mu) {
+  RobotDescription r = scenes::box_scene(0.25, 0.06, 1.0, mu);
+  r.bodies[0].role = BodyRole::kLeftFoot;
+  return r;
+}
+
+WorldSettings anchor_settings(double mu, OdeStepper stepper, double max_force) {
+  WorldSettings s;
+  s.ground_friction = mu;
+  s.ode_stepper = stepper;
+  s.anchoring.enabled = true;
+  s.anchoring.max_force = max_force;
+  return s;
+}
+
+struct AnchorPush {
+  double travel = 0.0;  // m
+  double worst_z = 0.0, worst_tilt = 0.0;
+  bool always_anchored = true;
+};
+
+// The foot settles for 0.5 s, then is pushed sideways by half its weight for `seconds`.
+AnchorPush push_anchored_foot(OdeStepper stepper, double max_force, double seconds) {
+  const RobotDescription r = anchor_foot(0.4);
+  const WorldSettings settings = anchor_settings(0.4, stepper, max_force);
+  Simulation sim(make_ode_backend());
+  sim.reset(r, settings);
+  for (int i = 0; i < 30; ++i) sim.step();
+  const double x0 = sim.state().bodies[0].x;
+  sim.backend().set_external_force(0, {0.5 * 9.81, 0.0});
+  AnchorPush out;
+  const int steps = static_cast<int>(std::lround(seconds / settings.control_dt));
+  for (int i = 0; i < steps; ++i) {
+    sim.step();
+    const BodyState& b = sim.state().bodies[0];
+    out.worst_z = std::max(out.worst_z, std::abs(b.z));
+    out.worst_tilt = std::max(out.worst_tilt, b.tilt);
+    if (sim.state().anchors.size() != 1) out.always_anchored = false;
+  }
+  out.travel = std::abs(sim.state().bodies[0].x - x0);
+  return out;
+}
+
+// The anchor's row is an ordinary constraint row for both of ODE's solvers: it holds (and gives
+// way at max_force) with quickstep's iterations as with dWorldStep's exact LCP, and it does not
+// fight the Plane2D rows (no leak out of the plane).
+TEST(OdeBackend, AnchorHoldsAndGivesWayWithBothSteppers) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double expected = 0.5 * 0.05 * 9.81 * 2.0 * 2.0;  // 0.98 m in 2 s at 0.05 g
+  for (const OdeStepper stepper : {OdeStepper::kWorldStep, OdeStepper::kQuickStep}) {
+    const char* name = stepper == OdeStepper::kWorldStep ? "worldstep" : "quickstep";
+    const AnchorPush held = push_anchored_foot(stepper, inf, 5.0);
+    const AnchorPush slid = push_anchored_foot(stepper, 0.05 * 9.81, 2.0);
+    std::printf(
+        "[ measured ] ode %s anchor: held travel in 5 s m = %g, slid travel in 2 s m = %g "
+        "(expected %g), largest |z| m = %g, tilt rad = %g\n",
+        name, held.travel, slid.travel, expected, std::max(held.worst_z, slid.worst_z),
+        std::max(held.worst_tilt, slid.worst_tilt));
+    EXPECT_TRUE(held.always_anchored) << name;
+    EXPECT_LT(held.travel, 1e-3) << name;
+    EXPECT_NEAR(slid.travel, expected, 0.15 * expected) << name;
+    EXPECT_LT(std::max(held.worst_z, slid.worst_z), 1e-4) << name;
+    EXPECT_LT(std::max(held.worst_tilt, slid.worst_tilt), 1e-3) << name;
+  }
+}
+
+// The anchor's contact joint is not a ground contact: State::contacts and the load they carry
+// are the same with the anchor on and off (its normal row is inert).
+TEST(OdeBackend, AnchorIsNotAGroundContact) {
+  const RobotDescription r = anchor_foot(0.4);
+  std::size_t count[2] = {0, 0};
+  double load[2] = {0.0, 0.0};
+  for (int on = 0; on < 2; ++on) {
+    WorldSettings settings =
+        anchor_settings(0.4, OdeStepper::kWorldStep, std::numeric_limits<double>::infinity());
+    settings.anchoring.enabled = on == 1;
+    Simulation sim(make_ode_backend());
+    sim.reset(r, settings);
+    for (int i = 0; i < 60; ++i) sim.step();
+    EXPECT_EQ(sim.state().anchors.size(), static_cast<std::size_t>(on));
+    count[on] = sim.state().contacts.size();
+    for (const ContactPoint& c : sim.state().contacts) load[on] += c.normal_force;
+  }
+  EXPECT_EQ(count[0], count[1]);
+  EXPECT_GT(load[0], 0.0);
+  EXPECT_NEAR(load[1], load[0], 1e-6 * load[0]);
+  EXPECT_NEAR(load[1], 9.81, 0.01);
+}
+
+// A force-limited anchor that gave way holds the foot where it came to rest; it does not pull
+// it back to the first anchor point. On a frictionless ground only the anchor holds the foot:
+// pushed by 0.1 W for 0.1 s against a 0.05 W anchor, it slides about 5 mm (under the release
+// distance, so the anchor is never moved) and is stopped by the anchor alone.
+TEST(OdeBackend, AForceLimitedAnchorThatGaveWayDoesNotPullTheFootBack) {
+  const RobotDescription r = anchor_foot(0.0);
+  const WorldSettings settings = anchor_settings(0.0, OdeStepper::kWorldStep, 0.05 * 9.81);
+  Simulation sim(make_ode_backend());
+  sim.reset(r, settings);
+  for (int i = 0; i < 30; ++i) sim.step();
+  ASSERT_EQ(sim.state().anchors.size(), 1u);
+  const Vec2 anchor = sim.state().anchors.front();
+  const double x0 = sim.state().bodies[0].x;
+  sim.backend().set_external_force(0, {0.1 * 9.81, 0.0});
+  for (int i = 0; i < 6; ++i) sim.step();
+  sim.backend().set_external_force(0, {0.0, 0.0});
+  for (int i = 0; i < 12; ++i) sim.step();  // 0.1 s to stop, and some more
+  const double stopped = sim.state().bodies[0].x;
+  for (int i = 0; i < 60; ++i) sim.step();
+  const double later = sim.state().bodies[0].x;
+  std::printf("[ measured ] ode anchor gave way: slid m = %g, moved after stopping m = %g\n",
+              stopped - x0, later - stopped);
+  EXPECT_GT(stopped - x0, 0.003);
+  EXPECT_LT(stopped - x0, 0.01);
+  ASSERT_EQ(sim.state().anchors.size(), 1u);
+  EXPECT_TRUE(sim.state().anchors.front() == anchor) << "the anchor was never moved";
+  EXPECT_LT(std::abs(later - stopped), 1e-5);
 }
 
 // A body ODE cannot simulate is refused by name; the backend is left with no world (the
