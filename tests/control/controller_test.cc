@@ -7,7 +7,7 @@
 
 #include "control/actuation.h"
 #include "control/error.h"
-#include "tests/control/allocation_counter.h"
+#include "tests/support/allocation_counter.h"
 #include "tests/control/test_robot.h"
 
 namespace gaitlab {

@@ -8,7 +8,7 @@
 
 #include "control/error.h"
 #include "control/mirror.h"
-#include "tests/control/allocation_counter.h"
+#include "tests/support/allocation_counter.h"
 #include "tests/control/test_robot.h"
 
 namespace gaitlab {

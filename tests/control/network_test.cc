@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "control/error.h"
-#include "tests/control/allocation_counter.h"
+#include "tests/support/allocation_counter.h"
 
 namespace gaitlab {
 namespace {

@@ -1,11 +1,11 @@
 # physics_test: the conformance suite (one set of physical checks run on every registered
 # backend; ctest shows Backends/Conformance.NAME/BACKEND) and the physics unit tests.
 add_executable(physics_test
-  allocation_counter.cc
   conformance_test.cc
   foot_anchoring_test.cc
 )
-target_link_libraries(physics_test PRIVATE gaitlab_physics gaitlab_robots GTest::gtest_main)
+target_link_libraries(physics_test PRIVATE gaitlab_physics gaitlab_robots gaitlab_allocation_counter
+                      GTest::gtest_main)
 # The humanoid stability-limit test runs many 10 s episodes; discovery itself is quick.
 gtest_discover_tests(physics_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 

@@ -35,7 +35,7 @@
 #include "physics/settings.h"
 #include "physics/simulation.h"
 #include "robots/loader.h"
-#include "tests/physics/allocation_counter.h"
+#include "tests/support/allocation_counter.h"
 #include "tests/physics/scenes.h"
 
 namespace gaitlab {
@@ -820,17 +820,20 @@ TEST_P(Conformance, StaysInThePlane) {
 }
 
 // The per-substep path (read joints, apply torques, advance) and the per-control-step State
-// read allocate nothing once the episode is running (counted through operator new; an engine
-// that calls malloc itself is not seen).
+// read allocate nothing once the episode is running (counted through operator new and our
+// own code's malloc; an engine library that calls malloc itself is not seen).
 TEST_P(Conformance, SteppingDoesNotAllocate) {
   const RobotDescription r = scenes::chain_scene(4, 0.05);
   Simulation sim(make_backend(backend_name()));
   sim.reset(r, WorldSettings{});
   for (std::size_t j = 0; j < r.joints.size(); ++j) sim.springs()[j] = {50.0, 0.0};
   for (int i = 0; i < 60; ++i) sim.step();  // settle: contacts made, buffers grown
-  const long before = ::gaitlab::testing::allocation_count();
-  for (int i = 0; i < 60; ++i) sim.step();
-  const long allocations = ::gaitlab::testing::allocation_count() - before;
+  std::size_t allocations = 0;
+  {
+    const ::gaitlab::testing::AllocationCounter counter;
+    for (int i = 0; i < 60; ++i) sim.step();
+    allocations = counter.count();
+  }
   measured("allocations in 60 control steps", static_cast<double>(allocations));
   EXPECT_WITHIN_BOUND(static_cast<double>(allocations), 0.0, "allocations while stepping");
 }
