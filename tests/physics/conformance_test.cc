@@ -1235,7 +1235,7 @@ TEST_P(Conformance, AnchorLeavesRotationFree) {
   for (std::size_t i = 0; i < angle[0].size(); ++i) {
     worst = std::max(worst, std::abs(angle[1][i] - angle[0][i]));
   }
-  measured("seconds to tip the free foot 0.4 rad", angle[0].size() / 60.0);
+  measured("seconds to tip the free foot 0.4 rad", static_cast<double>(angle[0].size()) / 60.0);
   measured("foot angle then, free rad", angle[0].back());
   measured("foot angle then, anchored rad", angle[1].back());
   measured("largest angle difference rad", worst);
