@@ -111,8 +111,10 @@ RawRun raw_box2d(const RobotDescription& robot, const WorldSettings& settings,
 
   control_step(0);
   const auto start = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_seconds();
   for (int i = 1; i < control_steps; ++i) control_step(i);
   RawRun out;
+  out.cpu_s = thread_cpu_seconds() - cpu0;
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.timed_steps = static_cast<long>(control_steps - 1) * settings.substeps;
   for (const b2Body* b : bodies) out.com.push_back({b->GetWorldCenter().x, b->GetWorldCenter().y});

@@ -1,10 +1,13 @@
 // The throughput scene on bare Bullet 3.24 (float64), built as physics/bullet/bullet_backend.cc
 // builds it with its default options: btDiscreteDynamicsWorld with the stock sequential-impulse
-// solver (10 iterations, split impulse with threshold 0, erp 0.2, erp2 0.2, warm starting,
-// SIMD), a thick static box ground with polyhedral features, each body at its centre of mass
-// with a btBoxShape of slab_depth (2 mm margin, polyhedral features), an isotropic inertia, the
-// planar factors, no deactivation, no implicit gyroscopic force; hinges rbA = child, rbB =
-// parent with limits (softness 0.9, bias 0.3, relaxation 0); one internal step of dt per call.
+// solver (10 iterations, split impulse below 1 mm of penetration with turn ERP 0, erp 0.2,
+// erp2 0.2, warm starting, SIMD), a thick static box ground with polyhedral features, each body at
+// its centre of mass with a btBoxShape of slab_depth (2 mm margin, polyhedral features), an
+// isotropic inertia, the planar factors, no deactivation, no implicit gyroscopic force; hinges rbA
+// = child, rbB = parent with limits (softness 0.9, bias 1, relaxation 0, stop ERP 0.8) engaged one
+// step early as the backend does; spring torques as angular impulses tau dt; one internal step of
+// dt per call. Not copied: the backend's solver subclass (mixed friction per contact, bounce
+// without Bullet's speculative term), which does not change this scene's friction (see below).
 // Friction: the backend sets each contact's friction to mix_friction; here the ground carries
 // friction 1 and each body the mixed value, so Bullet's own product gives the same number.
 #include <btBulletDynamicsCommon.h>
@@ -20,6 +23,9 @@
 namespace gaitlab::bench {
 
 namespace {
+// The backend's hinge limit parameters: softness, bias 1, no relaxation, stop ERP 0.8.
+constexpr double kSoftness = 0.9, kBias = 1.0, kRelaxation = 0.0;
+
 btVector3 v3(Vec2 v) {
   return btVector3(v.x, v.y, 0.0);
 }
@@ -45,7 +51,8 @@ RawRun raw_bullet(const RobotDescription& robot, const WorldSettings& settings,
   btContactSolverInfo& info = world.getSolverInfo();
   info.m_numIterations = 10;
   info.m_splitImpulse = 1;
-  info.m_splitImpulsePenetrationThreshold = 0.0;
+  info.m_splitImpulsePenetrationThreshold = -0.001;
+  info.m_splitImpulseTurnErp = 0.0;
   info.m_erp = 0.2;
   info.m_erp2 = 0.2;
   info.m_linearSlop = 0.0;
@@ -95,6 +102,8 @@ RawRun raw_bullet(const RobotDescription& robot, const WorldSettings& settings,
     int child_index;
     double reference;
     double max_torque;
+    bool limited;
+    double lo, hi;
   };
   std::vector<Hinge> joints;
   for (const JointDesc& j : robot.joints) {
@@ -113,12 +122,12 @@ RawRun raw_bullet(const RobotDescription& robot, const WorldSettings& settings,
     }
     auto hinge = std::make_unique<btHingeConstraint>(child, *parent, fc, fp, false);
     if (j.limited) {
-      hinge->setLimit(j.lower, j.upper, 0.9, 1.0, 0.0);
+      hinge->setLimit(j.lower, j.upper, kSoftness, kBias, kRelaxation);
       hinge->setParam(BT_CONSTRAINT_STOP_ERP, 0.8);
     }
     world.addConstraint(hinge.get(), false);
     joints.push_back({hinge.get(), j.parent == kGround ? nullptr : parent, &child, j.parent,
-                      j.child, j.reference_angle, j.max_torque});
+                      j.child, j.reference_angle, j.max_torque, j.limited, j.lower, j.upper});
     hinges.push_back(std::move(hinge));
   }
 
@@ -135,11 +144,27 @@ RawRun raw_bullet(const RobotDescription& robot, const WorldSettings& settings,
   };
 
   const std::size_t nj = joints.size();
+  std::vector<char> early(nj, 0);
   const double dt = settings.physics_dt();
   const double c = settings.spring_damping;
   const auto control_step = [&](int i) {
     const SpringCommand* springs = schedule.data() + static_cast<std::size_t>(i) * nj;
     for (int sub = 0; sub < settings.substeps; ++sub) {
+      for (std::size_t j = 0; j < nj; ++j) {
+        // As the backend does: a limit the joint would pass within this step engages now.
+        Hinge& h = joints[j];
+        if (!h.limited) continue;
+        const double rate = h.child->getAngularVelocity().z() -
+                            (h.parent != nullptr ? h.parent->getAngularVelocity().z() : 0.0);
+        const double a = h.hinge->getHingeAngle(), next = a + rate * dt;
+        if (a < h.hi && next > h.hi && a >= h.lo) {
+          h.hinge->setLimit(h.lo, a - 1e-9, kSoftness, kBias, kRelaxation);
+          early[j] = 1;
+        } else if (a > h.lo && next < h.lo && a <= h.hi) {
+          h.hinge->setLimit(a + 1e-9, h.hi, kSoftness, kBias, kRelaxation);
+          early[j] = 1;
+        }
+      }
       for (std::size_t j = 0; j < nj; ++j) {
         const Hinge& h = joints[j];
         const double parent_a = h.parent_index >= 0 ? angle[h.parent_index] : 0.0;
@@ -147,19 +172,28 @@ RawRun raw_bullet(const RobotDescription& robot, const WorldSettings& settings,
         const double parent_w = h.parent != nullptr ? h.parent->getAngularVelocity().z() : 0.0;
         const double w = h.child->getAngularVelocity().z() - parent_w;
         const double spring = springs[j].stiffness * (springs[j].rest - a) - c * w;
-        const btVector3 tau(0, 0, std::clamp(spring, -h.max_torque, h.max_torque));
-        h.child->applyTorque(tau);
-        if (h.parent != nullptr) h.parent->applyTorque(-tau);
+        // As an angular impulse, as the backend gives it: Bullet's friction rows do not see
+        // applyTorque's velocity change (physics/bullet/bullet_backend.cc).
+        const btVector3 impulse(0, 0, std::clamp(spring, -h.max_torque, h.max_torque) * dt);
+        h.child->applyTorqueImpulse(impulse);
+        if (h.parent != nullptr) h.parent->applyTorqueImpulse(-impulse);
       }
       world.stepSimulation(dt, 0, dt);
       update_angles();
+      for (std::size_t j = 0; j < nj; ++j) {
+        if (!early[j]) continue;
+        joints[j].hinge->setLimit(joints[j].lo, joints[j].hi, kSoftness, kBias, kRelaxation);
+        early[j] = 0;
+      }
     }
   };
 
   control_step(0);
   const auto start = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_seconds();
   for (int i = 1; i < control_steps; ++i) control_step(i);
   RawRun out;
+  out.cpu_s = thread_cpu_seconds() - cpu0;
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.timed_steps = static_cast<long>(control_steps - 1) * settings.substeps;
   for (const auto& b : bodies) {

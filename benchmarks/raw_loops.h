@@ -5,13 +5,16 @@
 // evaluated at every physics substep from the engine's own joint read-out. No gaitlab layer in
 // between: no State, no probes, no checks. Engine headers are included only in raw_<engine>.cc.
 //
-// What is left out on purpose, because a bare program would not have it: the backends' input
-// checks and State read-out (every control step in gaitlab), ODE's early engagement of hinge
-// stops (physics/ode), contact feedback. What is kept because the scene needs it to be the same
-// scene: Box2D's skin correction, ODE's demo_plane2d correction after each step, Bullet's
-// planar factors and mixed friction. Only box shapes are supported (the humanoid is boxes).
+// Left out, because a bare program would not have them: the backends' input checks, the State
+// read-out and its finiteness check (every control step in gaitlab), contact feedback, foot
+// anchoring. Kept, because the scene must be the same scene: Box2D's skin correction; ODE's
+// demo_plane2d correction and early hinge stops; Bullet's planar factors, torques as impulses,
+// split-impulse settings and early hinge limits; joint angles from unwrapped body angles
+// (every engine's own hinge angle wraps at +-pi, inside the shoulders' 180-degree range).
+// Only box shapes are supported (the humanoid is boxes).
 #pragma once
 
+#include <ctime>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -22,8 +25,17 @@
 
 namespace gaitlab::bench {
 
+// CPU time of the calling thread, s: on a shared machine it leaves out the time other
+// processes had the core, which wall time does not.
+inline double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 struct RawRun {
   double wall_s = 0.0;    // timed part: every control step after the first
+  double cpu_s = 0.0;     // the same part's thread CPU time
   long timed_steps = 0;   // physics substeps in the timed part
   std::vector<Vec2> com;  // final centre of mass of every body, to compare with gaitlab's
 };

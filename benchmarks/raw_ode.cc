@@ -118,6 +118,8 @@ RawRun raw_ode(const RobotDescription& robot, const WorldSettings& settings,
     int child;
     double reference;
     double max_torque;
+    bool limited;
+    double lo, hi;
   };
   std::vector<Hinge> hinges;
   for (const JointDesc& j : robot.joints) {
@@ -130,7 +132,8 @@ RawRun raw_ode(const RobotDescription& robot, const WorldSettings& settings,
       dJointSetHingeParam(h, dParamLoStop, j.lower);
       dJointSetHingeParam(h, dParamHiStop, j.upper);
     }
-    hinges.push_back({h, j.parent, j.child, j.reference_angle, j.max_torque});
+    hinges.push_back(
+        {h, j.parent, j.child, j.reference_angle, j.max_torque, j.limited, j.lower, j.upper});
   }
 
   // Joint angles from the bodies' unwrapped angles, as the backend reads them:
@@ -139,6 +142,7 @@ RawRun raw_ode(const RobotDescription& robot, const WorldSettings& settings,
   std::vector<double> angle;
   for (const BodyDesc& d : robot.bodies) angle.push_back(d.angle);
   const std::size_t nj = hinges.size();
+  std::vector<char> early(nj, 0);
   const double dt = settings.physics_dt();
   const double c = settings.spring_damping;
   const auto control_step = [&](int i) {
@@ -152,10 +156,26 @@ RawRun raw_ode(const RobotDescription& robot, const WorldSettings& settings,
         const double w = dBodyGetAngularVel(s.bodies[h.child])[2] -
                          (h.parent >= 0 ? dBodyGetAngularVel(s.bodies[h.parent])[2] : 0.0);
         const double spring = springs[j].stiffness * (springs[j].rest - a) - c * w;
-        dJointAddHingeTorque(hinges[j].joint,
-                             std::clamp(spring, -hinges[j].max_torque, hinges[j].max_torque));
+        dJointAddHingeTorque(h.joint, std::clamp(spring, -h.max_torque, h.max_torque));
+        if (!h.limited) continue;
+        // As the backend does: a stop the joint would pass within this step engages now.
+        const double ode_angle = dJointGetHingeAngle(h.joint);
+        const double next = ode_angle + dJointGetHingeAngleRate(h.joint) * dt;
+        if (ode_angle < h.hi && next > h.hi && ode_angle >= h.lo) {
+          dJointSetHingeParam(h.joint, dParamHiStop, ode_angle);
+          early[j] = 1;
+        } else if (ode_angle > h.lo && next < h.lo && ode_angle <= h.hi) {
+          dJointSetHingeParam(h.joint, dParamLoStop, ode_angle);
+          early[j] = 1;
+        }
       }
       dWorldStep(s.world, dt);
+      for (std::size_t j = 0; j < nj; ++j) {
+        if (!early[j]) continue;
+        dJointSetHingeParam(hinges[j].joint, dParamLoStop, hinges[j].lo);
+        dJointSetHingeParam(hinges[j].joint, dParamHiStop, hinges[j].hi);
+        early[j] = 0;
+      }
       for (std::size_t k = 0; k < s.bodies.size(); ++k) {
         // demo_plane2d: keep only the rotation and the spin about z.
         const dBodyID b = s.bodies[k];
@@ -173,8 +193,10 @@ RawRun raw_ode(const RobotDescription& robot, const WorldSettings& settings,
 
   control_step(0);
   const auto start = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_seconds();
   for (int i = 1; i < control_steps; ++i) control_step(i);
   RawRun out;
+  out.cpu_s = thread_cpu_seconds() - cpu0;
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.timed_steps = static_cast<long>(control_steps - 1) * settings.substeps;
   for (dBodyID b : s.bodies) {

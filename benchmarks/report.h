@@ -27,6 +27,11 @@ std::string to_json(const std::vector<RunResult>& rows);
 // One header line and one line per row; the metric columns are the union of all rows' keys.
 std::string to_csv(const std::vector<RunResult>& rows);
 
+// benchmarks/RESULTS.md: the method (machine, step, repeats, what is timed) and the results as
+// Markdown tables with ratios; `command` is the command line that regenerates it.
+std::string to_markdown(const std::vector<RunResult>& rows, const std::string& command,
+                        int repeats);
+
 // Throws std::runtime_error if gnuplot is not on PATH.
 void require_gnuplot();
 // Writes DIR/data/*.dat, DIR/plots.gp and runs gnuplot on it: DIR/<scenario>_foot_height.svg

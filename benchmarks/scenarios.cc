@@ -554,6 +554,8 @@ void throughput(RunResult& r, const RobotDescription& robot, const WorldSettings
   }
   double best = std::numeric_limits<double>::infinity();
   double raw_best = std::numeric_limits<double>::infinity();
+  double cpu_best = std::numeric_limits<double>::infinity();
+  double raw_cpu_best = std::numeric_limits<double>::infinity();
   long timed = 0;
   std::vector<Vec2> gaitlab_com, raw_com;
   for (int rep = 0; rep < std::max(1, o.repeats); ++rep) {
@@ -562,10 +564,12 @@ void throughput(RunResult& r, const RobotDescription& robot, const WorldSettings
     apply(sim, 0);
     sim.step();
     const auto start = Clock::now();
+    const double cpu0 = thread_cpu_seconds();
     for (int i = 1; i < n; ++i) {
       apply(sim, i);
       sim.step();
     }
+    cpu_best = std::min(cpu_best, thread_cpu_seconds() - cpu0);
     best = std::min(best, seconds_since(start));
     timed = static_cast<long>(n - 1) * settings.substeps;
     gaitlab_com.clear();
@@ -575,6 +579,7 @@ void throughput(RunResult& r, const RobotDescription& robot, const WorldSettings
     if (raw != nullptr) {
       const RawRun rr = raw(robot, settings, schedule, n);
       raw_best = std::min(raw_best, rr.wall_s);
+      raw_cpu_best = std::min(raw_cpu_best, rr.cpu_s);
       raw_com = rr.com;
     }
   }
@@ -583,6 +588,7 @@ void throughput(RunResult& r, const RobotDescription& robot, const WorldSettings
   r.steps_per_s = static_cast<double>(timed) / best;
   put(r, "control_steps", n);
   put(r, "repeats", std::max(1, o.repeats));
+  put(r, "cpu_steps_per_s", static_cast<double>(timed) / cpu_best);
   if (raw != nullptr) {
     const double raw_rate = static_cast<double>(timed) / raw_best;
     double diff = 0.0;
@@ -593,12 +599,17 @@ void throughput(RunResult& r, const RobotDescription& robot, const WorldSettings
     put(r, "raw_steps_per_s", raw_rate);
     put(r, "overhead", raw_rate / r.steps_per_s);
     put(r, "raw_final_com_diff_m", diff);
+    put(r, "raw_cpu_steps_per_s", static_cast<double>(timed) / raw_cpu_best);
+    put(r, "overhead_cpu", cpu_best / raw_cpu_best);
     r.summary = fmt(r.steps_per_s / 1000.0, 1) + "k/s vs raw " + fmt(raw_rate / 1000.0, 1) +
-                "k/s, overhead " + fmt(raw_rate / r.steps_per_s, 3);
+                "k/s, overhead " + fmt(raw_rate / r.steps_per_s, 3) + " (CPU time " +
+                fmt(cpu_best / raw_cpu_best, 3) + ")";
   } else {
     put(r, "raw_steps_per_s", std::nullopt);
     put(r, "overhead", std::nullopt);
     put(r, "raw_final_com_diff_m", std::nullopt);
+    put(r, "raw_cpu_steps_per_s", std::nullopt);
+    put(r, "overhead_cpu", std::nullopt);
     r.summary = fmt(r.steps_per_s / 1000.0, 1) + "k/s; raw: " + raw_note;
   }
 }
