@@ -14,7 +14,10 @@ ArtefactProbes::ArtefactProbes(const RobotDescription& robot, const WorldSetting
   weight_ = robot.total_mass() * g;
   for (BodyRole role : {BodyRole::kLeftFoot, BodyRole::kRightFoot}) {
     const int body = robot.body_with_role(role);
-    if (body >= 0) feet_.push_back(Foot{.body = body});
+    if (body < 0) continue;
+    Foot foot;
+    foot.body = body;
+    feet_.push_back(foot);
   }
 }
 
@@ -33,18 +36,41 @@ double ArtefactProbes::energy(const State& state) const {
   return e;
 }
 
+namespace {
+// The centroid of one body's contact points; false when it touches nothing.
+bool contact_centroid(const State& state, int body, Vec2& out) {
+  Vec2 sum;
+  int n = 0;
+  for (const ContactPoint& c : state.contacts) {
+    if (c.body != body) continue;
+    sum = sum + c.point;
+    ++n;
+  }
+  if (n == 0) return false;
+  out = (1.0 / n) * sum;
+  return true;
+}
+}  // namespace
+
 void ArtefactProbes::observe_foot(Foot& foot, const State& state) {
   const BodyDesc& desc = robot_.bodies[foot.body];
   const BodyState& s = state.bodies[foot.body];
-  const bool touching = state.in_contact(foot.body);
-  const bool loaded = state.normal_force(foot.body) > options_.load_fraction * weight_;
-  const double x = center_of_mass(desc, s).x;
+  const Vec2 origin{s.x, s.y};
+  Vec2 centroid;
+  const bool touching = contact_centroid(state, foot.body, centroid);
+  const bool loaded = touching && state.normal_force(foot.body) > options_.load_fraction * weight_;
   if (!first_) {
     if (touching != foot.in_contact) ++foot.events;
-    if (loaded && foot.loaded) foot.slip += std::abs(x - foot.last_x);
+    const double dt = state.time - last_time_;
+    if (loaded && foot.loaded && dt > 0.0) {
+      const Vec2 moved = to_world(foot.point_local, origin, s.angle) - foot.point_world;
+      foot.slip += std::abs(moved.x);
+      foot.max_speed = std::max(foot.max_speed, std::abs(moved.y) / dt);
+    }
   }
   if (loaded) {
-    foot.max_speed = std::max(foot.max_speed, std::abs(center_of_mass_velocity(desc, s).y));
+    foot.point_local = to_local(centroid, origin, s.angle);
+    foot.point_world = centroid;
   }
   if (touching) {
     foot.last_contact_time = state.time;
@@ -54,7 +80,6 @@ void ArtefactProbes::observe_foot(Foot& foot, const State& state) {
   }
   foot.in_contact = touching;
   foot.loaded = loaded;
-  foot.last_x = x;
 }
 
 void ArtefactProbes::observe(const State& state) {

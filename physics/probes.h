@@ -14,14 +14,18 @@
 namespace gaitlab {
 
 struct ArtefactMetrics {
-  std::optional<double> foot_bounce_mps;       // largest vertical speed of a loaded foot
+  // Foot metrics follow the foot's material point under its contacts (the centroid of its
+  // contact points), not its centre of mass, so that a foot rolling or tipping over its toe
+  // is not counted as sliding: between two control steps in which a foot stays loaded, the
+  // point of the foot that was at the contact centroid moves by (dx, dy).
+  std::optional<double> foot_bounce_mps;       // largest |dy| / dt of a loaded foot
   std::optional<double> contact_events_per_s;  // feet's contact make + break events per second
   std::optional<double> max_stance_gap_m;      // largest lift of a foot during a brief break
-  std::optional<double> foot_slip_m;           // horizontal travel of loaded feet, summed
-  double max_penetration_m = 0.0;  // deepest point of any body below the ground surface
-  double out_of_plane_m = 0.0;     // largest |z| of any body (3D engines)
-  double out_of_plane_tilt = 0.0;  // largest tilt of any body, radians
-  double joint_separation_m = 0.0;  // largest distance between a joint's two anchor copies
+  std::optional<double> foot_slip_m;           // sum of |dx| of loaded feet, both feet
+  double max_penetration_m = 0.0;              // deepest point of any body below the ground surface
+  double out_of_plane_m = 0.0;                 // largest |z| of any body (3D engines)
+  double out_of_plane_tilt = 0.0;              // largest tilt of any body, radians
+  double joint_separation_m = 0.0;     // largest distance between a joint's two anchor copies
   std::optional<double> energy_drift;  // (E_end - E_start) / |E_start|, passive scenes only
 };
 
@@ -49,7 +53,8 @@ class ArtefactProbes {
     bool in_contact = false;
     bool loaded = false;
     double last_contact_time = -1e9;
-    double last_x = 0.0;
+    Vec2 point_local;  // the material point under the contacts at the last loaded step
+    Vec2 point_world;
     int events = 0;
     double slip = 0.0;
     double max_speed = 0.0;
