@@ -292,6 +292,62 @@ class PlanarSolver final : public Base {
   std::vector<double> impulses_;  // per hinge and row: the impulse of the last step
 };
 
+// A foot anchor (DESIGN.md "Foot anchoring"): a btGeneric6DofSpring2Constraint between the
+// ground (rbA) and the foot (rbB), its frame at the anchor point p with the world's axes, that
+// locks x and leaves y, z and the three rotations free. x is the only row: y and rotation about
+// z are free by the contract, and z and tilt are already held by the planar linear and angular
+// factors, so locking them as well would only add redundant rows for the solver to fight over.
+// The locked x row (Bullet's "limit 3": lower == upper) carries Baumgarte position correction
+// (the joint ERP, info->erp, times the pin's x error per step), so the pin does not creep.
+//
+// With a finite AnchoringSettings::max_force the row's impulse bounds are clamped to
+// +-max_force dt in getInfo2: the anchor holds up to max_force and a foot pushed harder slides,
+// resisted by exactly max_force (the row sits at its bound). After a step in which the row
+// reached its bound, BulletBackend::slide_anchors moves the ground frame to where the pin is,
+// so the position correction does not pull the foot back over the distance it slid (the Box2D
+// slider and the ODE anchor behave the same way). Why not the 6DoF2's own motor on x (enableMotor,
+// targetVelocity 0, maxMotorForce): its row has no position term at zero target velocity (it
+// is velocity-only, so the pin creeps by the solver's residual), and the unit of maxMotorForce
+// differs between Bullet versions (an impulse per step in some, divided by fps into a force in
+// others). The servo (setServo, servo target 0) would correct the position but also pull a
+// foot that slid back to where it was anchored.
+class AnchorConstraint final : public btGeneric6DofSpring2Constraint {
+ public:
+  AnchorConstraint(btRigidBody& ground, btRigidBody& foot, const btTransform& in_ground,
+                   const btTransform& in_foot, double max_force)
+      : btGeneric6DofSpring2Constraint(ground, foot, in_ground, in_foot), max_force_(max_force) {
+    // lower > upper: free; lower == upper: locked.
+    setLinearLowerLimit(btVector3(0.0, 1.0, 1.0));
+    setLinearUpperLimit(btVector3(0.0, -1.0, -1.0));
+    setAngularLowerLimit(btVector3(1.0, 1.0, 1.0));
+    setAngularUpperLimit(btVector3(-1.0, -1.0, -1.0));
+    setUserConstraintId(-1);  // not a hinge (PlanarSolver's joint warm starting skips it)
+  }
+
+  bool limited() const { return std::isfinite(max_force_); }
+  double max_force() const { return max_force_; }
+
+  // Bullet's solver calls this once per step for the x row (the only one).
+  void getInfo2(btConstraintInfo2* info) override {
+    btGeneric6DofSpring2Constraint::getInfo2(info);
+    if (!limited()) return;
+    const double cap = max_force_ / info->fps;
+    info->m_lowerLimit[0] = std::max<double>(info->m_lowerLimit[0], -cap);
+    info->m_upperLimit[0] = std::min<double>(info->m_upperLimit[0], cap);
+  }
+
+  // Puts the ground frame (its x) where the foot's pinned point is now.
+  void follow_pin() {
+    const btVector3 pin =
+        getRigidBodyB().getCenterOfMassTransform() * getFrameOffsetB().getOrigin();
+    getFrameOffsetA().setOrigin(getRigidBodyA().getCenterOfMassTransform().inverse() * pin);
+    calculateTransforms();
+  }
+
+ private:
+  double max_force_;
+};
+
 // One episode's engine objects. Members are declared in construction order; the destructor
 // takes the bodies and constraints out of the world before anything is freed.
 struct World {
@@ -305,17 +361,25 @@ struct World {
   std::unique_ptr<btRigidBody> ground;
   std::vector<std::unique_ptr<btRigidBody>> bodies;  // one per description body
   std::vector<std::unique_ptr<btHingeConstraint>> hinges;
+  // Per body: its anchor, made on its first add_anchor and kept (added to and removed from the
+  // world) for the rest of the episode, so that anchoring again does not allocate.
+  std::vector<std::unique_ptr<AnchorConstraint>> anchors;
+  std::vector<char> anchored;  // per body: its anchor is in the world
 
   World() = default;
   World(const World&) = delete;
   World& operator=(const World&) = delete;
   ~World() {
     if (world) {
+      for (std::size_t b = 0; b < anchors.size(); ++b) {
+        if (anchored[b]) world->removeConstraint(anchors[b].get());
+      }
       for (auto& h : hinges) world->removeConstraint(h.get());
       for (auto& b : bodies) world->removeRigidBody(b.get());
       if (ground) world->removeRigidBody(ground.get());
     }
     world.reset();
+    anchors.clear();
     hinges.clear();
     bodies.clear();
     ground.reset();
@@ -332,7 +396,7 @@ class BulletBackend final : public PhysicsBackend {
   Capabilities DoCapabilities() const override {
     Capabilities c;
     c.three_dimensional = true;
-    c.foot_anchoring = false;
+    c.foot_anchoring = true;
     return c;
   }
 
@@ -344,12 +408,16 @@ class BulletBackend final : public PhysicsBackend {
   void DoSetExternalForce(int body, Vec2 force) override {
     external_force_[static_cast<std::size_t>(body)] = bt(force);
   }
+  void DoAddAnchor(int body, Vec2 ground_point) override;
+  void DoRemoveAnchor(int body) override;
 
   btCollisionShape* make_shape(const BodyDesc& body, const WorldSettings& settings);
   void update_angles();
   void engage_stops_early(double dt);
+  void slide_anchors(double dt);
 
   BulletOptions options_;
+  double anchor_max_force_ = 0.0;  // AnchoringSettings::max_force of the episode
   const RobotDescription* robot_ = nullptr;
   std::unique_ptr<World> w_;
   std::vector<btVector3> com_offset_;  // per body: centre of mass in the body frame
@@ -600,7 +668,55 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
     joint_parent_[j] = desc.parent;
     joint_reference_[j] = desc.reference_angle;
   }
+  world.anchors.resize(n);
+  world.anchored.assign(n, 0);
+  anchor_max_force_ = settings.anchoring.max_force;
   last_dt_ = settings.physics_dt();
+}
+
+// The anchor's frame: at p with the world's axes, expressed in the ground body's frame (which is
+// not the world's: the ground box's centre is below the surface) and in the foot's (its centre
+// of mass), so the foot's point that is at p now is pinned, with zero error to start with.
+void BulletBackend::DoAddAnchor(int body, Vec2 ground_point) {
+  World& world = *w_;
+  const auto b = static_cast<std::size_t>(body);
+  btRigidBody& foot = *world.bodies[b];
+  btTransform at_p;
+  at_p.setIdentity();
+  at_p.setOrigin(bt(ground_point));
+  const btTransform in_ground = world.ground->getCenterOfMassTransform().inverse() * at_p;
+  const btTransform in_foot = foot.getCenterOfMassTransform().inverse() * at_p;
+  std::unique_ptr<AnchorConstraint>& anchor = world.anchors[b];
+  if (anchor == nullptr) {
+    anchor = std::make_unique<AnchorConstraint>(*world.ground, foot, in_ground, in_foot,
+                                                anchor_max_force_);
+  } else {
+    anchor->setFrames(in_ground, in_foot);
+  }
+  // false: the foot keeps colliding with the ground it is anchored to.
+  world.world->addConstraint(anchor.get(), false);
+  world.anchored[b] = 1;
+}
+
+void BulletBackend::DoRemoveAnchor(int body) {
+  World& world = *w_;
+  const auto b = static_cast<std::size_t>(body);
+  world.world->removeConstraint(world.anchors[b].get());
+  world.anchored[b] = 0;
+}
+
+// A force-limited anchor whose row reached its bound in the step just taken gave way: its
+// ground frame moves to where the pin is now, so that it resists the sliding foot with
+// max_force and does not pull it back (see AnchorConstraint).
+void BulletBackend::slide_anchors(double dt) {
+  if (!std::isfinite(anchor_max_force_)) return;
+  World& world = *w_;
+  const double bound = anchor_max_force_ * dt * (1.0 - 1e-9);
+  for (std::size_t b = 0; b < world.anchored.size(); ++b) {
+    if (!world.anchored[b]) continue;
+    AnchorConstraint& anchor = *world.anchors[b];
+    if (std::abs(anchor.getAppliedImpulse()) >= bound) anchor.follow_pin();
+  }
 }
 
 void BulletBackend::update_angles() {
@@ -646,6 +762,7 @@ void BulletBackend::DoStep(std::span<const double> torques, double dt) {
   if (steps != 1) throw SimulationError("backend bullet: stepSimulation did not take one step");
   last_dt_ = dt;
   update_angles();
+  slide_anchors(dt);
   for (std::size_t j = 0; j < stop_early_.size(); ++j) {
     if (!stop_early_[j]) continue;
     world.hinges[j]->setLimit(joint_lower_[j], joint_upper_[j], kLimitSoftness, kLimitBias,

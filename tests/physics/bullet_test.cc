@@ -50,7 +50,7 @@ TEST(Bullet, IsRegisteredAndThreeDimensional) {
   auto backend = make_backend("bullet");
   EXPECT_EQ(backend->name(), "bullet");
   EXPECT_TRUE(backend->capabilities().three_dimensional);
-  EXPECT_FALSE(backend->capabilities().foot_anchoring);
+  EXPECT_TRUE(backend->capabilities().foot_anchoring);
 }
 
 // stepSimulation(dt, 0, dt) must take exactly one internal step of dt per call: after n calls a
