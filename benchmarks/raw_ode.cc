@@ -5,6 +5,7 @@
 // (child, parent) in the description's pose, with stops; robot-vs-plane contacts with the mixed
 // friction, soft ERP/CFM and friction direction 1 in the plane; dWorldStep.
 #include <ode/ode.h>
+#include <ode/threading_impl.h>
 
 #include <algorithm>
 #include <array>
@@ -21,6 +22,7 @@ namespace {
 
 struct Scene {
   dWorldID world = nullptr;
+  dThreadingImplementationID threading = nullptr;
   dSpaceID space = nullptr;
   dGeomID ground = nullptr;
   dJointGroupID contacts = nullptr;
@@ -32,6 +34,7 @@ struct Scene {
     if (ground != nullptr) dGeomDestroy(ground);
     if (space != nullptr) dSpaceDestroy(space);
     if (world != nullptr) dWorldDestroy(world);
+    if (threading != nullptr) dThreadingFreeImplementation(threading);
   }
 };
 
@@ -69,6 +72,10 @@ RawRun raw_ode(const RobotDescription& robot, const WorldSettings& settings,
 
   Scene s;
   s.world = dWorldCreate();
+  // Its own single-threaded threading object, as the backend gives each world.
+  s.threading = dThreadingAllocateSelfThreadedImplementation();
+  dWorldSetStepThreadingImplementation(s.world, dThreadingImplementationGetFunctions(s.threading),
+                                       s.threading);
   s.space = dSimpleSpaceCreate(nullptr);
   s.contacts = dJointGroupCreate(0);
   s.ground = dCreatePlane(nullptr, 0, 1, 0, settings.ground_height);

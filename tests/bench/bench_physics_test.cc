@@ -2,12 +2,17 @@
 // is short (--seconds), so each test takes well under a few seconds.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
+#include "control/controller.h"
+#include "control/controller_file.h"
 #include "physics/registry.h"
+#include "robots/loader.h"
 #include "tests/support/subprocess.h"
 
 namespace gaitlab {
@@ -156,6 +161,30 @@ TEST(BenchPhysics, PlotsAreSvgFilesDrawnByGnuplot) {
   EXPECT_TRUE(std::filesystem::exists(dir / "plots.gp"));
   EXPECT_TRUE(std::filesystem::exists(dir / "data" / "pendulum_box2d_off.dat"));
   std::filesystem::remove_all(dir);
+}
+
+// The transfer study: one controller file replayed on every backend, scenario gait only, with
+// a transfer table (distance, time upright, falls).
+TEST(BenchPhysics, ControllerIsReplayedOnEveryBackend) {
+  const RobotDescription robot =
+      load_robot(std::string(GAITLAB_SOURCE_DIR) + "/robots/models/humanoid.toml");
+  Controller c(robot, ControllerSpec{});
+  std::vector<double> w(static_cast<std::size_t>(c.parameter_count()));
+  for (std::size_t i = 0; i < w.size(); ++i) w[i] = 0.01 * std::sin(0.7 * static_cast<double>(i));
+  c.set_parameters(w);
+  const auto file = temp_path("controller.toml");
+  save_controller(file, make_controller_file(c, robot));
+  const auto r = run_program({kBench, "--backend", "all", "--controller", file.string(),
+                              "--anchoring", "off", "--seconds", "0.5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Transfer: " + file.string()), std::string::npos) << r.out;
+  for (const std::string& b : backend_names()) {
+    const std::string row = b + std::string(9 - b.size(), ' ') + "gait";  // the table's columns
+    EXPECT_NE(r.out.find(row), std::string::npos) << b << "\n" << r.out;
+  }
+  EXPECT_EQ(r.out.find("stand"), std::string::npos);  // gait alone
+  EXPECT_NE(r.out.find("controller: "), std::string::npos);
+  std::filesystem::remove(file);
 }
 
 }  // namespace
