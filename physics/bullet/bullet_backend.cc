@@ -67,6 +67,14 @@
 // joint angle and rate that read_joints reports are computed from the bodies' (unwrapped)
 // angles, so they do not wrap at +-pi.
 //
+// Foot anchors (add_anchor): a btGeneric6DofSpring2Constraint from the ground body to the foot
+// with its frame at the anchor point (in the foot: the point relative to the centre of mass),
+// x locked and everything else free: one solver row, with the joint ERP's position correction.
+// A finite max_force clamps that row's impulse to max_force dt; a row at its bound lets its
+// ground frame follow the foot (no pull-back). See AnchorConstraint. Made and removed only
+// between steps; each body's constraint is kept for the episode and re-used, and the World
+// takes the ones in force out of the Bullet world before its bodies are freed.
+//
 // Determinism: a fresh world (collision configuration, dispatcher, broadphase, solver) per
 // reset, SOLVER_RANDMIZE_ORDER off, no sleeping, one thread per world.
 #include "physics/bullet/bullet_backend.h"
@@ -314,26 +322,41 @@ class PlanarSolver final : public Base {
 class AnchorConstraint final : public btGeneric6DofSpring2Constraint {
  public:
   AnchorConstraint(btRigidBody& ground, btRigidBody& foot, const btTransform& in_ground,
-                   const btTransform& in_foot, double max_force)
+                   const btTransform& in_foot, double max_force, bool lock_out_of_plane)
       : btGeneric6DofSpring2Constraint(ground, foot, in_ground, in_foot), max_force_(max_force) {
     // lower > upper: free; lower == upper: locked.
-    setLinearLowerLimit(btVector3(0.0, 1.0, 1.0));
-    setLinearUpperLimit(btVector3(0.0, -1.0, -1.0));
-    setAngularLowerLimit(btVector3(1.0, 1.0, 1.0));
-    setAngularUpperLimit(btVector3(-1.0, -1.0, -1.0));
+    const double out = lock_out_of_plane ? 0.0 : 1.0;
+    setLinearLowerLimit(btVector3(0.0, 1.0, out));
+    setLinearUpperLimit(btVector3(0.0, -1.0, -out));
+    setAngularLowerLimit(btVector3(out, out, 1.0));
+    setAngularUpperLimit(btVector3(-out, -out, -1.0));
     setUserConstraintId(-1);  // not a hinge (PlanarSolver's joint warm starting skips it)
+    // Bullet fills it after each step with the force the rows applied (the x row's is its only
+    // x component); getAppliedImpulse() would give only the last row's impulse.
+    if (limited()) setJointFeedback(&feedback_);
   }
+  AnchorConstraint(const AnchorConstraint&) = delete;
+  AnchorConstraint& operator=(const AnchorConstraint&) = delete;
 
   bool limited() const { return std::isfinite(max_force_); }
   double max_force() const { return max_force_; }
 
-  // Bullet's solver calls this once per step for the x row (the only one).
+  // Bullet's solver calls this once per step. The rows come angular first (one per locked
+  // rotation, none by default), then linear in x, y, z order: the x row follows the angular ones.
   void getInfo2(btConstraintInfo2* info) override {
     btGeneric6DofSpring2Constraint::getInfo2(info);
     if (!limited()) return;
+    int row = 0;
+    for (const btRotationalLimitMotor2& a : m_angularLimits) row += a.m_currentLimit != 0 ? 1 : 0;
+    const int x = row * info->rowskip;
     const double cap = max_force_ / info->fps;
-    info->m_lowerLimit[0] = std::max<double>(info->m_lowerLimit[0], -cap);
-    info->m_upperLimit[0] = std::min<double>(info->m_upperLimit[0], cap);
+    info->m_lowerLimit[x] = std::max<double>(info->m_lowerLimit[x], -cap);
+    info->m_upperLimit[x] = std::min<double>(info->m_upperLimit[x], cap);
+  }
+
+  // Whether a limited anchor's x row was at its bound in the last step.
+  bool at_bound() const {
+    return limited() && std::abs(feedback_.m_appliedForceBodyB.x()) >= max_force_ * (1.0 - 1.0e-9);
   }
 
   // Puts the ground frame (its x) where the foot's pinned point is now.
@@ -346,6 +369,7 @@ class AnchorConstraint final : public btGeneric6DofSpring2Constraint {
 
  private:
   double max_force_;
+  btJointFeedback feedback_;
 };
 
 // One episode's engine objects. Members are declared in construction order; the destructor
@@ -414,7 +438,7 @@ class BulletBackend final : public PhysicsBackend {
   btCollisionShape* make_shape(const BodyDesc& body, const WorldSettings& settings);
   void update_angles();
   void engage_stops_early(double dt);
-  void slide_anchors(double dt);
+  void slide_anchors();
 
   BulletOptions options_;
   double anchor_max_force_ = 0.0;  // AnchoringSettings::max_force of the episode
@@ -688,8 +712,9 @@ void BulletBackend::DoAddAnchor(int body, Vec2 ground_point) {
   const btTransform in_foot = foot.getCenterOfMassTransform().inverse() * at_p;
   std::unique_ptr<AnchorConstraint>& anchor = world.anchors[b];
   if (anchor == nullptr) {
-    anchor = std::make_unique<AnchorConstraint>(*world.ground, foot, in_ground, in_foot,
-                                                anchor_max_force_);
+    anchor =
+        std::make_unique<AnchorConstraint>(*world.ground, foot, in_ground, in_foot,
+                                           anchor_max_force_, options_.anchor_locks_out_of_plane);
   } else {
     anchor->setFrames(in_ground, in_foot);
   }
@@ -708,14 +733,11 @@ void BulletBackend::DoRemoveAnchor(int body) {
 // A force-limited anchor whose row reached its bound in the step just taken gave way: its
 // ground frame moves to where the pin is now, so that it resists the sliding foot with
 // max_force and does not pull it back (see AnchorConstraint).
-void BulletBackend::slide_anchors(double dt) {
+void BulletBackend::slide_anchors() {
   if (!std::isfinite(anchor_max_force_)) return;
   World& world = *w_;
-  const double bound = anchor_max_force_ * dt * (1.0 - 1e-9);
   for (std::size_t b = 0; b < world.anchored.size(); ++b) {
-    if (!world.anchored[b]) continue;
-    AnchorConstraint& anchor = *world.anchors[b];
-    if (std::abs(anchor.getAppliedImpulse()) >= bound) anchor.follow_pin();
+    if (world.anchored[b] && world.anchors[b]->at_bound()) world.anchors[b]->follow_pin();
   }
 }
 
@@ -762,7 +784,7 @@ void BulletBackend::DoStep(std::span<const double> torques, double dt) {
   if (steps != 1) throw SimulationError("backend bullet: stepSimulation did not take one step");
   last_dt_ = dt;
   update_angles();
-  slide_anchors(dt);
+  slide_anchors();
   for (std::size_t j = 0; j < stop_early_.size(); ++j) {
     if (!stop_early_[j]) continue;
     world.hinges[j]->setLimit(joint_lower_[j], joint_upper_[j], kLimitSoftness, kLimitBias,

@@ -70,6 +70,11 @@ struct BulletOptions {
   // humanoid's feet travel 1.1 m and it falls within 2 s; ENGINES.md's bare program, which also
   // used applyTorque, measured 1.0-1.8 m). Kept only to reproduce that in bullet_test.cc.
   bool torques_as_impulses = true;
+  // Foot anchors (AnchorConstraint in bullet_backend.cc) lock x only: z and tilt are held by the
+  // planar factors already. true (only to measure what redundant rows cost, bullet_test.cc's
+  // AnchorRedundantRows): the anchor also locks z and the rotations about x and y, three rows
+  // more whose Jacobians the factors null on the foot's side.
+  bool anchor_locks_out_of_plane = false;
 };
 
 std::unique_ptr<PhysicsBackend> make_bullet_backend(const BulletOptions& options);

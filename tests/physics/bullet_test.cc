@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <string>
@@ -508,10 +509,228 @@ TEST(BulletHumanoid, SkatingStudy) {
   for (const Variant& v : variants) {
     const StandResult r = stand(make_bullet_backend(v.options), 800.0);
     std::printf(
-        "[bullet] skating, %-45s head min %.4f, foot travel %.3e m, slip %.3e m, "
+        "[bullet] skating, %-45s head min %.4f (fell at %.2f s), foot travel %.3e m (upright %.3e "
+        "m), slip %.3e m, "
         "penetration %.3e m\n",
         v.name, r.head_min_fraction, r.foot_travel, r.foot_slip, r.max_penetration);
   }
+}
+
+// ---------------------------------------------------------------------------- foot anchoring
+
+// A 1 kg box foot (25 x 6 cm, friction 0.4) resting on the ground, role left foot.
+RobotDescription anchor_foot() {
+  RobotDescription r = scenes::box_scene(0.25, 0.06, 1.0, 0.4);
+  r.bodies[0].role = BodyRole::kLeftFoot;
+  return r;
+}
+
+WorldSettings anchor_settings(double max_force = std::numeric_limits<double>::infinity()) {
+  WorldSettings s = settings_480();
+  s.ground_friction = 0.4;
+  s.anchoring.max_force = max_force;
+  return s;
+}
+
+// The anchor's frame is at the anchor point, not at the centre of mass: a foot whose centre of
+// mass is off its middle, spinning in zero gravity and anchored at a point 5 mm below its sole
+// off to one side, keeps that point's x while it turns; y and rotation stay free.
+TEST(BulletAnchoring, PinsThePointNotTheCentreOfMass) {
+  RobotDescription r = anchor_foot();
+  r.bodies[0].mass.center = {0.06, 0.01};
+  WorldSettings settings = anchor_settings();
+  settings.gravity = {0.0, 0.0};
+  const double y0 = r.bodies[0].position.y;
+  std::vector<BodyState> initial(1);
+  initial[0] = BodyState{0.0, y0 + 0.05, 0.0, 0.0, 0.4, 3.0};  // rising and turning
+  auto backend = make_bullet_backend();
+  backend->reset(r, settings, initial);
+  const Vec2 p{-0.1, y0 + 0.05 - 0.03 - 0.005};
+  backend->add_anchor(0, p);
+  // The pinned point in the foot's frame (origin = the body origin of the description).
+  const Vec2 local = rotate(p - Vec2{0.0, y0 + 0.05}, 0.0);
+  const double dt = settings.physics_dt();
+  double worst = 0.0;
+  State s;
+  for (int i = 0; i < 480; ++i) {
+    backend->step(std::vector<double>{}, dt);
+    backend->read_state(s);
+    const Vec2 pin = to_world(local, {s.bodies[0].x, s.bodies[0].y}, s.bodies[0].angle);
+    worst = std::max(worst, std::abs(pin.x - p.x));
+  }
+  std::printf("[bullet] anchored spinning foot, 1 s: pin x error %.3e m, turned %.3f rad\n", worst,
+              s.bodies[0].angle);
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_GT(s.bodies[0].angle, 1.0) << "rotation must stay free";
+  EXPECT_GT(s.bodies[0].y, y0 + 0.05 + 0.2) << "vertical motion must stay free";
+}
+
+// A force-limited anchor that gave way does not pull the foot back: pushed past its limit for
+// 0.5 s, then let go, the foot slows under friction and stops where it is; x never decreases.
+// Made directly on the backend (no FootAnchoring, which would re-anchor the sliding foot).
+TEST(BulletAnchoring, ASlidFootIsNotPulledBack) {
+  const RobotDescription r = anchor_foot();
+  const WorldSettings settings = anchor_settings(0.05 * kG);
+  auto backend = make_bullet_backend();
+  backend->reset(r, settings);
+  const double dt = settings.physics_dt();
+  State s;
+  run_passive(*backend, 60, dt);
+  backend->read_state(s);
+  backend->add_anchor(0, {s.bodies[0].x, 0.0});
+  const double x0 = s.bodies[0].x;
+  backend->set_external_force(0, {0.5 * kG, 0.0});
+  double back = 0.0, last = x0;
+  for (int i = 0; i < 480; ++i) {
+    if (i == 240) backend->set_external_force(0, {0.0, 0.0});
+    backend->step(std::vector<double>{}, dt);
+    backend->read_state(s);
+    back = std::max(back, last - s.bodies[0].x);
+    last = s.bodies[0].x;
+  }
+  // 0.5 s at (0.5 - 0.4 - 0.05) g: 0.061 m, then it stops within 0.06 s at 0.45 g.
+  const double slid = last - x0;
+  std::printf("[bullet] limited anchor, pushed 0.5 s then let go: slid %.4f m, moved back %.3e m\n",
+              slid, back);
+  EXPECT_NEAR(slid, 0.5 * 0.05 * kG * 0.25 * (1.0 + 0.05 / 0.45), 0.1 * slid);
+  EXPECT_LT(back, 1e-9);
+  EXPECT_TRUE(backend->has_anchor(0));
+}
+
+// reset() drops the anchors with the old world: the foot of the new episode slides freely.
+// Removing and re-making an anchor (the same Bullet constraint, reused) holds again.
+TEST(BulletAnchoring, ResetDropsAnchorsAndReAnchoringHolds) {
+  const RobotDescription r = anchor_foot();
+  const WorldSettings settings = anchor_settings();
+  const double dt = settings.physics_dt();
+  auto backend = make_bullet_backend();
+  auto push_for = [&](double seconds) {
+    State s;
+    backend->read_state(s);
+    const double x0 = s.bodies[0].x;
+    backend->set_external_force(0, {0.5 * kG, 0.0});
+    s = run_passive(*backend, static_cast<int>(std::lround(seconds / dt)), dt);
+    backend->set_external_force(0, {0.0, 0.0});
+    return s.bodies[0].x - x0;
+  };
+  backend->reset(r, settings);
+  run_passive(*backend, 60, dt);
+  backend->add_anchor(0, {0.0, 0.0});
+  const double held = push_for(0.5);
+  backend->remove_anchor(0);
+  const double freed = push_for(0.5);
+  State s;
+  backend->read_state(s);
+  backend->add_anchor(0, {s.bodies[0].x, 0.0});
+  const double held_again = push_for(0.5);
+  backend->reset(r, settings);
+  EXPECT_FALSE(backend->has_anchor(0));
+  run_passive(*backend, 60, dt);
+  const double after_reset = push_for(0.5);
+  std::printf("[bullet] anchor held %.2e m, freed %.4f m, re-made %.2e m, after reset %.4f m\n",
+              held, freed, held_again, after_reset);
+  EXPECT_LT(std::abs(held), 1e-6);
+  EXPECT_LT(std::abs(held_again), 1e-6);
+  // 0.5 (0.1 g) 0.25 = 0.123 m from rest; freed, the foot starts at rest too.
+  EXPECT_NEAR(freed, 0.1226, 0.01);
+  EXPECT_NEAR(after_reset, 0.1226, 0.01);
+}
+
+// The humanoid under its stiffest springs (each joint's max_stiffness) with anchoring off and on:
+// standing, and pushed at the upper torso by 150 N for 1 s (from 1 s to 2 s, then 2 s more).
+// Printed for the report.
+struct AnchoredRun {
+  double head_min_fraction = 1.0;
+  double foot_travel = 0.0;        // largest |x| change of either foot's origin, m
+  double travel_upright = 0.0;     // the same, until the head fell below 90% of its height
+  double foot_slip = 0.0;          // the probes' foot_slip_m (loaded feet at their contacts)
+  double anchored_fraction = 0.0;  // of control steps with both feet anchored
+  int anchor_changes = 0;          // control steps at which the anchor list changed
+  double fell_at = -1.0;           // s, when the head first fell below 90% (-1: never)
+  double steps_per_s = 0.0;
+};
+
+AnchoredRun humanoid_anchored(bool anchoring, double push, double seconds,
+                              const BulletOptions& options = BulletOptions{}) {
+  const RobotDescription& robot = humanoid();
+  WorldSettings settings = with_defaults(WorldSettings{}, robot.world);
+  settings.anchoring.enabled = anchoring;
+  Simulation sim(make_bullet_backend(options));
+  sim.reset(robot, settings);
+  // Each joint's stiffest spring (its max_stiffness), holding the start pose.
+  for (std::size_t j = 0; j < robot.joints.size(); ++j) {
+    sim.springs()[j] = {robot.joints[j].max_stiffness, 0.0};
+  }
+  ArtefactProbes probes(robot, settings);
+  probes.observe(sim.state());
+  const int head = robot.body_with_role(BodyRole::kHead);
+  const int torso = robot.find_body("upper_torso");
+  const int feet[2] = {robot.body_with_role(BodyRole::kLeftFoot),
+                       robot.body_with_role(BodyRole::kRightFoot)};
+  const double head0 = sim.state().bodies[head].y;
+  const double foot_x0[2] = {sim.state().bodies[feet[0]].x, sim.state().bodies[feet[1]].x};
+  AnchoredRun out;
+  std::vector<Vec2> last_anchors;
+  const int steps = static_cast<int>(std::lround(seconds / settings.control_dt));
+  int both = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < steps; ++i) {
+    const double t = i * settings.control_dt;
+    sim.backend().set_external_force(torso, {t >= 1.0 && t < 2.0 ? push : 0.0, 0.0});
+    sim.step();
+    const State& s = sim.state();
+    probes.observe(s);
+    out.head_min_fraction = std::min(out.head_min_fraction, s.bodies[head].y / head0);
+    if (out.head_min_fraction < 0.9 && out.fell_at < 0.0) out.fell_at = s.time;
+    for (int f = 0; f < 2; ++f) {
+      out.foot_travel = std::max(out.foot_travel, std::abs(s.bodies[feet[f]].x - foot_x0[f]));
+    }
+    if (out.fell_at < 0.0) out.travel_upright = out.foot_travel;
+    both += s.anchors.size() == 2 ? 1 : 0;
+    if (s.anchors != last_anchors) ++out.anchor_changes;
+    last_anchors = s.anchors;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.steps_per_s = steps * settings.substeps / wall;
+  out.anchored_fraction = static_cast<double>(both) / steps;
+  out.foot_slip = probes.metrics().foot_slip_m.value_or(0.0);
+  return out;
+}
+
+void print_run(const char* what, const AnchoredRun& r) {
+  std::printf(
+      "[bullet] humanoid %-34s head min %.4f (fell at %.2f s), foot travel %.3e m (upright %.3e "
+      "m), probe slip %.3e "
+      "m, both "
+      "anchored %.2f, anchor changes %d, %.0f steps/s\n",
+      what, r.head_min_fraction, r.fell_at, r.foot_travel, r.travel_upright, r.foot_slip,
+      r.anchored_fraction, r.anchor_changes, r.steps_per_s);
+}
+
+TEST(BulletHumanoid, AnchoringStandingAndPushed) {
+  const AnchoredRun stand_off = humanoid_anchored(false, 0.0, 10.0);
+  const AnchoredRun stand_on = humanoid_anchored(true, 0.0, 10.0);
+  const AnchoredRun push_off = humanoid_anchored(false, 150.0, 4.0);
+  const AnchoredRun push_on = humanoid_anchored(true, 150.0, 4.0);
+  print_run("standing 10 s, anchoring off:", stand_off);
+  print_run("standing 10 s, anchoring on:", stand_on);
+  print_run("150 N push 1 s (4 s), anchoring off:", push_off);
+  print_run("150 N push 1 s (4 s), anchoring on:", push_on);
+  EXPECT_GT(stand_on.head_min_fraction, 0.99);
+  EXPECT_GT(stand_on.anchored_fraction, 0.99) << "both feet stand anchored";
+  EXPECT_LT(stand_on.foot_travel, 5e-4);
+}
+
+// The planar factors already hold z and tilt, so the anchor locks x alone. Locking z and the
+// rotations about x and y as well (BulletOptions::anchor_locks_out_of_plane) adds three rows
+// that the factors null on the foot's side; measured here, printed for the report.
+TEST(BulletHumanoid, AnchorRedundantRows) {
+  BulletOptions redundant;
+  redundant.anchor_locks_out_of_plane = true;
+  print_run("standing 10 s, x only:", humanoid_anchored(true, 0.0, 10.0));
+  print_run("standing 10 s, x + z + tilt rows:", humanoid_anchored(true, 0.0, 10.0, redundant));
+  print_run("pushed, x only:", humanoid_anchored(true, 150.0, 4.0));
+  print_run("pushed, x + z + tilt rows:", humanoid_anchored(true, 150.0, 4.0, redundant));
 }
 
 // ---------------------------------------------------------------------------- determinism
@@ -596,6 +815,24 @@ TEST(BulletSpeed, HumanoidRandomSprings) {
   const double steps = 40.0 * 60.0 * settings.substeps;
   std::printf("[bullet] humanoid, 40 s random springs, %d substeps: %.1f ms, %.0f steps/s\n",
               settings.substeps, best * 1e3, steps / best);
+}
+
+// Steps per second of the humanoid standing 10 s under its springs, anchoring off and on (both
+// feet anchored the whole time), and with the anchor's redundant out-of-plane rows; best of 3
+// runs each, interleaved so that a busy machine slows all three alike.
+TEST(BulletSpeed, AnchoringOnAndOff) {
+  BulletOptions redundant;
+  redundant.anchor_locks_out_of_plane = true;
+  double best[3] = {0.0, 0.0, 0.0};
+  for (int run = 0; run < 3; ++run) {
+    best[0] = std::max(best[0], humanoid_anchored(false, 0.0, 10.0).steps_per_s);
+    best[1] = std::max(best[1], humanoid_anchored(true, 0.0, 10.0).steps_per_s);
+    best[2] = std::max(best[2], humanoid_anchored(true, 0.0, 10.0, redundant).steps_per_s);
+  }
+  std::printf(
+      "[bullet] humanoid standing 10 s, best of 3: %.0f steps/s anchoring off, %.0f on (%.1f%%), "
+      "%.0f on with x + z + tilt rows\n",
+      best[0], best[1], 100.0 * (best[1] / best[0] - 1.0), best[2]);
 }
 
 }  // namespace
