@@ -1,5 +1,7 @@
 #include "control/controller.h"
 
+#include <string>
+
 #include "control/actuation.h"
 #include "control/error.h"
 
@@ -37,11 +39,18 @@ Controller::Controller(const RobotDescription& robot, const ControllerSpec& spec
   outputs_.assign(network_.output_size(), 0.0);
 }
 
-void Controller::act(const State& state, std::span<SpringCommand> springs) {
+void Controller::act(const State& state, std::span<SpringCommand> springs,
+                     std::span<const double> feature_noise) {
+  if (!feature_noise.empty() && feature_noise.size() != features_a_.size()) {
+    throw ControllerError("controller: feature noise has " + std::to_string(feature_noise.size()) +
+                          " values, the features " + std::to_string(features_a_.size()));
+  }
   features_.compute(state, features_a_);
+  for (std::size_t i = 0; i < feature_noise.size(); ++i) features_a_[i] += feature_noise[i];
   network_.forward(features_a_, outputs_a_);
   if (spec_.mirrored) {
     features_.compute_mirrored(state, features_b_);
+    for (std::size_t i = 0; i < feature_noise.size(); ++i) features_b_[i] += feature_noise[i];
     network_.forward(features_b_, outputs_b_);
     const std::vector<JointMirror>& mirror = features_.mirror();
     for (std::size_t j = 0; j < mirror.size(); ++j) {

@@ -49,7 +49,14 @@ class Controller {
 
   // Computes one spring per joint from the State. No allocation. Throws ControllerError on
   // a State or springs of the wrong size.
-  void act(const State& state, std::span<SpringCommand> springs);
+  // `feature_noise`, when not empty, holds one value per feature, added to what the network
+  // sees (sensor noise; evolution draws it per control step): in a mirrored controller the
+  // same values are added slot by slot in both runs. A wrong size throws ControllerError.
+  void act(const State& state, std::span<SpringCommand> springs,
+           std::span<const double> feature_noise = {});
+
+  // The ground the terrain features read (FeatureExtractor::set_ground); call after a reset.
+  void set_ground(const WorldSettings& settings) { features_.set_ground(settings); }
 
   const ControllerSpec& spec() const { return spec_; }
   const std::vector<int>& layer_sizes() const { return network_.layer_sizes(); }

@@ -308,7 +308,8 @@ ControllerFile read_controller_file(const fs::path& path) {
     const auto features = parse_feature_set(name_text);
     if (!features) {
       reader.fail(&reader.require("network.features"),
-                  "'network.features' is '" + name_text + "', not one of: seed26");
+                  "'network.features' is '" + name_text +
+                      "', not one of: " + std::string(feature_set_names()));
     }
     file.spec.features = *features;
   }

@@ -11,7 +11,7 @@
 //   layers = [26, 74, 26]           # optional: input, hidden..., output; checked if present
 //   hidden = [74]
 //   activation = "sigmoid"          # sigmoid | tanh
-//   features = "seed26"
+//   features = "seed26"             # seed26 | seed26_terrain (control/features.h)
 //   mirrored = false
 //
 //   [weights]

@@ -1,5 +1,6 @@
 #include "control/features.h"
 
+#include <cstdio>
 #include <string>
 
 #include "control/error.h"
@@ -28,13 +29,25 @@ std::string_view to_string(FeatureSet set) {
   switch (set) {
     case FeatureSet::kSeed26:
       return "seed26";
+    case FeatureSet::kSeed26Terrain:
+      return "seed26_terrain";
   }
   return "unknown";
 }
 
 std::optional<FeatureSet> parse_feature_set(std::string_view name) {
   if (name == "seed26") return FeatureSet::kSeed26;
+  if (name == "seed26_terrain") return FeatureSet::kSeed26Terrain;
   return std::nullopt;
+}
+
+std::string_view feature_set_names() {
+  return "seed26, seed26_terrain";
+}
+
+void FeatureExtractor::set_ground(const WorldSettings& settings) {
+  ground_height_ = settings.ground_height;
+  terrain_ = settings.terrain;
 }
 
 FeatureExtractor::FeatureExtractor(const RobotDescription& robot, FeatureSet set)
@@ -58,6 +71,13 @@ FeatureExtractor::FeatureExtractor(const RobotDescription& robot, FeatureSet set
                            "right_foot_angle", "left_foot_x", "left_foot_y", "left_foot_angle",
                            "head_x", "head_y", "head_vx", "head_vy"}) {
     names_.emplace_back(name);
+  }
+  if (set == FeatureSet::kSeed26Terrain) {
+    for (double d : kTerrainSampleOffsets) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "terrain:%+.2f", d);
+      names_.emplace_back(buf);
+    }
   }
   size_ = static_cast<int>(names_.size());
 }
@@ -118,6 +138,12 @@ void FeatureExtractor::fill(const State& state, std::span<double> out, bool mirr
   out[k++] = head.position.y;
   out[k++] = head.velocity.x;
   out[k++] = head.velocity.y;
+
+  if (set_ == FeatureSet::kSeed26Terrain) {
+    for (double d : kTerrainSampleOffsets) {
+      out[k++] = ground_height_ + terrain_.height_at(com.x + d) - com.y;
+    }
+  }
 }
 
 void FeatureExtractor::compute(const State& state, std::span<double> out) const {

@@ -9,16 +9,25 @@
 #include <vector>
 
 #include "control/mirror.h"
+#include "physics/settings.h"
 #include "physics/state.h"
 #include "robots/description.h"
 
 namespace gaitlab {
 
-// Which features. kSeed26 is the seed paper's set; terrain height samples come later.
-enum class FeatureSet { kSeed26 };
+// Which features. kSeed26 is the seed paper's set; kSeed26Terrain adds terrain sensing (the
+// paper's lost enhancement: "a read of the height of the terrain at various points below the
+// walker").
+enum class FeatureSet { kSeed26, kSeed26Terrain };
 
-std::string_view to_string(FeatureSet set);                          // "seed26"
+std::string_view to_string(FeatureSet set);                          // "seed26", "seed26_terrain"
 std::optional<FeatureSet> parse_feature_set(std::string_view name);  // nullopt if unknown
+// "seed26, seed26_terrain": for messages.
+std::string_view feature_set_names();
+
+// Where kSeed26Terrain samples the ground, in metres ahead of (+) or behind (-) the centre of
+// mass.
+inline constexpr double kTerrainSampleOffsets[] = {-0.5, -0.25, 0.0, 0.25, 0.5, 1.0};
 
 // The seed set, for a robot with J joints (J = 13 on the humanoid, so 26 features), in this
 // fixed order (an index here is an index into the network's input):
@@ -36,6 +45,10 @@ std::optional<FeatureSet> parse_feature_set(std::string_view name);  // nullopt 
 //   J + 10     head y (m)
 //   J + 11     head vx (m/s)
 //   J + 12     head vy (m/s)
+// kSeed26Terrain appends, for each offset d of kTerrainSampleOffsets (6 values),
+//   J + 13 + i  ground height at x = com x + d, minus com y (m; negative: the ground is below)
+// read from the ground given by set_ground() (flat at height 0 until it is called). The
+// samples do not change under a left/right swap (they lie in the sagittal plane).
 // The centre of mass is mass-weighted over the robot's non-fixed bodies, each at its own centre
 // of mass (body origin + rotate(center, angle)), with its velocity likewise (origin velocity +
 // omega x r). Feet and head are likewise taken at their bodies' centres of mass. The feet and
@@ -56,6 +69,11 @@ class FeatureExtractor {
   // One short name per feature, in order ("angle:knee_r", "com_vx", "right_foot_x", ...).
   const std::vector<std::string>& names() const { return names_; }
   const std::vector<JointMirror>& mirror() const { return mirror_; }
+
+  // The ground the terrain samples read (kSeed26Terrain): the world's ground_height and
+  // terrain. Call it after each reset of a world with another terrain; copying is cheap (the
+  // terrain's heights are shared), and nothing is kept of `settings` itself.
+  void set_ground(const WorldSettings& settings);
 
   // Fills out (size() values). No allocation. Throws ControllerError if the State does not
   // have one entry per body and joint or out has the wrong size.
@@ -79,6 +97,8 @@ class FeatureExtractor {
 
   FeatureSet set_;
   int size_ = 0;
+  double ground_height_ = 0.0;
+  Terrain terrain_;
   int head_ = -1;
   int left_foot_ = -1;
   int right_foot_ = -1;

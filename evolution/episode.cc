@@ -21,7 +21,7 @@ ControllerSpec controller_spec(const NetworkConfig& network) {
   const auto features = parse_feature_set(network.features);
   if (!features) {
     throw ConfigError("network.features: unknown feature set '" + network.features +
-                      "' (known: seed26)");
+                      "' (known: " + std::string(feature_set_names()) + ")");
   }
   spec.activation = *activation;
   spec.features = *features;

@@ -8,6 +8,7 @@ add_library(gaitlab_physics_core
   settings.cc
   simulation.cc
   state.cc
+  terrain.cc
 )
 target_link_libraries(gaitlab_physics_core PUBLIC gaitlab_robots gaitlab_util)
 

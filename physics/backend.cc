@@ -24,6 +24,9 @@ void PhysicsBackend::reset(const RobotDescription& robot, const WorldSettings& s
   if (!(settings.control_dt > 0.0) || settings.substeps < 1) {
     throw SimulationError(where(name(), "reset: control_dt must be > 0 and substeps >= 1"));
   }
+  if (!settings.terrain.flat() && !capabilities().terrain) {
+    throw SimulationError(where(name(), "reset: terrain is not supported by this backend yet"));
+  }
   for (std::size_t b = 0; b < initial.size(); ++b) {
     const BodyState& s = initial[b];
     for (double v : {s.x, s.y, s.angle, s.vx, s.vy, s.omega}) {

@@ -19,6 +19,7 @@ namespace gaitlab {
 struct Capabilities {
   bool foot_anchoring = false;     // can make and remove a ground anchor on a foot
   bool three_dimensional = false;  // a 3D engine held to the plane: z and tilt may leak
+  bool terrain = false;            // builds WorldSettings::terrain (else only flat ground)
 };
 
 class PhysicsBackend {

@@ -1,12 +1,15 @@
 #include "physics/geometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace gaitlab {
 
 namespace {
-Vec2 position(const BodyState& s) { return {s.x, s.y}; }
+Vec2 position(const BodyState& s) {
+  return {s.x, s.y};
+}
 
 // Lowest of a set of local points, averaging points within 1e-9 m of the minimum so that a
 // level side reports its middle, not whichever corner comes first.
@@ -46,6 +49,45 @@ Vec2 lowest_point(const BodyDesc& body, const BodyState& pose) {
     }
   }
   return position(pose);
+}
+
+double ground_penetration(const BodyDesc& body, const BodyState& pose,
+                          const WorldSettings& settings) {
+  if (settings.terrain.flat()) return settings.ground_height - lowest_point(body, pose).y;
+  const Vec2 origin = position(pose);
+  double depth = -std::numeric_limits<double>::infinity();
+  const auto vertex = [&](Vec2 local) {
+    const Vec2 w = to_world(local, origin, pose.angle);
+    depth = std::max(depth, settings.ground_at(w.x) - w.y);
+  };
+  const auto circle = [&](Vec2 local, double radius) {
+    const Vec2 c = to_world(local, origin, pose.angle);
+    const double slope = settings.ground_slope_at(c.x);
+    // Distance from c to the line through (c.x, ground) with that slope.
+    const double above = (c.y - settings.ground_at(c.x)) / std::sqrt(1.0 + slope * slope);
+    depth = std::max(depth, radius - above);
+  };
+  const Shape& s = body.shape;
+  switch (s.kind) {
+    case ShapeKind::kBox: {
+      const Vec2 h = s.half_extents;
+      for (Vec2 p : {Vec2{-h.x, -h.y}, Vec2{h.x, -h.y}, Vec2{h.x, h.y}, Vec2{-h.x, h.y}}) {
+        vertex(p);
+      }
+      break;
+    }
+    case ShapeKind::kPolygon:
+      for (Vec2 p : s.vertices) vertex(p);
+      break;
+    case ShapeKind::kCircle:
+      circle({0.0, 0.0}, s.radius);
+      break;
+    case ShapeKind::kCapsule:
+      circle({-s.half_length, 0.0}, s.radius);
+      circle({s.half_length, 0.0}, s.radius);
+      break;
+  }
+  return depth;
 }
 
 Vec2 center_of_mass(const BodyDesc& body, const BodyState& pose) {

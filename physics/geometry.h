@@ -3,6 +3,7 @@
 // rather than in every backend.
 #pragma once
 
+#include "physics/settings.h"
 #include "physics/state.h"
 #include "robots/description.h"
 
@@ -11,6 +12,15 @@ namespace gaitlab {
 // The world point of the body's shape with the smallest y (for a circle or capsule, the
 // bottom of the arc). For a flat side resting level, the middle of the two lowest corners.
 Vec2 lowest_point(const BodyDesc& body, const BodyState& pose);
+
+// How deep the body's shape reaches below the ground surface (WorldSettings::ground_at), in
+// metres; negative when it is clear of it. On flat ground: ground_height - lowest_point().y.
+// On a terrain: the largest of, for each polygon vertex (box corners, polygon vertices), the
+// ground's height at the vertex's x minus its y, and for each circle (circle, capsule ends) its
+// radius minus the distance from its centre to the tangent line of the ground below it (exact
+// on a straight segment, close on a kink).
+double ground_penetration(const BodyDesc& body, const BodyState& pose,
+                          const WorldSettings& settings);
 
 // The world position and velocity of the body's centre of mass.
 Vec2 center_of_mass(const BodyDesc& body, const BodyState& pose);

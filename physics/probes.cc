@@ -75,7 +75,8 @@ void ArtefactProbes::observe_foot(Foot& foot, const State& state) {
   if (touching) {
     foot.last_contact_time = state.time;
   } else if (state.time - foot.last_contact_time < options_.stance_break_s) {
-    const double gap = lowest_point(desc, s).y - settings_.ground_height;
+    const Vec2 low = lowest_point(desc, s);
+    const double gap = low.y - settings_.ground_at(low.x);
     foot.max_gap = std::max(foot.max_gap, gap);
   }
   foot.in_contact = touching;
@@ -85,7 +86,7 @@ void ArtefactProbes::observe_foot(Foot& foot, const State& state) {
 void ArtefactProbes::observe(const State& state) {
   for (std::size_t i = 0; i < robot_.bodies.size(); ++i) {
     const BodyState& s = state.bodies[i];
-    const double depth = settings_.ground_height - lowest_point(robot_.bodies[i], s).y;
+    const double depth = ground_penetration(robot_.bodies[i], s, settings_);
     m_.max_penetration_m = std::max(m_.max_penetration_m, depth);
     m_.out_of_plane_m = std::max(m_.out_of_plane_m, std::abs(s.z));
     m_.out_of_plane_tilt = std::max(m_.out_of_plane_tilt, std::abs(s.tilt));

@@ -4,6 +4,7 @@
 
 #include <limits>
 
+#include "physics/terrain.h"
 #include "robots/description.h"
 
 namespace gaitlab {
@@ -13,8 +14,8 @@ namespace gaitlab {
 // foot rises past release_distance (> capture_distance, so it cannot flicker).
 struct AnchoringSettings {
   bool enabled = false;
-  double capture_distance = 0.005;  // m
-  double release_distance = 0.02;   // m
+  double capture_distance = 0.005;                             // m
+  double release_distance = 0.02;                              // m
   double max_force = std::numeric_limits<double>::infinity();  // N, horizontal
 };
 
@@ -26,6 +27,11 @@ struct WorldSettings {
   double control_dt = 1.0 / 60.0;  // the controller acts at this rate (the paper's 60 Hz)
   int substeps = 8;                // physics substeps per control step (1/480 s by default)
   double ground_height = 0.0;
+  // The ground's profile above ground_height (physics/terrain.h); flat by default. Every
+  // backend builds these same segments; a robot file's [world] cannot set it (a terrain is a
+  // property of an episode, not of a robot): programs take --terrain-amplitude and
+  // --terrain-seed, the evolution config a [terrain] table.
+  Terrain terrain;
   double ground_friction = 1.0;     // mixed with each body's friction by mix_friction()
   double ground_restitution = 0.0;  // mixed by mix_restitution()
   double spring_damping = 1.0;      // N m s/rad, the joint springs' damping c in k(r-a) - c w
@@ -46,6 +52,9 @@ struct WorldSettings {
   AnchoringSettings anchoring;
 
   double physics_dt() const { return control_dt / substeps; }
+  // The ground surface's height and slope dh/dx at x (ground_height where the terrain is flat).
+  double ground_at(double x) const { return ground_height + terrain.height_at(x); }
+  double ground_slope_at(double x) const { return terrain.slope_at(x); }
 };
 
 // The friction coefficient of a contact between two surfaces: the geometric mean, Box2D's

@@ -20,9 +20,14 @@ void Simulation::reset(const RobotDescription& robot, const WorldSettings& setti
   anchoring_.reset();
   robot_ = nullptr;
   if (settings.anchoring.enabled) {
-    // The ground's height at x: flat now; a terrain will give its own function here.
-    anchoring_.emplace(robot, settings.anchoring,
-                       FootAnchoring::flat_ground(settings.ground_height));
+    // The ground's height at x: flat at ground_height, or the terrain's profile.
+    FootAnchoring::GroundHeight ground = FootAnchoring::flat_ground(settings.ground_height);
+    if (!settings.terrain.flat()) {
+      ground = [base = settings.ground_height, terrain = settings.terrain](double x) {
+        return base + terrain.height_at(x);
+      };
+    }
+    anchoring_.emplace(robot, settings.anchoring, std::move(ground));
   }
   robot_ = &robot;
   settings_ = settings;

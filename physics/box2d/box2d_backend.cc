@@ -7,7 +7,8 @@
 //   collision outline is the described shape, every polygon (box, polygon, the capsule's core)
 //   is shrunk inward by its skin: the flat faces sit where the description says, the corners
 //   are rounded by the skin radius. The ground is a wide static box whose outline (core plus
-//   skin) has its top face exactly at ground_height.
+//   skin) has its top face exactly at ground_height. A terrain (WorldSettings::terrain) is a
+//   b2ChainShape through its samples instead (build_terrain_ground).
 // - Mass, centre of mass and inertia come from BodyDesc::mass, never from fixture density
 //   (b2MassData.I is about the body origin, hence the m |c|^2 term).
 // - Friction and restitution of a contact are set when it begins from mix_friction and
@@ -120,7 +121,9 @@ bool shrink_polygon(const std::vector<Vec2>& v, double r, std::array<b2Vec2, 8>&
 class Box2dBackend final : public PhysicsBackend, private b2ContactListener {
  private:
   std::string_view DoName() const override { return "box2d"; }
-  Capabilities DoCapabilities() const override { return Capabilities{.foot_anchoring = true}; }
+  Capabilities DoCapabilities() const override {
+    return Capabilities{.foot_anchoring = true, .terrain = true};
+  }
 
   void DoReset(const RobotDescription& robot, const WorldSettings& settings,
                std::span<const BodyState> initial) override;
@@ -135,6 +138,7 @@ class Box2dBackend final : public PhysicsBackend, private b2ContactListener {
   void BeginContact(b2Contact* contact) override;
 
   void build_ground();
+  void build_terrain_ground();
   void build_body(int index, const BodyDesc& desc, const BodyState* start);
   void add_fixtures(b2Body* body, const BodyDesc& desc);
   void build_joint(const JointDesc& desc);
@@ -191,6 +195,10 @@ void Box2dBackend::build_ground() {
   def.position.Set(0.0f, 0.0f);
   def.userData.pointer = kGroundTag;
   ground_ = world_->CreateBody(&def);
+  if (!settings_.terrain.flat()) {
+    build_terrain_ground();
+    return;
+  }
   b2PolygonShape box;
   // The box's outline is its core plus the polygon skin: put the core's top face one skin
   // below ground_height so that the outline's top face is at ground_height.
@@ -198,6 +206,52 @@ void Box2dBackend::build_ground() {
   box.SetAsBox(kGroundHalfWidth, kGroundHalfDepth, b2Vec2(0.0f, top - kGroundHalfDepth), 0.0f);
   b2FixtureDef fd;
   fd.shape = &box;
+  fd.density = 0.0f;
+  fd.friction = finite_friction(settings_.ground_friction);
+  fd.restitution = static_cast<float>(settings_.ground_restitution);
+  fd.restitutionThreshold = static_cast<float>(settings_.restitution_threshold);
+  ground_->CreateFixture(&fd);
+}
+
+// A terrain: one b2ChainShape through the profile's samples, extended flat to
+// +-kGroundHalfWidth. A chain's edges carry the polygon skin (b2_polygonRadius) as their radius,
+// so each vertex is moved down along the bisector of its two edges' normals by the skin over
+// the cosine of half the kink (the offset polyline's miter point): the skin's outline is then
+// the described profile, as with the flat ground's box. Box2D 2.4 chains are one-sided, the
+// normal on the right looking along the chain, so the chain runs from +x to -x (normal up).
+void Box2dBackend::build_terrain_ground() {
+  const Terrain& t = settings_.terrain;
+  const double base = settings_.ground_height;
+  std::vector<Vec2> line;
+  line.reserve(t.size() + 2);
+  const double far = kGroundHalfWidth;
+  line.push_back({std::min(-far, t.x0() - 1.0), base});
+  for (std::size_t i = 0; i < t.size(); ++i) line.push_back({t.x_at(i), base + t.heights()[i]});
+  line.push_back({std::max(far, t.x_end() + 1.0), base});
+  const double r = b2_polygonRadius;
+  const std::size_t n = line.size();
+  std::vector<b2Vec2> v(n);
+  const auto up_normal = [&](std::size_t i) {  // of segment i -> i + 1
+    const Vec2 d = line[i + 1] - line[i];
+    const double len = std::hypot(d.x, d.y);
+    return Vec2{-d.y / len, d.x / len};
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 n0 = i > 0 ? up_normal(i - 1) : up_normal(i);
+    const Vec2 n1 = i + 1 < n ? up_normal(i) : n0;
+    Vec2 m = n0 + n1;
+    const double len = std::hypot(m.x, m.y);
+    m = (1.0 / len) * m;
+    const double c = m.x * n1.x + m.y * n1.y;  // cos of half the kink
+    // Reversed order: the chain runs from +x to -x.
+    v[n - 1 - i] = to_b2(line[i] - (r / c) * m);
+  }
+  b2ChainShape chain;
+  const b2Vec2 prev = v.front() + b2Vec2(1.0f, 0.0f);
+  const b2Vec2 next = v.back() - b2Vec2(1.0f, 0.0f);
+  chain.CreateChain(v.data(), static_cast<int32>(v.size()), prev, next);
+  b2FixtureDef fd;
+  fd.shape = &chain;
   fd.density = 0.0f;
   fd.friction = finite_friction(settings_.ground_friction);
   fd.restitution = static_cast<float>(settings_.ground_restitution);

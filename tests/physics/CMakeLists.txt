@@ -4,6 +4,7 @@ add_executable(physics_test
   conformance_test.cc
   foot_anchoring_test.cc
   probes_test.cc
+  terrain_test.cc
 )
 target_link_libraries(physics_test PRIVATE gaitlab_physics gaitlab_robots gaitlab_allocation_counter
                       GTest::gtest_main)
