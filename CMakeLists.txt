@@ -27,6 +27,7 @@ pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 # Bullet: the float64 build (see physics/bullet/bullet_backend.cc for why).
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # render draws its frames with it
+pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)  # and frees its font caches
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "apps/cli.h"
+#include "apps/viz/frame.h"
 #include "apps/viz/movie.h"
 #include "apps/viz/trajectory.h"
 #include "control/controller_file.h"
@@ -122,5 +123,7 @@ int main(int argc, char** argv) {
       throw CLI::RequiredError("--trajectory FILE, or --robot FILE --backend NAME --seconds T,");
     }
   });
-  return run_program(app, argc, argv, [&] { run(o); });
+  const int status = run_program(app, argc, argv, [&] { run(o); });
+  release_drawing_caches();
+  return status;
 }

@@ -1,5 +1,7 @@
 #include "apps/viz/frame.h"
 
+#include <fontconfig/fontconfig.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -205,6 +207,11 @@ void draw_caption(cairo_t* cr, const FrameCaption& caption, int panel_height) {
 }
 
 }  // namespace
+
+void release_drawing_caches() {
+  cairo_debug_reset_static_data();
+  FcFini();
+}
 
 GroundProfile flat_ground(double height) {
   return [height](double) { return height; };

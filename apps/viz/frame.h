@@ -71,4 +71,9 @@ struct FrameCaption {
 void draw_frame(cairo_t* cr, const Camera& camera, const RobotDescription& robot,
                 const State& state, const GroundProfile& ground, const FrameCaption& caption);
 
+// Frees what Cairo and fontconfig keep for the life of the process (font caches), so that a
+// leak checker sees a clean exit. Call once, at the end of a program that drew frames, when no
+// Cairo object is alive any more.
+void release_drawing_caches();
+
 }  // namespace gaitlab

@@ -188,6 +188,14 @@ State initial_state(const RobotDescription& robot) {
   return s;
 }
 
+// Cairo's and fontconfig's font caches freed at the end, so that the leak checker sees none.
+class ReleaseDrawingCaches : public ::testing::Environment {
+ public:
+  void TearDown() override { release_drawing_caches(); }
+};
+[[maybe_unused]] ::testing::Environment* const kReleaseDrawingCaches =
+    ::testing::AddGlobalTestEnvironment(new ReleaseDrawingCaches);
+
 // ---------------------------------------------------------------------------- frame drawing
 
 TEST(DrawFrame, BoxIsBodyColouredGroundIsGroundColoured) {
