@@ -437,20 +437,24 @@ std::string to_markdown(const std::vector<RunResult>& rows, const std::string& c
        "same kind rather than the same run.\n\n";
 
   o << "## Artefacts, anchoring off\n\n"
-    << "Foot slip (probes): horizontal travel, summed, of a loaded foot's centre of mass "
-       "(counts the rocking of the foot too); sole slip: the same for the middle of the sole "
-       "(slip at the ground); foot drift: the largest net displacement of a foot. Penetration: "
-       "deepest point of any body below the ground. Plane: largest |z| (3D engines). "
-       "Separation: largest distance between a joint's two anchor copies.\n\n"
-    << "| scenario | backend | foot slip mm | sole slip mm | foot drift mm | bounce m/s | "
+    << "Foot slip (physics/probes.h): horizontal travel, summed over both feet, of the foot's "
+       "material point under its contacts (the centroid of its contact points) between control "
+       "steps in which the foot stays loaded (normal force above 5% of the weight); a foot "
+       "rolling or tipping over its toe or heel is not sliding. Foot drift: the largest net "
+       "horizontal displacement of a foot's centre of mass (not slip: a foot carried by a "
+       "falling body drifts too). Penetration: deepest point of any body below the ground. "
+       "Plane: largest |z| (3D engines). Separation: largest distance between a joint's two "
+       "anchor copies.\n\n"
+    << "| scenario | backend | foot slip mm | foot drift mm | bounce m/s | "
        "contact events/s | penetration mm | out of plane mm | joint separation mm | energy "
-       "drift | result |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const ScenarioInfo& s : scenarios()) {
+       "drift | result |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::vector<ScenarioInfo> all_scenarios = scenarios();
+  for (const ScenarioInfo& s : variant_scenarios()) all_scenarios.push_back(s);
+  for (const ScenarioInfo& s : all_scenarios) {
     for (const std::string& b : backends) {
       const RunResult* r = find_row(rows, b, s.name, false);
       if (r == nullptr || !r->skipped.empty()) continue;
       o << "| " << s.name << " | " << b << " | " << md(r->metric("foot_slip_m"), 1000.0, 2) << " | "
-        << md(r->metric("sole_slip_m"), 1000.0, 2) << " | "
         << md(r->metric("foot_drift_m"), 1000.0, 2) << " | "
         << md(r->metric("foot_bounce_mps"), 1.0, 3) << " | "
         << md(r->metric("contact_events_per_s"), 1.0, 2) << " | "
@@ -462,30 +466,37 @@ std::string to_markdown(const std::vector<RunResult>& rows, const std::string& c
   }
 
   o << "\n## Anchoring on against off\n\n"
-    << "| scenario | backend | sole slip off mm | sole slip on mm | ratio on/off | foot drift off "
-       "mm | foot drift on mm | result on |\n|---|---|---|---|---|---|---|---|\n";
-  for (const std::string s : {"drop", "stand", "push", "gait"}) {
+    << "Foot slip as above. The criterion: in stand and push, slip with anchoring on is at most "
+       "a tenth of slip with it off, on every backend where slip off is above 1 mm.\n\n"
+    << "| scenario | backend | foot slip off mm | foot slip on mm | ratio on/off | 10x criterion "
+       "| foot drift off mm | foot drift on mm | result on |\n"
+       "|---|---|---|---|---|---|---|---|---|\n";
+  for (const std::string s : {"drop", "stand", "push", "push-hard", "gait"}) {
     for (const std::string& b : backends) {
       const RunResult* off = find_row(rows, b, s, false);
       const RunResult* on = find_row(rows, b, s, true);
       if (off == nullptr || on == nullptr) continue;
       if (!on->skipped.empty()) {
-        o << "| " << s << " | " << b << " | " << md(off->metric("sole_slip_m"), 1000.0, 2)
-          << " | skipped | | " << md(off->metric("foot_drift_m"), 1000.0, 2) << " | | "
+        o << "| " << s << " | " << b << " | " << md(off->metric("foot_slip_m"), 1000.0, 2)
+          << " | skipped | | | " << md(off->metric("foot_drift_m"), 1000.0, 2) << " | | "
           << on->skipped << " |\n";
         continue;
       }
-      const Metric a = off->metric("sole_slip_m"), c = on->metric("sole_slip_m");
+      const Metric a = off->metric("foot_slip_m"), c = on->metric("foot_slip_m");
+      std::string criterion = "-";
+      if ((s == "stand" || s == "push") && a && c) {
+        criterion = *a <= 0.001 ? "n/a (off <= 1 mm)" : *c <= 0.1 * *a ? "met" : "NOT MET";
+      }
       o << "| " << s << " | " << b << " | " << md(a, 1000.0, 2) << " | " << md(c, 1000.0, 2)
         << " | " << (a && c && *a > 0.0 ? md(*c / *a, 1.0, 3) : std::string("-")) << " | "
-        << md(off->metric("foot_drift_m"), 1000.0, 2) << " | "
+        << criterion << " | " << md(off->metric("foot_drift_m"), 1000.0, 2) << " | "
         << md(on->metric("foot_drift_m"), 1000.0, 2) << " | " << on->summary << " |\n";
     }
   }
 
   o << "\n## Ratios between engines (anchoring off)\n\n"
     << "Each engine's figure divided by Box2D's, in the same run.\n\n"
-    << "| backend | throughput steps/s | stand sole slip | push foot drift | pendulum energy "
+    << "| backend | throughput steps/s | stand foot slip | push foot slip | pendulum energy "
        "drift |\n|---|---|---|---|---|\n";
   const auto ratio = [&](const std::string& b, const std::string& s, const std::string& key) {
     const RunResult* r = find_row(rows, b, s, false);
@@ -498,7 +509,7 @@ std::string to_markdown(const std::vector<RunResult>& rows, const std::string& c
   };
   for (const std::string& b : backends) {
     o << "| " << b << " | " << ratio(b, "throughput", "") << " | "
-      << ratio(b, "stand", "sole_slip_m") << " | " << ratio(b, "push", "foot_drift_m") << " | "
+      << ratio(b, "stand", "foot_slip_m") << " | " << ratio(b, "push", "foot_slip_m") << " | "
       << ratio(b, "pendulum", "energy_drift") << " |\n";
   }
   o << "\n(The first backend listed is the base. The raw numbers of every row and metric are in "

@@ -31,9 +31,16 @@ double seconds_since(Clock::time_point start) {
 }
 
 // Scenario constants (documented in scenarios.h).
-constexpr double kDropHeight = 0.3;            // m
-constexpr double kSettleSpeed = 0.05;          // m/s: "settled" once every body is slower
-constexpr double kPushForce = 150.0;           // N, as ENGINES.md
+constexpr double kDropHeight = 0.3;    // m
+constexpr double kSettleSpeed = 0.05;  // m/s: "settled" once every body is slower
+// push (scenarios.h explains the choice): a smooth push on the pelvis on slippery ground.
+constexpr double kPushForce = 30.0;             // N, peak
+constexpr double kPushStart = 1.0;              // s
+constexpr double kPushLength = 3.0;             // s: force 30 sin^2(pi (t - 1) / 3)
+constexpr double kPushSeconds = 7.0;            // s, the episode
+constexpr double kPushGroundFriction = 0.0009;  // mix_friction(1, 0.0009) = 0.03 for the feet
+// push-hard: ENGINES.md's push, 150 N on the upper torso as a step of 1 s, ordinary ground.
+constexpr double kPushHardForce = 150.0;       // N
 constexpr double kUpright = 0.9;               // head above this share of its start: upright
 constexpr double kFallen = 0.5;                // head below this share: fallen
 constexpr double kFootOrderHysteresis = 0.05;  // m, as the walk fitness
@@ -78,18 +85,15 @@ int control_steps(double seconds, const WorldSettings& settings) {
 // What a humanoid episode did, beyond the probes: head, falls, distance, steps, settling.
 class HumanoidWatch {
  public:
-  HumanoidWatch(const RobotDescription& robot, const WorldSettings& settings, const State& initial)
-      : robot_(robot) {
+  HumanoidWatch(const RobotDescription& robot, const State& initial) : robot_(robot) {
     head_ = robot.body_with_role(BodyRole::kHead);
     left_ = robot.body_with_role(BodyRole::kLeftFoot);
     right_ = robot.body_with_role(BodyRole::kRightFoot);
-    load_ = 0.05 * robot.total_mass() * std::hypot(settings.gravity.x, settings.gravity.y);
     for (int f : {left_, right_}) {
       if (f < 0) continue;
       const BodyState& b = initial.bodies[f];
       Sole sole;
       sole.body = f;
-      sole.local = to_local(lowest_point(robot.bodies[f], b), {b.x, b.y}, b.angle);
       sole.x0 = center_of_mass(robot.bodies[f], b).x;
       soles_.push_back(sole);
     }
@@ -116,11 +120,6 @@ class HumanoidWatch {
     if (!s.anchors.empty()) anchored_s_ += dt;
     for (Sole& sole : soles_) {
       const BodyState& b = s.bodies[sole.body];
-      const double x = to_world(sole.local, {b.x, b.y}, b.angle).x;
-      const bool loaded = s.normal_force(sole.body) > load_;
-      if (loaded && sole.loaded) sole.slip += std::abs(x - sole.last_x);
-      sole.loaded = loaded;
-      sole.last_x = x;
       sole.drift =
           std::max(sole.drift, std::abs(center_of_mass(robot_.bodies[sole.body], b).x - sole.x0));
     }
@@ -165,15 +164,9 @@ class HumanoidWatch {
   int foot_switches() const { return switches_; }
   double max_rebound() const { return max_rebound_; }
   double anchored_s() const { return anchored_s_; }
-  // Horizontal travel, summed, of the sole's middle (the foot's lowest point in the initial
-  // pose, fixed in the foot) while loaded: slip at the ground, without the rocking of the
-  // foot's centre of mass that the probes' foot_slip_m also counts.
-  double sole_slip() const {
-    double sum = 0.0;
-    for (const Sole& sole : soles_) sum += sole.slip;
-    return sum;
-  }
-  // The largest net horizontal displacement of a foot's centre of mass from its start.
+  // The largest net horizontal displacement of a foot's centre of mass from its start (not
+  // slip: a foot that steps or is carried by a falling body drifts too; slip is the probes'
+  // foot_slip_m, physics/probes.h).
   double foot_drift() const {
     double d = 0.0;
     for (const Sole& sole : soles_) d = std::max(d, sole.drift);
@@ -210,17 +203,12 @@ class HumanoidWatch {
 
   struct Sole {
     int body = -1;
-    Vec2 local;  // in the foot's frame
     double x0 = 0.0;
-    double last_x = 0.0;
-    bool loaded = false;
-    double slip = 0.0;
     double drift = 0.0;
   };
 
   const RobotDescription& robot_;
   int head_ = -1, left_ = -1, right_ = -1;
-  double load_ = 0.0;
   std::vector<Sole> soles_;
   double anchored_s_ = 0.0;
   double head0_ = 1.0;
@@ -259,7 +247,7 @@ Episode run_episode(std::string_view backend, const RobotDescription& robot,
   sim.reset(robot, settings, initial);
   ArtefactProbes probes(robot, settings, probe_options);
   Episode e;
-  e.watch.emplace(robot, settings, sim.state());
+  e.watch.emplace(robot, sim.state());
   probes.observe(sim.state());
   e.trace.push_back(e.watch->trace(sim.state()));
   const int n = control_steps(seconds, settings);
@@ -299,15 +287,14 @@ void fill_humanoid(RunResult& r, const Episode& e) {
   put(r, "lowest_head_fraction", e.watch->lowest_head_fraction());
   put(r, "time_upright_s", e.watch->upright_s());
   put(r, "falls", e.watch->falls());
-  put(r, "sole_slip_m", e.watch->sole_slip());
   put(r, "foot_drift_m", e.watch->foot_drift());
   put(r, "anchored_s", e.watch->anchored_s());
 }
 
 std::string slip_words(const RunResult& r) {
-  const Metric slip = r.metric("sole_slip_m");
+  const Metric slip = r.metric("foot_slip_m");
   const Metric drift = r.metric("foot_drift_m");
-  return slip && drift ? "sole slip " + fmt(*slip * 1000.0, 2) + " mm, foot drift " +
+  return slip && drift ? "slip " + fmt(*slip * 1000.0, 2) + " mm, foot drift " +
                              fmt(*drift * 1000.0, 2) + " mm"
                        : "";
 }
@@ -362,27 +349,53 @@ void stand(RunResult& r, const RobotDescription& robot, const WorldSettings& set
   r.summary = std::string(stood ? "stands" : "FALLS") + ", " + slip_words(r) + blown(e);
 }
 
-void push(RunResult& r, const RobotDescription& robot, const WorldSettings& settings,
-          const ScenarioOptions& o) {
-  const double seconds = duration(o, 6.0);
-  const double start = std::min(1.0, seconds / 4.0), length = std::min(1.0, seconds / 4.0);
-  int torso = robot.find_body("upper_torso");
+// push and push-hard: the humanoid held by its springs, a horizontal force on one body.
+struct PushSpec {
+  const char* body;
+  double force;            // N, peak
+  double start, length;    // s
+  bool smooth;             // force sin^2 over the length, else a step
+  double seconds;          // the episode
+  double ground_friction;  // replaces the world's
+};
+
+void push(RunResult& r, const RobotDescription& robot, const WorldSettings& base,
+          const ScenarioOptions& o, const PushSpec& p) {
+  WorldSettings settings = base;
+  settings.ground_friction = p.ground_friction;
+  const double seconds = duration(o, p.seconds);
+  const double scale = std::min(1.0, seconds / p.seconds);  // a shorter run: a shorter push
+  const double start = scale * p.start, length = scale * p.length;
+  int torso = robot.find_body(p.body);
   if (torso < 0) torso = robot.body_with_role(BodyRole::kHead);
-  if (torso < 0) throw std::invalid_argument("push: robot has no upper_torso and no head");
+  if (torso < 0) {
+    throw std::invalid_argument(std::string("push: robot has no ") + p.body + " and no head");
+  }
   const int on = static_cast<int>(std::lround(start / settings.control_dt));
-  const int off = static_cast<int>(std::lround((start + length) / settings.control_dt));
+  const int off =
+      std::max(on + 1, static_cast<int>(std::lround((start + length) / settings.control_dt)));
   const Episode e = run_episode(
       r.backend, robot, settings, {}, seconds, {},
       [&](Simulation& sim, int i) {
         if (i == 0) hold_pose(robot, sim.springs());
-        if (i == on) sim.backend().set_external_force(torso, {kPushForce, 0.0});
-        if (i == off) sim.backend().set_external_force(torso, {0.0, 0.0});
+        if (i < on || i > off) return;
+        double f = i == off ? 0.0 : p.force;
+        if (p.smooth) {
+          // The profile at the middle of this control step.
+          const double u = std::sin(std::numbers::pi * (i - on + 0.5) / (off - on));
+          f *= u * u;
+        }
+        sim.backend().set_external_force(torso, {f, 0.0});
       },
       [](const State&) {});
   fill_humanoid(r, e);
   const bool fell = !e.error.empty() || e.watch->falls() > 0;
-  put(r, "push_force_n", kPushForce);
+  const int foot = robot.body_with_role(BodyRole::kLeftFoot);
+  put(r, "push_force_n", p.force);
   put(r, "push_s", (off - on) * settings.control_dt);
+  put(r, "foot_mu",
+      foot >= 0 ? Metric(mix_friction(robot.bodies[foot].friction, settings.ground_friction))
+                : std::nullopt);
   put(r, "fell", fell ? 1.0 : 0.0);
   put(r, "com_dx_m", e.watch->distance());
   r.summary = std::string(fell ? "FALLS" : "stays up") + ", " + slip_words(r) + ", moved " +
@@ -639,7 +652,9 @@ const std::vector<ScenarioInfo>& scenarios() {
   static const std::vector<ScenarioInfo> all = {
       {"drop", "humanoid lifted 0.3 m falls passively"},
       {"stand", "humanoid held by its springs, 10 s"},
-      {"push", "standing humanoid pushed 150 N for 1 s, 6 s"},
+      {"push",
+       "standing humanoid on slippery ground (foot mu 0.03) pushed at the pelvis, 30 N "
+       "peak over 3 s, 7 s"},
       {"slide", "box under 40-degree tilted gravity, mu 0.5, 2 s"},
       {"pendulum", "rod released horizontal, 10 s"},
       {"gait", "open-loop walking pattern (or --controller), 10 s"},
@@ -648,9 +663,20 @@ const std::vector<ScenarioInfo>& scenarios() {
   return all;
 }
 
+const std::vector<ScenarioInfo>& variant_scenarios() {
+  static const std::vector<ScenarioInfo> all = {
+      {"push-hard",
+       "ENGINES.md's push: 150 N on the upper torso for 1 s, ground mu 1, 6 s "
+       "(topples the humanoid on every engine)"},
+  };
+  return all;
+}
+
 bool is_scenario(std::string_view name) {
-  for (const ScenarioInfo& s : scenarios()) {
-    if (s.name == name) return true;
+  for (const auto* list : {&scenarios(), &variant_scenarios()}) {
+    for (const ScenarioInfo& s : *list) {
+      if (s.name == name) return true;
+    }
   }
   return false;
 }
@@ -659,7 +685,9 @@ RunResult run_scenario(std::string_view scenario, std::string_view backend, bool
                        const ScenarioOptions& options) {
   if (!is_scenario(scenario)) {
     std::string known;
-    for (const ScenarioInfo& s : scenarios()) known += (known.empty() ? "" : ", ") + s.name;
+    for (const auto* list : {&scenarios(), &variant_scenarios()}) {
+      for (const ScenarioInfo& s : *list) known += (known.empty() ? "" : ", ") + s.name;
+    }
     throw std::invalid_argument("unknown scenario '" + std::string(scenario) +
                                 "' (known: " + known + ")");
   }
@@ -685,7 +713,15 @@ RunResult run_scenario(std::string_view scenario, std::string_view backend, bool
 
   if (scenario == "drop") drop(r, robot, settings, options);
   if (scenario == "stand") stand(r, robot, settings, options);
-  if (scenario == "push") push(r, robot, settings, options);
+  if (scenario == "push") {
+    push(r, robot, settings, options,
+         {"lower_torso", kPushForce, kPushStart, kPushLength, true, kPushSeconds,
+          kPushGroundFriction});
+  }
+  if (scenario == "push-hard") {
+    push(r, robot, settings, options,
+         {"upper_torso", kPushHardForce, 1.0, 1.0, false, 6.0, settings.ground_friction});
+  }
   if (scenario == "slide") slide(r, settings, options);
   if (scenario == "pendulum") pendulum(r, settings, options);
   if (scenario == "gait") gait(r, robot, settings, options);

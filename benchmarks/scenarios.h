@@ -6,8 +6,10 @@
 //               settling time, rebound, bounce, penetration
 //   stand       the humanoid held by its springs (k = joint max_stiffness, rest 0), 10 s:
 //               foot bounce, contact events, slip, whether it stays up
-//   push        the same with 150 N horizontal on the upper torso from t = 1 s to 2 s, 6 s:
-//               slip, fall or not
+//   push        the same on slippery ground (the feet's friction mixes to mu = 0.03) with a
+//               smooth forward push on the pelvis, 30 sin^2(pi (t - 1 s) / 3 s) N from t = 1 s
+//               to 4 s, 7 s: whether a loaded foot slides under a horizontal load while the
+//               robot is held standing, and whether anchoring stops it (see below)
 //   slide       a 1 kg box under gravity tilted by 40 degrees, mu = 0.5, 2 s: distance against
 //               the analytic g (sin a - mu cos a) t^2 / 2
 //   pendulum    a 1 m rod released horizontal from a ground pivot, 10 s: period against the
@@ -19,6 +21,21 @@
 //               (benchmarks/raw_loops.h) in the same run; overhead = raw / gaitlab
 //
 // "steps" are physics substeps (settings.physics_dt() each) everywhere.
+//
+// Why push is what it is. ENGINES.md's push (150 N on the chest for 1 s) topples the
+// spring-held humanoid on every engine, anchored or not (kept as the variant push-hard), so its
+// slip is that of a falling robot. A foot slides when its horizontal load exceeds mu times its
+// normal load; on the ordinary ground (mu = 1 for the feet) that needs about 690 N on the
+// robot, while the robot tips long before: the heel is only 6 cm behind the ankle and the
+// springs are barely damped, so even 40 N on the pelvis (smooth, over 2 s) throws it over
+// backwards on the rebound, on all three engines. So the feet can only be made to slide, with
+// the robot standing, on slippery ground: mu = 0.03 (wet ice) slides them from 0.03 x 687 N =
+// 21 N, and the 30 N peak is small enough for the anchored robot (infinite friction) to stay
+// up; on the pelvis, near the centre of mass, so it mostly translates the robot; sin^2 and 3 s
+// (longer than the 1.75 s sway period of the spring-held body) so it does not set it swinging.
+// Measured: anchoring off, the feet slide 0.35-0.39 m (summed) and the robot stays up on every
+// engine; on, under 1 mm, and it stays up. With --seconds shorter than 7 s the push is scaled
+// into the shorter run.
 #pragma once
 
 #include <cstdint>
@@ -83,9 +100,13 @@ struct ScenarioInfo {
   std::string name;
   std::string what;
 };
-// Every scenario, in the order bench-physics runs them.
+// Every standard scenario (the contract's seven), in the order bench-physics runs them.
 const std::vector<ScenarioInfo>& scenarios();
-bool is_scenario(std::string_view name);
+// Documented variants, run only when asked for by name (or bench-physics --variants):
+//   push-hard   ENGINES.md's push: 150 N on the upper torso as a 1 s step from t = 1 s, ground
+//               friction as the world's (mu 1), 6 s. The humanoid falls on every engine.
+const std::vector<ScenarioInfo>& variant_scenarios();
+bool is_scenario(std::string_view name);  // a standard scenario or a variant
 
 // Runs one scenario. Anchoring on a backend without Capabilities::foot_anchoring gives a row
 // with `skipped` set. Throws std::invalid_argument for an unknown scenario or backend, and
@@ -98,18 +119,23 @@ RunResult run_scenario(std::string_view scenario, std::string_view backend, bool
 // right leg half a cycle behind the left (p + pi), amplitudes ramped in linearly over the first
 // second; every joint's spring has k = max_stiffness; rest angles (rad, DESIGN.md's signs):
 //   hip       0.20 sin p                 (flexion forward, extension back)
-//   knee     -0.40 max(0, cos p)         (flexes while the hip swings forward)
+//   knee     -0.60 max(0, cos p)         (flexes while the hip swings forward)
 //   ankle     0.05 + 0.10 max(0, cos p) - 0.05 max(0, -cos p)
 //             (a slight forward lean; toes up in swing, push-off in stance)
 //   shoulder -0.30 sin p (against the same side's hip), elbow 0.30, waist -0.05, neck, head 0
-// It has no feedback: on every engine it takes a few steps and falls within about 2 s (of the
-// variants tried, this one stayed up longest on Box2D). What it measures is how the engines
-// differ under the same open-loop drive, not walking. Throws std::invalid_argument naming a
-// joint the robot lacks.
+// It has no feedback: on every engine it takes a few steps and falls within about 2 s. What it
+// measures is how the engines differ under the same open-loop drive, not walking. The knee
+// amplitude is 0.60, not the 0.40 first used: with 0.40 the swing foot rose at most 7 mm (both
+// feet bear the weight, so flexing a knee mostly lowers the pelvis), below the anchors' 20 mm
+// release, and with anchoring on the feet stayed pinned and the robot shuffled in place for
+// 10 s with no step, on ODE and Bullet (measured with anchoring off too: 7 mm; the anchor was
+// not holding the foot down). With 0.60 the swing foot rises 55-75 mm before the robot falls
+// with anchoring off, and 14-38 mm with it on (released, steps taken). Throws
+// std::invalid_argument naming a joint the robot lacks.
 struct GaitPattern {
   double frequency = 1.0;  // Hz
   double hip = 0.20;
-  double knee = 0.40;
+  double knee = 0.60;
   double ankle_lean = 0.05;
   double ankle_swing = 0.10;
   double ankle_push = 0.05;

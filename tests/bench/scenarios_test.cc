@@ -40,6 +40,32 @@ TEST_P(ScenarioOnBackend, PendulumPeriodAndEnergy) {
   EXPECT_FALSE(r.metric("foot_slip_m"));  // no feet: does not apply
 }
 
+// The slip criterion: in stand and push, foot slip with anchoring on is at most a tenth
+// of the figure with it off wherever that is above 1 mm; and push is what it is meant to be, a
+// load that slides the feet (off) of a robot that stays standing (off and on). push runs its
+// full 7 s (about a second per run on ODE), stand a short 2 s.
+TEST_P(ScenarioOnBackend, AnchoringCutsFootSlipTenfoldInStandAndPush) {
+  if (!make_backend(GetParam())->capabilities().foot_anchoring) GTEST_SKIP() << "no anchoring";
+  for (const char* scenario : {"stand", "push"}) {
+    ScenarioOptions o;
+    o.seconds = std::string(scenario) == "stand" ? 2.0 : 0.0;
+    const RunResult off = run_scenario(scenario, GetParam(), false, o);
+    const RunResult on = run_scenario(scenario, GetParam(), true, o);
+    ASSERT_TRUE(off.metric("foot_slip_m") && on.metric("foot_slip_m")) << scenario;
+    const double slip_off = *off.metric("foot_slip_m"), slip_on = *on.metric("foot_slip_m");
+    if (slip_off > 0.001) {
+      EXPECT_LE(slip_on, 0.1 * slip_off)
+          << scenario << ": off " << off.summary << "; on " << on.summary;
+    }
+    if (std::string(scenario) == "push") {
+      EXPECT_GT(slip_off, 0.05) << "the push no longer slides the feet: " << off.summary;
+      EXPECT_EQ(*off.metric("fell"), 0.0) << off.summary;
+      EXPECT_EQ(*on.metric("fell"), 0.0) << on.summary;
+      EXPECT_NEAR(*off.metric("foot_mu"), 0.03, 1e-12);
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, ScenarioOnBackend, ::testing::ValuesIn(backend_names()),
                          [](const auto& p) { return p.param; });
 
@@ -75,6 +101,17 @@ TEST(Scenarios, UnknownScenarioNamesTheKnownOnes) {
               std::string::npos)
         << e.what();
   }
+}
+
+// The variant keeps ENGINES.md's push; the standard list stays the contract's seven.
+TEST(Scenarios, PushHardIsAVariantOutsideTheStandardSeven) {
+  EXPECT_EQ(scenarios().size(), 7u);
+  EXPECT_TRUE(is_scenario("push-hard"));
+  ScenarioOptions o;
+  o.seconds = 0.5;
+  const RunResult r = run_scenario("push-hard", "box2d", false, o);
+  EXPECT_EQ(*r.metric("push_force_n"), 150.0);
+  EXPECT_NEAR(*r.metric("foot_mu"), 1.0, 1e-12);
 }
 
 // The bare Box2D and ODE loops build the very scene the backend builds: same bits at the end.
