@@ -44,4 +44,18 @@ CLI::Option* add_anchoring_option(CLI::App& app, bool& anchoring) {
       ->default_str("off");
 }
 
+void add_terrain_options(CLI::App& app, TerrainParams& terrain) {
+  app.add_option("--terrain-amplitude", terrain.amplitude,
+                 "Terrain bumpiness: the largest height or depth of the fractal ground, in "
+                 "metres (default 0: flat ground)")
+      ->check(CLI::Range(0.0, 10.0));
+  app.add_option("--terrain-seed", terrain.seed,
+                 "Seed of the fractal terrain (default 0); the same seed and amplitude give the "
+                 "same ground on every backend");
+}
+
+void apply_terrain(const TerrainParams& terrain, WorldSettings& settings) {
+  settings.terrain = generate_terrain(terrain);
+}
+
 }  // namespace gaitlab

@@ -21,4 +21,11 @@ CLI::Option* add_backend_option(CLI::App& app, std::string& backend, bool allow_
 // --anchoring on|off: foot anchoring, off by default.
 CLI::Option* add_anchoring_option(CLI::App& app, bool& anchoring);
 
+// --terrain-amplitude METRES (0 = flat ground, the default) and --terrain-seed S: the fractal
+// terrain of physics/terrain.h, the same ground in every backend. The other TerrainParams
+// (length 40 m, resolution 5 cm, roughness 0.6, profile from x = 0.5 m) keep their defaults.
+void add_terrain_options(CLI::App& app, TerrainParams& terrain);
+// settings.terrain = generate_terrain(terrain) (flat for amplitude 0).
+void apply_terrain(const TerrainParams& terrain, WorldSettings& settings);
+
 }  // namespace gaitlab

@@ -1,6 +1,6 @@
 // evolve: evolves a controller for a robot (evolution/run.h says what the run folder holds).
 //   evolve --robot FILE --backend NAME [--config FILE] --out DIR [--generations N]
-//          [--threads N] [--seed S] [--resume]
+//          [--threads N] [--seed S] [--terrain-amplitude M] [--terrain-seed S] [--resume]
 #include <unistd.h>
 
 #include <iostream>
@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
   const int rc = gaitlab::run_program(app, argc, argv, [&] {
     options.robot = robot;
     options.out = out;
+  gaitlab::TerrainParams terrain;
+  gaitlab::add_terrain_options(app, terrain);
     if (*config_opt) options.config = config;
     if (*gen_opt) options.generations = generations;
     if (*threads_opt) options.threads = threads;
@@ -48,3 +50,5 @@ int main(int argc, char** argv) {
   });
   return rc != 0 ? rc : code;
 }
+    if (app.count("--terrain-amplitude") > 0) options.terrain_amplitude = terrain.amplitude;
+    if (app.count("--terrain-seed") > 0) options.terrain_seed = terrain.seed;

@@ -1,5 +1,7 @@
 // simulate: runs any robot or scene on any backend, passive or driven by a controller file,
 // and reports where every body ended up (a table, or one JSON object with --json).
+#include <toml++/toml.h>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -7,7 +9,6 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "apps/cli.h"
 #include "apps/viz/trajectory.h"
@@ -27,6 +28,7 @@ struct Options {
   double seconds = 5.0;
   std::string controller;
   bool anchoring = false;
+  TerrainParams terrain;
   std::string trajectory;
   bool json = false;
 };
@@ -49,13 +51,17 @@ void write_trajectory_row(std::ostringstream& out, const RobotDescription& robot
   gaitlab::write_trajectory_row(out, robot, state);
 }
 
-void print_json(const Options& o, const RobotDescription& robot, const Simulation& sim,
-                long steps, double wall_s) {
+void print_json(const Options& o, const RobotDescription& robot, const Simulation& sim, long steps,
+                double wall_s) {
   toml::array bodies;
   for (std::size_t i = 0; i < robot.bodies.size(); ++i) {
     const BodyState& s = sim.state().bodies[i];
-    bodies.push_back(toml::table{{"name", robot.bodies[i].name}, {"x", s.x},   {"y", s.y},
-                                 {"angle", s.angle},          {"vx", s.vx}, {"vy", s.vy},
+    bodies.push_back(toml::table{{"name", robot.bodies[i].name},
+                                 {"x", s.x},
+                                 {"y", s.y},
+                                 {"angle", s.angle},
+                                 {"vx", s.vx},
+                                 {"vy", s.vy},
                                  {"omega", s.omega}});
   }
   const toml::table out{{"robot", robot.name},
@@ -64,26 +70,29 @@ void print_json(const Options& o, const RobotDescription& robot, const Simulatio
                         {"steps", steps},
                         {"substeps", sim.settings().substeps},
                         {"anchoring", o.anchoring},
+                        {"terrain_amplitude", o.terrain.amplitude},
+                        {"terrain_seed", static_cast<std::int64_t>(o.terrain.seed)},
                         {"wall_s", wall_s},
                         {"bodies", bodies}};
   std::cout << toml::json_formatter{out} << "\n";
 }
 
-void print_table(const Options& o, const RobotDescription& robot, const Simulation& sim,
-                 long steps, double wall_s) {
+void print_table(const Options& o, const RobotDescription& robot, const Simulation& sim, long steps,
+                 double wall_s) {
   std::cout << robot.name << " on " << o.backend << ": " << std::fixed << std::setprecision(2)
             << sim.state().time << " s simulated in " << steps << " control steps of "
             << sim.settings().substeps << " substeps, " << std::setprecision(3) << wall_s
             << " s wall\n";
   std::cout << std::left << std::setw(14) << "body" << std::right << std::setw(9) << "x"
             << std::setw(9) << "y" << std::setw(9) << "angle" << std::setw(9) << "vx"
-            << std::setw(9) << "vy" << std::setw(9) << "omega" << "\n";
+            << std::setw(9) << "vy" << std::setw(9) << "omega"
+            << "\n";
   for (std::size_t i = 0; i < robot.bodies.size(); ++i) {
     const BodyState& s = sim.state().bodies[i];
     std::cout << std::left << std::setw(14) << robot.bodies[i].name << std::right
-              << std::setprecision(3) << std::setw(9) << s.x << std::setw(9) << s.y
-              << std::setw(9) << s.angle << std::setw(9) << s.vx << std::setw(9) << s.vy
-              << std::setw(9) << s.omega << "\n";
+              << std::setprecision(3) << std::setw(9) << s.x << std::setw(9) << s.y << std::setw(9)
+              << s.angle << std::setw(9) << s.vx << std::setw(9) << s.vy << std::setw(9) << s.omega
+              << "\n";
   }
 }
 
@@ -91,6 +100,7 @@ void run(const Options& o) {
   const RobotDescription robot = load_robot(o.robot);
   WorldSettings settings = with_defaults(WorldSettings{}, robot.world);
   settings.anchoring.enabled = o.anchoring;
+  apply_terrain(o.terrain, settings);
 
   std::optional<Controller> controller;
   if (!o.controller.empty()) {
@@ -101,6 +111,7 @@ void run(const Options& o) {
 
   Simulation sim(make_backend(o.backend));
   sim.reset(robot, settings);
+  if (controller) controller->set_ground(settings);
   const long steps = std::lround(o.seconds / settings.control_dt);
   std::ostringstream trajectory;
   trajectory << std::setprecision(9);
@@ -115,7 +126,8 @@ void run(const Options& o) {
     sim.step();
     if (!o.trajectory.empty()) write_trajectory_row(trajectory, robot, sim.state());
   }
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   if (!o.trajectory.empty()) write_file_atomically(o.trajectory, trajectory.str());
   if (o.json) {
@@ -131,9 +143,10 @@ void run(const Options& o) {
 int main(int argc, char** argv) {
   using namespace gaitlab;
   Options o;
-  CLI::App app{"Simulate a robot or scene on one physics backend, passive or driven by a "
-               "controller, and report the final state of every body.",
-               "simulate"};
+  CLI::App app{
+      "Simulate a robot or scene on one physics backend, passive or driven by a "
+      "controller, and report the final state of every body.",
+      "simulate"};
   app.add_option("--robot", o.robot, "Robot or scene file (TOML)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -145,6 +158,7 @@ int main(int argc, char** argv) {
                  "Controller file (from evolve); without it the robot is passive")
       ->check(CLI::ExistingFile);
   add_anchoring_option(app, o.anchoring);
+  add_terrain_options(app, o.terrain);
   app.add_option("--trajectory", o.trajectory,
                  "Write every control step's body states to this CSV file");
   app.add_flag("--json", o.json, "Print one JSON object instead of a table");

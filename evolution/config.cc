@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "evolution/bytes.h"
+#include "evolution/random.h"
 
 namespace gaitlab {
 
@@ -191,6 +192,7 @@ EvolutionConfig parse_config(std::string_view text, std::string_view source) {
   const toml::table* episode = top.table("episode");
   const toml::table* network = top.table("network");
   const toml::table* physics = top.table("physics");
+  const toml::table* terrain = top.table("terrain");
   top.finish();  // unknown keys first: a misspelt key explains a bad value
   top.check(c.generations >= 0, "generations", "must be >= 0");
   top.check(c.threads >= 0, "threads", "must be >= 0 (0 = all cores)");
@@ -238,11 +240,82 @@ EvolutionConfig parse_config(std::string_view text, std::string_view source) {
     TableReader r(*t, "episode.", source);
     r.get("seconds", c.episode.seconds);
     r.get("state_noise", c.episode.state_noise);
+    r.get("feature_noise", c.episode.feature_noise);
+    r.get("torque_noise", c.episode.torque_noise);
+    r.get("pose_noise", c.episode.pose_noise);
+    r.get("episodes", c.episode.episodes);
+    r.get("aggregate", c.episode.aggregate);
     r.finish();
     r.check(std::isfinite(c.episode.seconds) && c.episode.seconds > 0.0, "seconds",
             "must be a finite number > 0");
     r.check(finite_at_least(c.episode.state_noise, 0.0), "state_noise",
             "must be a finite number >= 0");
+    r.check(finite_at_least(c.episode.feature_noise, 0.0), "feature_noise",
+            "must be a finite number >= 0");
+    r.check(finite_at_least(c.episode.torque_noise, 0.0), "torque_noise",
+            "must be a finite number >= 0");
+    r.check(finite_at_least(c.episode.pose_noise, 0.0) && c.episode.pose_noise <= 1.0, "pose_noise",
+            "must be between 0 and 1 rad");
+    r.check(c.episode.episodes >= 1 && c.episode.episodes <= 1000, "episodes",
+            "must be between 1 and 1000");
+    r.check(c.episode.aggregate == "mean" || c.episode.aggregate == "worst", "aggregate",
+            "must be \"mean\" or \"worst\"");
+  }
+  if (const toml::table* t = terrain) {
+    TableReader r(*t, "terrain.", source);
+    TerrainConfig& p = c.terrain;
+    r.get("amplitude", p.amplitude);
+    r.get("seed", p.seed);
+    r.get("per_generation", p.per_generation);
+    r.get("schedule", p.schedule);
+    r.get("tau", p.tau);
+    r.get("from_generation", p.from_generation);
+    if (const toml::node* n = r.find("table")) {
+      const toml::array* a = n->as_array();
+      if (a == nullptr) r.fail(*n, "table", "expected an array of [generation, amplitude] pairs");
+      for (const toml::node& e : *a) {
+        const toml::array* pair = e.as_array();
+        if (pair == nullptr || pair->size() != 2 || !(*pair)[0].is_integer() ||
+            !(*pair)[1].is_number()) {
+          r.fail(e, "table", "expected [generation, amplitude] pairs, e.g. [[0, 0.0], [50, 0.05]]");
+        }
+        const std::int64_t g = *(*pair)[0].value<std::int64_t>();
+        const double amp = (*pair)[1].is_integer()
+                               ? static_cast<double>(*(*pair)[1].value<std::int64_t>())
+                               : *(*pair)[1].value<double>();
+        if (g < 0 || g > std::numeric_limits<int>::max() || !std::isfinite(amp) || amp < 0.0 ||
+            amp > 10.0 || (!p.table.empty() && g <= p.table.back().first)) {
+          r.fail(e, "table",
+                 "each pair needs a generation >= 0, rising, and an amplitude in [0, 10] m");
+        }
+        p.table.emplace_back(static_cast<int>(g), amp);
+      }
+    }
+    r.get("length", p.length);
+    r.get("resolution", p.resolution);
+    r.get("roughness", p.roughness);
+    r.get("start", p.start);
+    r.finish();
+    r.check(p.schedule == "constant" || p.schedule == "exponential" || p.schedule == "table",
+            "schedule", "must be \"constant\", \"exponential\" or \"table\"");
+    r.check(std::isfinite(p.tau) && p.tau > 0.0, "tau", "must be a finite number > 0");
+    r.check(p.from_generation >= 0, "from_generation", "must be >= 0");
+    r.check(p.schedule != "table" || !p.table.empty(), "table",
+            "schedule \"table\" needs a non-empty table");
+    TerrainParams probe;
+    probe.amplitude = p.amplitude;
+    probe.length = p.length;
+    probe.resolution = p.resolution;
+    probe.roughness = p.roughness;
+    probe.start = p.start;
+    const std::string why = check_terrain_params(probe);
+    const char* key = why.find("amplitude") != std::string::npos    ? "amplitude"
+                      : why.find("length /") != std::string::npos   ? "resolution"
+                      : why.find("length") != std::string::npos     ? "length"
+                      : why.find("resolution") != std::string::npos ? "resolution"
+                      : why.find("roughness") != std::string::npos  ? "roughness"
+                                                                    : "start";
+    r.check(why.empty(), key, why);
   }
   if (const toml::table* t = network) {
     TableReader r(*t, "network.", source);
@@ -306,6 +379,43 @@ WorldSettings world_settings(const EvolutionConfig& config, const RobotDescripti
   return w;
 }
 
+double terrain_amplitude(const TerrainConfig& t, int generation) {
+  const int n = generation - t.from_generation;
+  if (n < 0) return 0.0;
+  if (t.schedule == "exponential") {
+    return t.amplitude * (1.0 - std::exp(-static_cast<double>(n) / t.tau));
+  }
+  if (t.schedule == "table") {
+    if (t.table.empty()) return 0.0;
+    if (n <= t.table.front().first) return t.table.front().second;
+    for (std::size_t i = 1; i < t.table.size(); ++i) {
+      const auto [g1, a1] = t.table[i];
+      if (n <= g1) {
+        const auto [g0, a0] = t.table[i - 1];
+        return a0 + (a1 - a0) * static_cast<double>(n - g0) / static_cast<double>(g1 - g0);
+      }
+    }
+    return t.table.back().second;
+  }
+  return t.amplitude;
+}
+
+TerrainParams episode_terrain_params(const EvolutionConfig& config, int generation, int k) {
+  const TerrainConfig& t = config.terrain;
+  TerrainParams p;
+  p.amplitude = terrain_amplitude(t, generation);
+  p.length = t.length;
+  p.resolution = t.resolution;
+  p.roughness = t.roughness;
+  p.start = t.start;
+  p.seed = t.per_generation ? derive_seed(config.seed, SeedStream::kTerrain,
+                                          static_cast<std::uint64_t>(generation),
+                                          static_cast<std::uint64_t>(k)) ^
+                                  splitmix64(t.seed)
+                            : t.seed + static_cast<std::uint64_t>(k);
+  return p;
+}
+
 std::string to_toml(const EvolutionConfig& c, bool for_hash) {
   std::ostringstream s;
   const SimpleEvolutionParams& a = c.algorithm.simple;
@@ -335,6 +445,11 @@ std::string to_toml(const EvolutionConfig& c, bool for_hash) {
   s << "\n[episode]\n";
   s << "seconds = " << toml_double(c.episode.seconds) << "\n";
   s << "state_noise = " << toml_double(c.episode.state_noise) << "\n";
+  s << "feature_noise = " << toml_double(c.episode.feature_noise) << "\n";
+  s << "torque_noise = " << toml_double(c.episode.torque_noise) << "\n";
+  s << "pose_noise = " << toml_double(c.episode.pose_noise) << "\n";
+  s << "episodes = " << c.episode.episodes << "\n";
+  s << "aggregate = " << toml_string(c.episode.aggregate) << "\n";
   s << "\n[network]\n";
   s << "hidden = [";
   for (std::size_t i = 0; i < c.network.hidden.size(); ++i) {
@@ -354,6 +469,24 @@ std::string to_toml(const EvolutionConfig& c, bool for_hash) {
   }
   if (p.spring_damping) s << "spring_damping = " << toml_double(*p.spring_damping) << "\n";
   if (p.anchoring) s << "anchoring = " << (*p.anchoring ? t : f) << "\n";
+  const TerrainConfig& tr = c.terrain;
+  s << "\n[terrain]\n";
+  s << "amplitude = " << toml_double(tr.amplitude) << "\n";
+  s << "seed = " << tr.seed << "\n";
+  s << "per_generation = " << (tr.per_generation ? t : f) << "\n";
+  s << "schedule = " << toml_string(tr.schedule) << "\n";
+  s << "tau = " << toml_double(tr.tau) << "\n";
+  s << "from_generation = " << tr.from_generation << "\n";
+  s << "table = [";
+  for (std::size_t i = 0; i < tr.table.size(); ++i) {
+    s << (i ? ", " : "") << "[" << tr.table[i].first << ", " << toml_double(tr.table[i].second)
+      << "]";
+  }
+  s << "]\n";
+  s << "length = " << toml_double(tr.length) << "\n";
+  s << "resolution = " << toml_double(tr.resolution) << "\n";
+  s << "roughness = " << toml_double(tr.roughness) << "\n";
+  s << "start = " << toml_double(tr.start) << "\n";
   return s.str();
 }
 

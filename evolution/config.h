@@ -10,7 +10,11 @@
 //                 init_sigma = 0.5, crossover = false, median_fraction = 0.15
 //   [fitness]     stand_generations = 60, head_height_fraction = 0.9, fall_penalty = 1.0,
 //                 foot_switch_bonus = 1.0, foot_switch_hysteresis = 0.05
-//   [episode]     seconds = 40.0, state_noise = 0.0
+//   [episode]     seconds = 40.0, state_noise = 0.0, feature_noise = 0.0, torque_noise = 0.0,
+//                 pose_noise = 0.0, episodes = 1, aggregate = "mean"
+//   [terrain]     amplitude = 0.0, seed = 0, per_generation = true, schedule = "constant",
+//                 tau = 50.0, from_generation = 0, table = [], length = 40.0,
+//                 resolution = 0.05, roughness = 0.6, start = 0.5
 //   [network]     hidden = [74], activation = "sigmoid", features = "seed26", mirrored = false
 //   [physics]     control_dt, substeps, ground_friction, ground_restitution, spring_damping,
 //                 anchoring (each optional: unset = WorldSettings' default after the robot's)
@@ -23,6 +27,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "evolution/optimizer.h"
@@ -51,9 +56,52 @@ struct FitnessConfig {
   double foot_switch_hysteresis = 0.05;  // m; the feet must be this far apart to count
 };
 
+// Noise (the paper's lost enhancement: "noise was added to the simulation"), every kind drawn
+// from the episode's seed derive_seed(run seed, kEpisode, generation, index), so a run stays
+// reproducible for any thread count and across --resume:
+//   state_noise    N(0, s) on every body's x, y, angle, vx, vy, omega in the State the
+//                  controller sees (the features are then computed from the noisy State)
+//   feature_noise  N(0, s) on each feature the network sees (sensor noise, after the features)
+//   torque_noise   N(0, s) N m extra torque per joint, drawn each control step and held for it
+//                  (added after the spring's clamp: a disturbance, not a weaker actuator)
+//   pose_noise     the whole robot starts tilted by N(0, s) radians about the point between
+//                  its feet (lifted, if need be, so that nothing starts inside the ground)
+// Several episodes per genome (episodes > 1): episode k of genome i gets index i * episodes + k
+// (so episodes = 1 keeps the single-episode seeds) and terrain k of the generation; the
+// genome's fitness is their mean or their worst (aggregate).
 struct EpisodeConfig {
-  double seconds = 40.0;     // simulated seconds per episode (the paper's 40)
-  double state_noise = 0.0;  // std dev of Gaussian noise on what the controller sees (0 = off)
+  double seconds = 40.0;       // simulated seconds per episode (the paper's 40)
+  double state_noise = 0.0;    // std dev of Gaussian noise on the body states the controller sees
+  double feature_noise = 0.0;  // std dev on each feature
+  double torque_noise = 0.0;   // N m, std dev of a disturbance torque per joint
+  double pose_noise = 0.0;     // rad, std dev of the initial tilt
+  int episodes = 1;            // per genome and generation
+  std::string aggregate = "mean";  // mean | worst
+};
+
+// The terrain of each generation's episodes (physics/terrain.h), and the curriculum of its
+// bumpiness (the paper: "set to a constant that started at zero and increased to an asymptotic
+// maximum with the number of generations"). Generation g's amplitude A(g), with
+// n = g - from_generation (A = 0 while n < 0):
+//   schedule "constant"     A = amplitude
+//   schedule "exponential"  A = amplitude (1 - exp(-n / tau))
+//   schedule "table"        piecewise linear through table's (generation, amplitude) points,
+//                           held flat before the first and after the last (amplitude unused)
+// Terrain k of generation g has the seed derive_seed(run seed, kTerrain, g, k) xor
+// splitmix64(seed) when per_generation (a fresh ground every generation, the same for every
+// genome of it), else seed + k (the same grounds throughout). A(g) = 0 is flat ground.
+struct TerrainConfig {
+  double amplitude = 0.0;  // m: the (asymptotic) largest bump; 0 = flat ground
+  std::uint64_t seed = 0;
+  bool per_generation = true;
+  std::string schedule = "constant";  // constant | exponential | table
+  double tau = 50.0;                  // generations (exponential)
+  int from_generation = 0;
+  std::vector<std::pair<int, double>> table;  // (generation, amplitude), generations rising
+  double length = 40.0;
+  double resolution = 0.05;
+  double roughness = 0.6;
+  double start = 0.5;
 };
 
 struct NetworkConfig {
@@ -82,7 +130,13 @@ struct EvolutionConfig {
   EpisodeConfig episode;
   NetworkConfig network;
   PhysicsConfig physics;
+  TerrainConfig terrain;
 };
+
+// The curriculum: generation g's terrain amplitude (see TerrainConfig).
+double terrain_amplitude(const TerrainConfig& terrain, int generation);
+// The parameters of terrain k of generation g (amplitude terrain_amplitude(g)).
+TerrainParams episode_terrain_params(const EvolutionConfig& config, int generation, int k);
 
 // Parses a config; `source` names it in messages. Throws ConfigError "source:line:col: key: why".
 EvolutionConfig parse_config(std::string_view text, std::string_view source);

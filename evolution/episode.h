@@ -7,6 +7,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "control/controller.h"
 #include "evolution/config.h"
@@ -20,6 +21,7 @@ struct EpisodeResult {
   double fitness = 0.0;  // -infinity when the physics blew up
   bool failed = false;   // a SimulationError ended the episode
   int steps = 0;         // control steps simulated
+  int episodes = 1;      // episodes behind this result (EpisodeConfig::episodes)
   std::string error;     // the SimulationError's message when failed
 };
 
@@ -40,9 +42,12 @@ class EpisodeRunner {
   Controller& controller() { return controller_; }
 
   // Runs one episode of config.episode.seconds (rounded to whole control steps) with the
-  // genome, scoring it for `stage`. `seed` feeds any randomness of the episode (state noise).
-  // Ends early when the fitness can no longer change (stand stage: the head dropped).
-  EpisodeResult run(std::span<const double> genome, Stage stage, std::uint64_t seed);
+  // genome, scoring it for `stage`, on `terrain` (flat by default). `seed` feeds every
+  // randomness of the episode (the noises of EpisodeConfig, each from its own generator
+  // seeded from it). Ends early when the fitness can no longer change (stand stage: the head
+  // dropped).
+  EpisodeResult run(std::span<const double> genome, Stage stage, std::uint64_t seed,
+                    const Terrain& terrain = {});
 
  private:
   const RobotDescription& robot_;
@@ -51,6 +56,8 @@ class EpisodeRunner {
   Simulation sim_;
   Controller controller_;
   State noisy_;  // the State the controller sees when state_noise > 0
+  std::vector<double> feature_noise_;
+  std::vector<BodyState> initial_;  // the perturbed start pose (pose_noise > 0)
   int steps_ = 0;
 };
 

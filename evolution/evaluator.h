@@ -1,7 +1,7 @@
 // Parallel evaluation of a population: a ThreadPool whose every worker owns an EpisodeRunner
 // (its own Simulation, backend and Controller). Genome i of generation g is scored with the
-// episode seed derive_seed(run seed, kEpisode, g, i), so the fitness of every genome, and so the
-// whole run, is the same for any number of threads.
+// episode seed derive_seed(run seed, kEpisode, g, i) (one episode per genome), so the fitness of
+// every genome, and so the whole run, is the same for any number of threads.
 #pragma once
 
 #include <cstdint>
@@ -24,11 +24,18 @@ class PopulationEvaluator {
   int threads() const { return pool_.size(); }
   int parameter_count() const { return runners_.front()->parameter_count(); }
 
-  // Scores genomes[i] with episode index first_index + i, in parallel.
+  // Scores genomes[i] (genome index first_index + i), in parallel: config.episode.episodes
+  // episodes each, episode k with index (first_index + i) * episodes + k on the generation's
+  // terrain k (evolution/config.h: TerrainConfig, the curriculum), aggregated by their mean or
+  // worst fitness (a failed episode fails the genome: -infinity).
   std::vector<EpisodeResult> evaluate(std::span<const Genome> genomes, int generation, Stage stage,
                                       int first_index = 0);
 
+  // The terrains of generation g's episodes (built once per generation, shared read-only).
+  std::vector<Terrain> terrains(int generation) const;
+
  private:
+  EvolutionConfig config_;
   std::uint64_t seed_;
   std::vector<std::unique_ptr<EpisodeRunner>> runners_;
   ThreadPool pool_;

@@ -27,7 +27,8 @@ constexpr std::uint64_t splitmix64(std::uint64_t x) {
 enum class SeedStream : std::uint64_t {
   kInitial = 1,   // the initial genomes (generation 0)
   kMutation = 2,  // the Gaussian noise and the crossover choices of one genome
-  kEpisode = 3,   // anything random inside one episode (state noise, later terrain)
+  kEpisode = 3,   // anything random inside one episode (state, feature, torque, pose noise)
+  kTerrain = 4,   // the terrains of one generation (evolution/config.h, TerrainConfig)
 };
 
 // seed = splitmix64(splitmix64(splitmix64(splitmix64(run) ^ stream) ^ generation) ^ index).

@@ -206,6 +206,13 @@ int run_evolve(const RunOptions& options, std::ostream& out) {
     }
     config.seed = *options.seed;
   }
+  if (options.terrain_amplitude) {
+    if (!(*options.terrain_amplitude >= 0.0 && *options.terrain_amplitude <= 10.0)) {
+      throw EvolveError("--terrain-amplitude must be between 0 and 10 m");
+    }
+    config.terrain.amplitude = *options.terrain_amplitude;
+  }
+  if (options.terrain_seed) config.terrain.seed = *options.terrain_seed;
   if (config.generations < 0) throw EvolveError("--generations must be >= 0");
   if (config.threads < 0) throw EvolveError("--threads must be >= 0 (0 = all cores)");
   resolve_physics(config, robot);
@@ -322,7 +329,8 @@ int run_evolve(const RunOptions& options, std::ostream& out) {
     const EpisodeResult median_result =
         evaluator.evaluate(std::span<const Genome>(&median, 1), g, stage, pool).front();
     failed += median_result.failed ? 1 : 0;
-    evaluations += results.size() + 1;
+    evaluations += static_cast<std::uint64_t>(results.size() + 1) *
+                   static_cast<std::uint64_t>(config.episode.episodes);
     failures += failed;
     const PoolStats stats = pool_stats(fitness);
 
@@ -382,6 +390,9 @@ int run_evolve(const RunOptions& options, std::ostream& out) {
   if (options.live) out << '\n';
   out << "evolve: done, " << total << " generations, " << evaluations << " episodes (" << failures
       << " blew up the physics); best " << short_num(optimizer->best_fitness()) << "; results in "
+    if (const double a = terrain_amplitude(config.terrain, g); a > 0.0) {
+      line << " | terrain " << short_num(a) << " m";
+    }
       << dir.string() << "\n";
   return 0;
 }

@@ -63,3 +63,7 @@ bool stop_requested();
 void clear_stop_request();
 
 }  // namespace gaitlab
+  // Override [terrain] amplitude (the curriculum's maximum; with the default schedule
+  // "constant", every generation's) and seed.
+  std::optional<double> terrain_amplitude;
+  std::optional<std::uint64_t> terrain_seed;
