@@ -3,13 +3,18 @@ add_library(gaitlab_cli cli.cc)
 target_link_libraries(gaitlab_cli PUBLIC gaitlab_physics CLI11::CLI11)
 
 add_subdirectory(viz)  # gaitlab_trajectory, gaitlab_viz
+add_subdirectory(report)  # gaitlab_report_html, gaitlab_evolve_report
 
 add_executable(simulate simulate.cc)
 target_link_libraries(simulate PRIVATE gaitlab_cli gaitlab_control gaitlab_trajectory
                       tomlplusplus::tomlplusplus)
 
 add_executable(evolve evolve.cc)
-target_link_libraries(evolve PRIVATE gaitlab_cli gaitlab_evolution)
+target_link_libraries(evolve PRIVATE gaitlab_cli gaitlab_evolution gaitlab_evolve_report
+                      gaitlab_viz)
 
 add_executable(render render.cc)
 target_link_libraries(render PRIVATE gaitlab_cli gaitlab_viz)
+
+add_executable(evaluate evaluate.cc)
+target_link_libraries(evaluate PRIVATE gaitlab_cli gaitlab_evolution tomlplusplus::tomlplusplus)

@@ -8,6 +8,7 @@ add_library(gaitlab_evolution
   fitness.cc
   random.cc
   run.cc
+  score.cc
   simple_evolution.cc
   thread_pool.cc
 )

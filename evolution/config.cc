@@ -226,6 +226,7 @@ EvolutionConfig parse_config(std::string_view text, std::string_view source) {
     r.get("fall_penalty", f.fall_penalty);
     r.get("foot_switch_bonus", f.foot_switch_bonus);
     r.get("foot_switch_hysteresis", f.foot_switch_hysteresis);
+    r.get("foot_switch_min_advance", f.foot_switch_min_advance);
     r.finish();
     r.check(f.stand_generations >= 0, "stand_generations", "must be >= 0");
     r.check(f.head_height_fraction > 0.0 && f.head_height_fraction <= 1.0, "head_height_fraction",
@@ -234,6 +235,8 @@ EvolutionConfig parse_config(std::string_view text, std::string_view source) {
     r.check(finite_at_least(f.foot_switch_bonus, 0.0), "foot_switch_bonus",
             "must be a finite number >= 0");
     r.check(finite_at_least(f.foot_switch_hysteresis, 0.0), "foot_switch_hysteresis",
+            "must be a finite number >= 0");
+    r.check(finite_at_least(f.foot_switch_min_advance, 0.0), "foot_switch_min_advance",
             "must be a finite number >= 0");
   }
   if (const toml::table* t = episode) {
@@ -442,6 +445,7 @@ std::string to_toml(const EvolutionConfig& c, bool for_hash) {
   s << "fall_penalty = " << toml_double(c.fitness.fall_penalty) << "\n";
   s << "foot_switch_bonus = " << toml_double(c.fitness.foot_switch_bonus) << "\n";
   s << "foot_switch_hysteresis = " << toml_double(c.fitness.foot_switch_hysteresis) << "\n";
+  s << "foot_switch_min_advance = " << toml_double(c.fitness.foot_switch_min_advance) << "\n";
   s << "\n[episode]\n";
   s << "seconds = " << toml_double(c.episode.seconds) << "\n";
   s << "state_noise = " << toml_double(c.episode.state_noise) << "\n";

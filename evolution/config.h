@@ -9,7 +9,8 @@
 //   [algorithm]   name = "simple", pool = 60, elite = 20, mutated = 50, sigma = 0.05,
 //                 init_sigma = 0.5, crossover = false, median_fraction = 0.15
 //   [fitness]     stand_generations = 60, head_height_fraction = 0.9, fall_penalty = 1.0,
-//                 foot_switch_bonus = 1.0, foot_switch_hysteresis = 0.05
+//                 foot_switch_bonus = 1.0, foot_switch_hysteresis = 0.05,
+//                 foot_switch_min_advance = 0.1
 //   [episode]     seconds = 40.0, state_noise = 0.0, feature_noise = 0.0, torque_noise = 0.0,
 //                 pose_noise = 0.0, episodes = 1, aggregate = "mean"
 //   [terrain]     amplitude = 0.0, seed = 0, per_generation = true, schedule = "constant",
@@ -54,6 +55,9 @@ struct FitnessConfig {
   double fall_penalty = 1.0;             // per control step with the head low (gaitlab's choice)
   double foot_switch_bonus = 1.0;        // per change of the front foot (gaitlab's choice)
   double foot_switch_hysteresis = 0.05;  // m; the feet must be this far apart to count
+  // m; a change earns the bonus only if the new front foot is this far ahead of the front foot
+  // at the last step (gaitlab's choice: rewards steps, not jitter; evolution/fitness.h)
+  double foot_switch_min_advance = 0.1;
 };
 
 // Noise (the paper's lost enhancement: "noise was added to the simulation"), every kind drawn

@@ -40,7 +40,8 @@ double FitnessTracker::min_x(const State& state) {
 void FitnessTracker::begin(const State& initial) {
   head_threshold_ = config_.head_height_fraction * initial.bodies.at(head_).y;
   start_min_x_ = last_min_x_ = min_x(initial);
-  steps_ = upright_steps_ = low_steps_ = switches_ = 0;
+  steps_ = upright_steps_ = low_steps_ = switches_ = changes_ = 0;
+  mark_x_ = 0.0;
   dropped_ = false;
   foot_order_ = 0;
 }
@@ -63,7 +64,16 @@ bool FitnessTracker::observe(const State& state) {
   const double h = config_.foot_switch_hysteresis;
   const int order = d > h ? 1 : (d < -h ? -1 : foot_order_);
   if (order != foot_order_) {
-    if (foot_order_ != 0) ++switches_;
+    const double front_x = state.bodies[order > 0 ? left_foot_ : right_foot_].x;
+    if (foot_order_ == 0) {
+      mark_x_ = front_x;
+    } else {
+      ++changes_;
+      if (front_x >= mark_x_ + config_.foot_switch_min_advance) {
+        ++switches_;
+        mark_x_ = front_x;
+      }
+    }
     foot_order_ = order;
   }
   return true;

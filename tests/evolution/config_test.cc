@@ -53,6 +53,7 @@ head_height_fraction = 0.8
 fall_penalty = 2.5
 foot_switch_bonus = 3.0
 foot_switch_hysteresis = 0.1
+foot_switch_min_advance = 0.2
 [episode]
 seconds = 1.5
 state_noise = 0.01
@@ -78,6 +79,7 @@ anchoring = true
   EXPECT_TRUE(c.algorithm.simple.crossover);
   EXPECT_EQ(c.fitness.stand_generations, 3);
   EXPECT_EQ(c.fitness.foot_switch_hysteresis, 0.1);
+  EXPECT_EQ(c.fitness.foot_switch_min_advance, 0.2);
   EXPECT_EQ(c.episode.seconds, 1.5);
   EXPECT_EQ(c.network.hidden, (std::vector<int>{8, 4}));
   EXPECT_TRUE(c.network.mirrored);

@@ -71,6 +71,7 @@ TEST(WalkFitness, ProgressMinusPenaltyPlusBonus) {
   c.fall_penalty = 0.5;
   c.foot_switch_bonus = 2.0;
   c.foot_switch_hysteresis = 0.05;
+  c.foot_switch_min_advance = 0.0;  // every change is a step (the advance rule is tested below)
   FitnessTracker t(robot, c, Stage::kWalk, kDt);
   t.begin(pose(1.0, 0.0, 0.0, 0.0));      // min x at start: 0
   t.observe(pose(1.0, 0.04, 0.0, 0.1));   // |d| < h: order not yet established
@@ -80,10 +81,42 @@ TEST(WalkFitness, ProgressMinusPenaltyPlusBonus) {
   t.observe(pose(0.8, 0.0, 0.2, 0.1));   // right in front: change 1; head low: penalty 1
   t.observe(pose(0.8, 0.3, 0.2, 0.25));  // left in front: change 2; head low: penalty 2
   EXPECT_EQ(t.foot_switches(), 2);
+  EXPECT_EQ(t.foot_changes(), 2);
   EXPECT_EQ(t.low_head_steps(), 2);
   // Final minimum x: min(0.25, 0.3, 0.2) = 0.2.
   EXPECT_DOUBLE_EQ(t.fitness(), 0.2 - 0.5 * 2 + 2.0 * 2);
   EXPECT_TRUE(t.observe(pose(0.8, 0.3, 0.2, 0.25)));  // the walk stage never ends early
+}
+
+TEST(WalkFitness, OnlyChangesThatMoveTheFrontFootForwardEarnTheBonus) {
+  const RobotDescription robot = three_bodies();
+  FitnessConfig c;
+  c.fall_penalty = 0.0;
+  c.foot_switch_bonus = 1.0;
+  c.foot_switch_hysteresis = 0.05;
+  c.foot_switch_min_advance = 0.125;
+  FitnessTracker t(robot, c, Stage::kWalk, kDt);
+  t.begin(pose(1.0, 0.0, 0.0));
+  t.observe(pose(1.0, 0.0625, 0.0));  // left in front at 0.0625: established, the mark
+  // Shuffling in place: the order flips back and forth, the front foot never gets ahead.
+  t.observe(pose(1.0, 0.0, 0.0625));   // right in front at 0.0625: a change, no step
+  t.observe(pose(1.0, 0.0625, 0.0));   // left again: a change, no step
+  t.observe(pose(1.0, -0.0625, 0.0));  // right in front at 0: a change, no step
+  EXPECT_EQ(t.foot_changes(), 3);
+  EXPECT_EQ(t.foot_switches(), 0);
+  // Walking: each new front foot lands a step ahead of the last one.
+  t.observe(pose(1.0, 0.1875, 0.0));   // left at 0.1875 = mark + 0.125: a step, mark 0.1875
+  t.observe(pose(1.0, 0.1875, 0.25));  // right at 0.25 < 0.1875 + 0.125: a change, no step
+  t.observe(pose(1.0, 0.375, 0.25));   // left at 0.375 >= 0.3125: a step, mark 0.375
+  t.observe(pose(1.0, 0.375, 0.5));    // right at 0.5 >= 0.5: a step
+  EXPECT_EQ(t.foot_changes(), 7);
+  EXPECT_EQ(t.foot_switches(), 3);
+  // Final min x 0 (the head stays at x = 0), start 0: no progress, three bonuses.
+  EXPECT_DOUBLE_EQ(t.fitness(), 0.0 + 3.0);
+  // begin() starts over.
+  t.begin(pose(1.0, 0.0, 0.0));
+  EXPECT_EQ(t.foot_changes(), 0);
+  EXPECT_EQ(t.foot_switches(), 0);
 }
 
 TEST(Fitness, NeedsTheRoles) {

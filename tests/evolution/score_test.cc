@@ -1,0 +1,72 @@
+// score_episode (what `evaluate` prints) on the real humanoid.
+#include "evolution/score.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "evolution/config.h"
+#include "evolution/episode.h"
+#include "physics/registry.h"
+#include "robots/loader.h"
+
+namespace gaitlab {
+namespace {
+
+const std::string kHumanoid = std::string(GAITLAB_SOURCE_DIR) + "/robots/models/humanoid.toml";
+
+TEST(Score, AnUntrainedNetworkHoldsTheStartPose) {
+  // All weights zero: every output is sigmoid(0) = 0.5, which actuation maps to half the
+  // stiffness and rest angle 0, the start pose. The humanoid stands still the whole episode.
+  const RobotDescription robot = load_robot(kHumanoid);
+  EvolutionConfig config;
+  const WorldSettings settings = world_settings(config, robot);
+  Controller controller(robot, controller_spec(config.network));
+  controller.set_parameters(std::vector<double>(controller.parameter_count(), 0.0));
+  Simulation sim(make_backend("box2d"));
+  ScoreOptions options;
+  options.seconds = 5.0;
+  const EpisodeScore s = score_episode(sim, robot, settings, controller, options);
+  EXPECT_FALSE(s.failed) << s.error;
+  EXPECT_NEAR(s.seconds, 5.0, 1e-9);
+  EXPECT_NEAR(s.upright_s, 5.0, 1e-9);
+  EXPECT_NEAR(s.head_high_s, 5.0, 1e-9);
+  EXPECT_LT(std::abs(s.distance_m), 0.02);
+  EXPECT_LT(std::abs(s.min_x_m), 0.02);
+  EXPECT_EQ(s.foot_changes, 0);
+  EXPECT_EQ(s.steps, 0);
+}
+
+TEST(Score, AgreesWithTheEpisodesFitness) {
+  // A random genome: the score's figures reproduce the walk and stand fitness of the episode.
+  const RobotDescription robot = load_robot(kHumanoid);
+  EvolutionConfig config;
+  config.episode.seconds = 3.0;
+  resolve_physics(config, robot);
+  EpisodeRunner runner(robot, "box2d", config);
+  std::vector<double> genome(runner.parameter_count());
+  for (std::size_t i = 0; i < genome.size(); ++i) genome[i] = 0.3 * std::sin(1.7 * static_cast<double>(i) + 0.4);
+  const EpisodeResult walk = runner.run(genome, Stage::kWalk, 1);
+  const EpisodeResult stand = runner.run(genome, Stage::kStand, 1);
+  ASSERT_FALSE(walk.failed) << walk.error;
+
+  Controller controller(robot, controller_spec(config.network));
+  controller.set_parameters(genome);
+  Simulation sim(make_backend("box2d"));
+  ScoreOptions options;
+  options.seconds = 3.0;
+  const EpisodeScore s =
+      score_episode(sim, robot, world_settings(config, robot), controller, options);
+  ASSERT_FALSE(s.failed) << s.error;
+  EXPECT_DOUBLE_EQ(s.upright_s, stand.fitness);
+  const int low_steps = static_cast<int>(std::lround((s.seconds - s.head_high_s) * 60.0));
+  EXPECT_NEAR(walk.fitness,
+              s.min_x_m - config.fitness.fall_penalty * low_steps +
+                  config.fitness.foot_switch_bonus * s.steps,
+              1e-9);
+  EXPECT_GE(s.foot_changes, s.steps);
+}
+
+}  // namespace
+}  // namespace gaitlab
