@@ -17,5 +17,11 @@ add_library(gaitlab_scenarios scenarios.cc report.cc)
 target_link_libraries(gaitlab_scenarios PUBLIC gaitlab_control gaitlab_physics PRIVATE gaitlab_raw_loops gaitlab_util)
 target_compile_definitions(gaitlab_scenarios PRIVATE GAITLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# bench-physics --report: the HTML page, with the apps' report library (benchmarks sit beside
+# apps in the dependency order).
+add_library(gaitlab_bench_report html_report.cc)
+target_link_libraries(gaitlab_bench_report PUBLIC gaitlab_scenarios PRIVATE gaitlab_report_html)
+
 add_executable(bench-physics bench_physics.cc)
-target_link_libraries(bench-physics PRIVATE gaitlab_scenarios gaitlab_cli gaitlab_util)
+target_link_libraries(bench-physics PRIVATE gaitlab_scenarios gaitlab_bench_report gaitlab_cli
+                      gaitlab_util)

@@ -2,11 +2,11 @@
 // one backend or all, with foot anchoring off, on or both, and prints a table, or the JSON
 // array of DESIGN.md's contract; optionally a CSV file and SVG plots. With --controller it
 // replays an evolved controller on every backend (scenario gait) and adds a transfer table.
-#include <iostream>
-
+// --report FILE writes all of it as one self-contained HTML page (benchmarks/html_report.h).
 #include <unistd.h>
 
 #include <filesystem>
+#include <iostream>
 
 #include "apps/cli.h"
 #include "benchmarks/html_report.h"

@@ -300,9 +300,25 @@ int run_evolve(const RunOptions& options, std::ostream& out) {
 
   const int total = config.generations;
   const int pool = static_cast<int>(optimizer->ask().size());
+  // The observer (plots, report) sees the run only after a generation is complete; its
+  // failures are warnings.
+  const auto notify = [&](int done, std::optional<bool> complete) {
+    if (options.observer == nullptr) return;
+    const RunProgress progress{dir, config, robot, options.robot, options.backend, done, total};
+    try {
+      if (complete) {
+        options.observer->run_ended(progress, *complete);
+      } else {
+        options.observer->generation_done(progress);
+      }
+    } catch (const std::exception& e) {
+      out << (options.live ? "\n" : "") << "evolve: warning: " << e.what() << "\n" << std::flush;
+    }
+  };
   if (first >= total) {
     out << "evolve: " << dir.string() << " already has " << first << " of " << total
         << " generations; nothing to do\n";
+    notify(first - 1, true);
     return 0;
   }
   out << "evolve: " << robot.name << " on " << options.backend << ", pool " << pool << ", "
@@ -374,6 +390,9 @@ int run_evolve(const RunOptions& options, std::ostream& out) {
          << short_num(stats.best) << " median " << short_num(stats.median) << " | "
          << std::lround((pool + 1) / std::max(gen_s, 1e-9)) << " eval/s";
     if (failed > 0) line << " | " << failed << " blew up";
+    if (const double a = terrain_amplitude(config.terrain, g); a > 0.0) {
+      line << " | terrain " << short_num(a) << " m";
+    }
     line << " | left " << duration(per_gen * (total - g - 1));
     if (options.live) {
       out << '\r' << line.str() << "\033[K" << std::flush;
@@ -381,19 +400,20 @@ int run_evolve(const RunOptions& options, std::ostream& out) {
       out << line.str() << '\n' << std::flush;
     }
 
+    notify(g, std::nullopt);
+
     if (stop_requested() && g + 1 < total) {
       if (options.live) out << '\n';
       out << "evolve: stopped after generation " << g << "; continue with --resume\n" << std::flush;
+      notify(g, false);
       return 130;
     }
   }
   if (options.live) out << '\n';
   out << "evolve: done, " << total << " generations, " << evaluations << " episodes (" << failures
       << " blew up the physics); best " << short_num(optimizer->best_fitness()) << "; results in "
-    if (const double a = terrain_amplitude(config.terrain, g); a > 0.0) {
-      line << " | terrain " << short_num(a) << " m";
-    }
       << dir.string() << "\n";
+  notify(total - 1, true);
   return 0;
 }
 

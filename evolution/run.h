@@ -32,6 +32,32 @@
 
 namespace gaitlab {
 
+struct EvolutionConfig;
+struct RobotDescription;
+
+// Where a run stands, for a RunObserver: the run folder after generation `generation` (the
+// last one done, -1 if none) of `generations` in all has been written, checkpoint included.
+struct RunProgress {
+  const std::filesystem::path& dir;
+  const EvolutionConfig& config;  // resolved
+  const RobotDescription& robot;
+  const std::filesystem::path& robot_file;
+  const std::string& backend;
+  int generation;
+  int generations;
+};
+
+// Watches a run as it goes (apps/evolve.cc draws plots and writes a report with one). Called on
+// the run's thread after a generation's files are complete, so nothing it does can change what
+// the run computes; a std::exception it throws is printed as a warning and the run goes on.
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void generation_done(const RunProgress& progress) = 0;
+  // The run is over: every generation done (complete), or stopped by request_stop().
+  virtual void run_ended(const RunProgress& progress, bool complete) = 0;
+};
+
 // Bad input for a run (flags, files, a checkpoint that does not belong to this run).
 class EvolveError : public std::runtime_error {
  public:
@@ -46,8 +72,13 @@ struct RunOptions {
   std::optional<int> generations;  // override the config's
   std::optional<int> threads;
   std::optional<std::uint64_t> seed;
+  // Override [terrain] amplitude (the curriculum's maximum; with the default schedule
+  // "constant", every generation's) and seed.
+  std::optional<double> terrain_amplitude;
+  std::optional<std::uint64_t> terrain_seed;
   bool resume = false;
-  bool live = false;  // a terminal: one progress line updated in place with '\r'
+  bool live = false;                // a terminal: one progress line updated in place with '\r'
+  RunObserver* observer = nullptr;  // optional; must outlive run_evolve
 };
 
 // Runs (or resumes) the evolution, printing progress on `out`. Returns 0 when every generation
@@ -63,7 +94,3 @@ bool stop_requested();
 void clear_stop_request();
 
 }  // namespace gaitlab
-  // Override [terrain] amplitude (the curriculum's maximum; with the default schedule
-  // "constant", every generation's) and seed.
-  std::optional<double> terrain_amplitude;
-  std::optional<std::uint64_t> terrain_seed;
