@@ -27,6 +27,7 @@ struct Options {
   std::string backend;
   double seconds = 0.0;
   bool anchoring = false;
+  TerrainParams terrain;
   std::string out;
   MovieOptions movie;
 };
@@ -45,6 +46,7 @@ void run(const Options& o) {
     const RobotDescription robot = load_robot(o.robot);
     WorldSettings settings = with_defaults(WorldSettings{}, robot.world);
     settings.anchoring.enabled = o.anchoring;
+    apply_terrain(o.terrain, settings);
     std::optional<ControllerFile> controller;
     if (!o.controller.empty()) controller = load_controller(o.controller, robot);
     const std::vector<std::string> backends =
@@ -91,6 +93,7 @@ int main(int argc, char** argv) {
   CLI::Option* seconds = app.add_option("--seconds", o.seconds, "Simulated time in seconds")
                              ->check(CLI::PositiveNumber);
   CLI::Option* anchoring = add_anchoring_option(app, o.anchoring);
+  add_terrain_options(app, o.terrain);
   app.add_option("--out", o.out, "Output file: .gif, .mp4 or .png (a filmstrip)")
       ->required()
       ->check(CLI::Validator(
@@ -111,7 +114,9 @@ int main(int argc, char** argv) {
   app.add_option("--frames", o.movie.filmstrip_frames,
                  "PNG filmstrip: frames per episode, evenly spaced (default 6)")
       ->check(CLI::Range(1, 100));
-  for (CLI::Option* opt : {robot, controller, backend, seconds, anchoring}) {
+  for (CLI::Option* opt :
+       {robot, controller, backend, seconds, anchoring, app.get_option("--terrain-amplitude"),
+        app.get_option("--terrain-seed")}) {
     trajectory->excludes(opt);
   }
   controller->needs(robot);

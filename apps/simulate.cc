@@ -43,6 +43,7 @@ void write_trajectory_header(std::ostringstream& out, const Options& o,
   info.control_dt = settings.control_dt;
   info.anchoring = settings.anchoring.enabled;
   info.ground_height = settings.ground_height;
+  info.terrain = settings.terrain.params();
   gaitlab::write_trajectory_header(out, info, robot);
 }
 

@@ -258,11 +258,12 @@ Camera fit_camera(const RobotDescription& robot, const State& state, double grou
   return cam;
 }
 
-Camera follow(const Camera& base, const RobotDescription& robot, const State& state) {
+Camera follow(const Camera& base, const RobotDescription& robot, const State& state,
+              double ground_rise) {
   Camera cam = base;
   const Vec2 com = robot_center_of_mass(robot, state);
   cam.center_x = com.x;
-  cam.center_y = std::max(base.center_y, com.y - base.height / (6.0 * base.scale));
+  cam.center_y = std::max(base.center_y + ground_rise, com.y - base.height / (6.0 * base.scale));
   return cam;
 }
 

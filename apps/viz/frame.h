@@ -54,9 +54,11 @@ Vec2 robot_center_of_mass(const RobotDescription& robot, const State& state);
 // panel's height, and the robot's centre of mass is in the middle horizontally.
 Camera fit_camera(const RobotDescription& robot, const State& state, double ground_height,
                   int width, int height);
-// The same camera moved to follow the robot: centred on its centre of mass in x, and moved up
-// (never down) when the centre of mass would leave the top third of the panel.
-Camera follow(const Camera& base, const RobotDescription& robot, const State& state);
+// The same camera moved to follow the robot: centred on its centre of mass in x, raised by
+// `ground_rise` (how much higher the ground under the robot is than where it started), and
+// moved further up when the centre of mass would leave the top third of the panel.
+Camera follow(const Camera& base, const RobotDescription& robot, const State& state,
+              double ground_rise = 0.0);
 
 // What the caption of a frame says.
 struct FrameCaption {

@@ -43,7 +43,9 @@ class Painter {
     for (const Track& track : tracks) {
       cameras_.push_back(fit_camera(track.robot, track.states.front(), track.ground_height,
                                     options.panel_width, options.panel_height));
-      grounds_.push_back(flat_ground(track.ground_height));
+      grounds_.push_back([height = track.ground_height, terrain = track.terrain](double x) {
+        return height + terrain.height_at(x);
+      });
       starts_.push_back(robot_center_of_mass(track.robot, track.states.front()).x);
     }
   }
@@ -56,7 +58,10 @@ class Painter {
     caption.time = state.time;
     caption.distance = robot_center_of_mass(track.robot, state).x - starts_[k];
     if (!track.failure.empty() && &state == &track.states.back()) caption.note = track.failure;
-    draw_frame(cr, follow(cameras_[k], track.robot, state), track.robot, state, grounds_[k],
+    // On terrain the camera rises and falls with the ground under the robot.
+    const double x = robot_center_of_mass(track.robot, state).x;
+    const double rise = grounds_[k](x) - track.ground_height;
+    draw_frame(cr, follow(cameras_[k], track.robot, state, rise), track.robot, state, grounds_[k],
                caption);
   }
 
@@ -102,6 +107,7 @@ Track record_track(const RobotDescription& robot, const WorldSettings& settings,
   track.backend = backend;
   track.control_dt = settings.control_dt;
   track.ground_height = settings.ground_height;
+  track.terrain = settings.terrain;
   std::optional<Controller> brain;
   if (controller != nullptr) brain.emplace(make_controller(*controller, robot));
   Simulation sim(make_backend(backend));
@@ -109,6 +115,7 @@ Track record_track(const RobotDescription& robot, const WorldSettings& settings,
   track.states.reserve(static_cast<std::size_t>(steps) + 1);
   try {
     sim.reset(track.robot, settings);
+    if (brain) brain->set_ground(settings);
     track.states.push_back(sim.state());
     for (long i = 0; i < steps; ++i) {
       if (brain) brain->act(sim.state(), sim.springs());
@@ -131,6 +138,7 @@ Track unrun_track(const RobotDescription& robot, const WorldSettings& settings,
   track.backend = backend;
   track.control_dt = settings.control_dt;
   track.ground_height = settings.ground_height;
+  track.terrain = settings.terrain;
   State initial;
   for (const BodyDesc& b : robot.bodies) {
     initial.bodies.push_back({.x = b.position.x, .y = b.position.y, .angle = b.angle});
@@ -146,6 +154,7 @@ Track track_from_trajectory(const Trajectory& trajectory) {
   track.backend = trajectory.info.backend;
   track.control_dt = trajectory.info.control_dt;
   track.ground_height = trajectory.info.ground_height;
+  track.terrain = generate_terrain(trajectory.info.terrain);
   track.states = trajectory.states;
   return track;
 }

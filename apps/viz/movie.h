@@ -13,6 +13,7 @@
 #include "control/controller_file.h"
 #include "physics/settings.h"
 #include "physics/state.h"
+#include "physics/terrain.h"
 #include "robots/description.h"
 
 namespace gaitlab {
@@ -23,6 +24,7 @@ struct Track {
   std::string backend;
   double control_dt = 1.0 / 60.0;
   double ground_height = 0.0;
+  Terrain terrain;            // the ground's profile above ground_height; flat by default
   std::vector<State> states;  // in time order; states[0] is the initial state
   std::string failure;        // why the episode stopped early (shown on its last frame), or empty
 

@@ -143,12 +143,29 @@ class Reader {
         info.anchoring = value == "on";
       } else if (key == "ground_height") {
         info.ground_height = parse_double(value, 1, "ground_height");
+      } else if (key == "terrain_seed") {
+        const std::string_view digits = value;
+        const char* end = digits.data() + digits.size();
+        if (digits.empty() || std::from_chars(digits.data(), end, info.terrain.seed).ptr != end) {
+          fail("header: terrain_seed '" + value + "' is not a whole number");
+        }
+      } else if (key.starts_with("terrain_")) {
+        double* field = key == "terrain_amplitude"    ? &info.terrain.amplitude
+                        : key == "terrain_length"     ? &info.terrain.length
+                        : key == "terrain_resolution" ? &info.terrain.resolution
+                        : key == "terrain_roughness"  ? &info.terrain.roughness
+                        : key == "terrain_start"      ? &info.terrain.start
+                                                      : nullptr;
+        if (field != nullptr) *field = parse_double(value, 1, std::string(key));
       }
       // Other keys are ignored, so that a later writer may add some within version 1.
     }
     if (!has_robot) fail("header: robot=FILE is missing");
     if (!has_hash) fail("header: hash=HEX is missing");
     if (!has_backend) fail("header: backend=NAME is missing");
+    if (const std::string why = check_terrain_params(info.terrain); !why.empty()) {
+      fail("header: " + why);
+    }
     return info;
   }
 
@@ -246,7 +263,14 @@ void write_trajectory_header(std::ostream& out, const TrajectoryInfo& info,
       << " hash=" << hash_text(info.robot_hash) << " backend=" << encode(info.backend)
       << " control_dt=" << number(info.control_dt)
       << " anchoring=" << (info.anchoring ? "on" : "off")
-      << " ground_height=" << number(info.ground_height) << '\n';
+      << " ground_height=" << number(info.ground_height);
+  if (info.terrain.amplitude != 0.0) {
+    const TerrainParams& t = info.terrain;
+    out << " terrain_seed=" << t.seed << " terrain_amplitude=" << number(t.amplitude)
+        << " terrain_length=" << number(t.length) << " terrain_resolution=" << number(t.resolution)
+        << " terrain_roughness=" << number(t.roughness) << " terrain_start=" << number(t.start);
+  }
+  out << '\n';
   out << "t";
   for (const BodyDesc& b : robot.bodies) {
     for (const char* field : kBodyFields) out << ',' << b.name << '.' << field;

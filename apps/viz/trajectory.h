@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "physics/state.h"
+#include "physics/terrain.h"
 #include "robots/description.h"
 
 namespace gaitlab {
@@ -31,7 +32,10 @@ struct TrajectoryInfo {
   std::string backend;
   double control_dt = 1.0 / 60.0;  // s between rows
   bool anchoring = false;
-  double ground_height = 0.0;  // m (flat ground; terrain comes later)
+  double ground_height = 0.0;  // m
+  // The fractal terrain's parameters (generate_terrain makes the same ground from them);
+  // amplitude 0 is flat ground.
+  TerrainParams terrain;
 };
 
 // A trajectory read back: its header, the robot loaded from the file it names (checked against

@@ -250,6 +250,23 @@ TEST(DrawFrame, StandingHumanoidHasEveryBodyWhereTheCameraPutsIt) {
   EXPECT_GT(cam.to_pixel({0.0, 1.75}).y, 20.0);
 }
 
+TEST(DrawFrame, TerrainIsDrawnAsTheGroundsProfile) {
+  const RobotDescription box = load_robot(kBox);
+  const State state = initial_state(box);
+  const Camera cam = fit_camera(box, state, 0.0, 640, 180);
+  const Terrain bump(0.2, 0.3, {0.0, 0.3, 0.0});  // a 0.3 m peak at x = 0.5
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 640, 180);
+  cairo_t* cr = cairo_create(surface);
+  draw_frame(cr, cam, box, state, [&](double x) { return bump.height_at(x); },
+             {"box2d", 0.0, 0.0, ""});
+  cairo_destroy(cr);
+  const Image image(surface);
+  cairo_surface_destroy(surface);
+  EXPECT_TRUE(near(image.at(cam.to_pixel({0.35, 0.08})), kGroundColour, 0.01));  // in the bump
+  EXPECT_TRUE(near(image.at(cam.to_pixel({0.5, 0.38})), kSkyColour, 0.01));      // above its peak
+  EXPECT_TRUE(near(image.at(cam.to_pixel({1.0, 0.1})), kSkyColour, 0.01));       // flat beyond it
+}
+
 TEST(Camera, FollowsTheCentreOfMass) {
   const RobotDescription box = load_robot(kBox);
   State state = initial_state(box);
@@ -453,6 +470,37 @@ TEST_F(RenderTest, TrajectoryRowsReadBackBitForBit) {
   EXPECT_EQ(r.contacts[1].normal_force, s.contacts[1].normal_force);
   ASSERT_EQ(r.anchors.size(), 2u);
   EXPECT_EQ(r.anchors[1], s.anchors[1]);
+}
+
+TEST_F(RenderTest, TerrainParametersSurviveTheHeader) {
+  const RobotDescription box = load_robot(kBox);
+  TrajectoryInfo info;
+  info.robot = kBox;
+  info.robot_hash = box.hash;
+  info.backend = "box2d";
+  info.terrain.seed = 12345678901234567ull;
+  info.terrain.amplitude = 0.05;
+  info.terrain.roughness = 0.55;
+  {
+    std::ofstream out(file("t.csv"));
+    write_trajectory_header(out, info, box);
+    write_trajectory_row(out, box, initial_state(box));
+  }
+  const Trajectory t = read_trajectory(file("t.csv"));
+  EXPECT_EQ(t.info.terrain.seed, info.terrain.seed);
+  EXPECT_EQ(t.info.terrain.amplitude, 0.05);
+  EXPECT_EQ(t.info.terrain.roughness, 0.55);
+  EXPECT_EQ(t.info.terrain.length, TerrainParams{}.length);
+  const Track track = track_from_trajectory(t);
+  const Terrain expected = generate_terrain(info.terrain);
+  ASSERT_FALSE(track.terrain.flat());
+  for (double x : {0.7, 3.3, 20.0}) EXPECT_EQ(track.terrain.height_at(x), expected.height_at(x));
+
+  // Flat ground writes no terrain keys at all.
+  info.terrain = {};
+  std::ostringstream flat;
+  write_trajectory_header(flat, info, box);
+  EXPECT_EQ(flat.str().find("terrain"), std::string::npos) << flat.str();
 }
 
 TEST_F(RenderTest, RobotPathWithSpacesSurvivesTheHeader) {
