@@ -6,10 +6,11 @@
 // isotropic inertia, the planar factors, no deactivation, no implicit gyroscopic force; hinges rbA
 // = child, rbB = parent with limits (softness 0.9, bias 1, relaxation 0, stop ERP 0.8) engaged one
 // step early as the backend does; spring torques as angular impulses tau dt; one internal step of
-// dt per call. Not copied: the backend's solver subclass (mixed friction per contact, bounce
-// without Bullet's speculative term), which does not change this scene's friction (see below).
-// Friction: the backend sets each contact's friction to mix_friction; here the ground carries
-// friction 1 and each body the mixed value, so Bullet's own product gives the same number.
+// dt per call. The backend's solver subclass is copied in what it does to this scene: each
+// contact's friction and restitution set to the robot body's (mixed) values where Bullet turns
+// contacts into rows (RawSolver). Its other two changes do nothing here and are left out: the
+// bounce without Bullet's speculative term acts only on a contact with restitution (the
+// humanoid has none), and joint warm starting is off by default.
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
@@ -25,6 +26,26 @@ namespace gaitlab::bench {
 namespace {
 // The backend's hinge limit parameters: softness, bias 1, no relaxation, stop ERP 0.8.
 constexpr double kSoftness = 0.9, kBias = 1.0, kRelaxation = 0.0;
+
+// As the backend's PlanarSolver::convertContacts: the robot body (user index >= 0) carries the
+// contact's mixed friction and restitution.
+class RawSolver final : public btSequentialImpulseConstraintSolver {
+ protected:
+  void convertContacts(btPersistentManifold** manifolds, int count,
+                       const btContactSolverInfo& info) override {
+    for (int i = 0; i < count; ++i) {
+      btPersistentManifold* m = manifolds[i];
+      const btCollisionObject* robot =
+          m->getBody0()->getUserIndex() >= 0 ? m->getBody0() : m->getBody1();
+      for (int p = 0; p < m->getNumContacts(); ++p) {
+        btManifoldPoint& point = m->getContactPoint(p);
+        point.m_combinedFriction = robot->getFriction();
+        point.m_combinedRestitution = robot->getRestitution();
+      }
+    }
+    btSequentialImpulseConstraintSolver::convertContacts(manifolds, count, info);
+  }
+};
 
 btVector3 v3(Vec2 v) {
   return btVector3(v.x, v.y, 0.0);
@@ -45,7 +66,7 @@ RawRun raw_bullet(const RobotDescription& robot, const WorldSettings& settings,
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher(&config);
   btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
+  RawSolver solver;
   btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
   world.setGravity(v3(settings.gravity));
   btContactSolverInfo& info = world.getSolverInfo();
@@ -69,8 +90,9 @@ RawRun raw_bullet(const RobotDescription& robot, const WorldSettings& settings,
   btRigidBody::btRigidBodyConstructionInfo gci(0.0, nullptr, gbox);
   gci.m_startWorldTransform = planar({0.0, settings.ground_height - 1.0}, 0.0);
   auto ground = std::make_unique<btRigidBody>(gci);
+  ground->setUserIndex(-1);
   ground->setFriction(1.0);
-  ground->setRestitution(1.0);  // the product with the body's mixed value is that value
+  ground->setRestitution(0.0);
   world.addRigidBody(ground.get(), kGround, kRobot);
 
   const double half_depth = 0.5 * settings.slab_depth;
@@ -86,6 +108,7 @@ RawRun raw_bullet(const RobotDescription& robot, const WorldSettings& settings,
     ci.m_friction = mix_friction(d.friction, settings.ground_friction);
     ci.m_restitution = mix_restitution(d.restitution, settings.ground_restitution);
     auto body = std::make_unique<btRigidBody>(ci);
+    body->setUserIndex(static_cast<int>(bodies.size()));
     body->setActivationState(DISABLE_DEACTIVATION);
     body->setFlags(body->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
     body->setLinearFactor(btVector3(1, 1, 0));
