@@ -60,12 +60,34 @@ double ground_penetration(const BodyDesc& body, const BodyState& pose,
     const Vec2 w = to_world(local, origin, pose.angle);
     depth = std::max(depth, settings.ground_at(w.x) - w.y);
   };
+  const Terrain& t = settings.terrain;
   const auto circle = [&](Vec2 local, double radius) {
     const Vec2 c = to_world(local, origin, pose.angle);
-    const double slope = settings.ground_slope_at(c.x);
-    // Distance from c to the line through (c.x, ground) with that slope.
-    const double above = (c.y - settings.ground_at(c.x)) / std::sqrt(1.0 + slope * slope);
-    depth = std::max(depth, radius - above);
+    // The distance from c to the ground's polyline: its segments within radius of c.x, and the
+    // flat ground on either side of the profile.
+    const auto segment = [&](Vec2 a, Vec2 b) {
+      const Vec2 ab = b - a, ac = c - a;
+      const double len2 = ab.x * ab.x + ab.y * ab.y;
+      const double u = len2 > 0.0 ? std::clamp((ac.x * ab.x + ac.y * ab.y) / len2, 0.0, 1.0) : 0.0;
+      const Vec2 d = ac - u * ab;
+      return std::hypot(d.x, d.y);
+    };
+    const double base = settings.ground_height;
+    double dist = std::numeric_limits<double>::infinity();
+    if (c.x - radius < t.x0())
+      dist = std::min(dist, segment({c.x - radius - 1.0, base}, {t.x0(), base}));
+    if (c.x + radius > t.x_end())
+      dist = std::min(dist, segment({t.x_end(), base}, {c.x + radius + 1.0, base}));
+    const double lo = std::max(0.0, std::floor((c.x - radius - t.x0()) / t.dx()));
+    const double hi =
+        std::min(static_cast<double>(t.size() - 1), std::ceil((c.x + radius - t.x0()) / t.dx()));
+    for (double i = lo; i < hi; i += 1.0) {
+      const auto k = static_cast<std::size_t>(i);
+      dist = std::min(dist, segment({t.x_at(k), base + t.heights()[k]},
+                                    {t.x_at(k + 1), base + t.heights()[k + 1]}));
+    }
+    const bool below = c.y < settings.ground_at(c.x);
+    depth = std::max(depth, below ? radius + dist : radius - dist);
   };
   const Shape& s = body.shape;
   switch (s.kind) {

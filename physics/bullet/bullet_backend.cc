@@ -31,6 +31,8 @@
 // 1 cm). Hull vertices are inset by the margin so that the hull plus its margin has the
 // polygon's outline again, up to corners rounded by 2 mm.
 //
+// Terrain: a btBvhTriangleMeshShape through the terrain's samples replaces the ground box
+// (terrain_shape); the rest treats it as "the ground" unchanged.
 // Contacts: only robot vs ground (collision groups). The ground is a thick static box: the
 // box-box detector and the polyhedral clipping of convex hulls give a full contact manifold in
 // one step. Against a btStaticPlaneShape Bullet's convex-plane algorithm adds only ONE point per
@@ -381,6 +383,7 @@ struct World {
   std::unique_ptr<btDantzigSolver> mlcp;  // used by the btMLCPSolver, outlives it
   std::unique_ptr<btConstraintSolver> solver;
   std::unique_ptr<btDiscreteDynamicsWorld> world;
+  std::unique_ptr<btTriangleMesh> terrain_mesh;  // the terrain's triangles, outlive its shape
   std::vector<std::unique_ptr<btCollisionShape>> shapes;  // children before compounds
   std::unique_ptr<btRigidBody> ground;
   std::vector<std::unique_ptr<btRigidBody>> bodies;  // one per description body
@@ -411,6 +414,39 @@ struct World {
   }
 };
 
+// A terrain (WorldSettings::terrain) as a btBvhTriangleMeshShape: each segment of the profile
+// is a quad (two triangles) across the slab, z in +-max(slab_depth, 1) m, normal up, so a body
+// at z = 0 meets exactly the profile's segments; the flat ground continues on both sides for
+// kTerrainMargin in 1 m quads (the ground ends there). The mesh's collision margin is 0: the
+// surface is the profile itself (the bodies' own margins lie inside their shapes).
+constexpr double kTerrainMargin = 100.0;  // m
+
+btCollisionShape* terrain_shape(World& world, const WorldSettings& settings) {
+  const Terrain& t = settings.terrain;
+  const double base = settings.ground_height;
+  const double d = std::max(settings.slab_depth, 1.0);
+  std::vector<btVector3> line;  // (x, y) along the profile, flat margins included
+  for (double x = t.x0() - kTerrainMargin; x < t.x0(); x += 1.0) line.emplace_back(x, base, 0.0);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    line.emplace_back(t.x_at(i), base + t.heights()[i], 0.0);
+  }
+  for (double x = t.x_end() + 1.0; x <= t.x_end() + kTerrainMargin; x += 1.0) {
+    line.emplace_back(x, base, 0.0);
+  }
+  world.terrain_mesh = std::make_unique<btTriangleMesh>(true, false);
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+    const btVector3 a0(line[i].x(), line[i].y(), -d), a1(line[i].x(), line[i].y(), d);
+    const btVector3 b0(line[i + 1].x(), line[i + 1].y(), -d);
+    const btVector3 b1(line[i + 1].x(), line[i + 1].y(), d);
+    // Counter-clockwise seen from above (+y): normals up.
+    world.terrain_mesh->addTriangle(a0, a1, b1);
+    world.terrain_mesh->addTriangle(a0, b1, b0);
+  }
+  auto* mesh = new btBvhTriangleMeshShape(world.terrain_mesh.get(), true);
+  mesh->setMargin(0.0);
+  return mesh;
+}
+
 class BulletBackend final : public PhysicsBackend {
  public:
   explicit BulletBackend(const BulletOptions& options) : options_(options) {}
@@ -421,6 +457,7 @@ class BulletBackend final : public PhysicsBackend {
     Capabilities c;
     c.three_dimensional = true;
     c.foot_anchoring = true;
+    c.terrain = true;
     return c;
   }
 
@@ -571,7 +608,9 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
     btCollisionShape* shape = nullptr;
     btTransform t;
     t.setIdentity();
-    if (options_.box_ground) {
+    if (!settings.terrain.flat()) {
+      shape = terrain_shape(world, settings);
+    } else if (options_.box_ground) {
       auto* box = new btBoxShape(
           btVector3(kGroundHalfLength, kGroundHalfThickness, std::max(settings.slab_depth, 1.0)));
       box->initializePolyhedralFeatures();

@@ -33,6 +33,8 @@
 //   angle, which wraps at pi; a test checks that the two agree. ODE's stops act only within (-pi,
 //   pi); a stop the joint would pass within a step is engaged one step early (engage_stops_early),
 //   since ODE's engages only once the joint is past it.
+// - Terrain: the ground plane becomes a dGeomHeightfield through the terrain's samples
+//   (build_terrain_ground); everything below treats it as "the ground" unchanged.
 // - Contacts. dSpaceCollide2 of the robot's space against the ground plane (so the robot never
 //   collides with itself); friction mu = mix_friction, a coefficient (dContactApprox1),
 //   infinite as dInfinity; friction direction 1 in the plane, direction 2 along z; soft
@@ -136,8 +138,9 @@ struct OdeWorld {
   // process-global instance, which breaks (an internal assertion) when worlds step in several
   // threads at once.
   dThreadingImplementationID threading = nullptr;
-  dSpaceID space = nullptr;  // the robot's moving geoms
-  dGeomID ground = nullptr;  // in no space
+  dSpaceID space = nullptr;                  // the robot's moving geoms
+  dGeomID ground = nullptr;                  // in no space
+  dHeightfieldDataID heightfield = nullptr;  // the ground's data, on a terrain
   dJointGroupID contacts = nullptr;
 
   OdeWorld() = default;
@@ -146,6 +149,7 @@ struct OdeWorld {
   ~OdeWorld() {
     if (contacts != nullptr) dJointGroupDestroy(contacts);
     if (ground != nullptr) dGeomDestroy(ground);
+    if (heightfield != nullptr) dGeomHeightfieldDataDestroy(heightfield);
     if (space != nullptr) dSpaceDestroy(space);  // destroys the geoms in it
     if (world != nullptr) dWorldDestroy(world);  // and the bodies and joints
     if (threading != nullptr) dThreadingFreeImplementation(threading);
@@ -200,6 +204,40 @@ struct ContactRec {
   dJointFeedback* feedback = nullptr;
 };
 
+// A terrain (WorldSettings::terrain) as a dGeomHeightfield: ODE's heightfield is a grid of
+// heights over its local x (width) and z (depth), centred on its position, y up, each cell
+// split into two triangles. Its x samples are the terrain's, extended flat (height 0) by
+// kTerrainMargin on both sides (the ground ends there: a body beyond falls); two rows along z
+// span the slab (+-max(slab_depth, 1) m), so every triangle has the profile's own slope in x
+// and none in z, and a body at z = 0 meets exactly the profile's segments. The data is copied
+// into ODE; a thickness of 1 m below the lowest sample catches deep penetration.
+constexpr double kTerrainMargin = 100.0;  // m
+
+void build_terrain_ground(OdeWorld& w, const WorldSettings& settings) {
+  const Terrain& t = settings.terrain;
+  const auto pad = static_cast<std::size_t>(std::ceil(kTerrainMargin / t.dx()));
+  const std::size_t nx = t.size() + 2 * pad;
+  std::vector<double> heights(2 * nx, 0.0);
+  const std::span<const double> h = t.heights();
+  for (std::size_t row = 0; row < 2; ++row) {
+    for (std::size_t i = 0; i < h.size(); ++i) heights[row * nx + pad + i] = h[i];
+  }
+  const double width = t.dx() * static_cast<double>(nx - 1);
+  const double depth = 2.0 * std::max(settings.slab_depth, 1.0);
+  const double x_lo = t.x0() - t.dx() * static_cast<double>(pad);
+  w.heightfield = dGeomHeightfieldDataCreate();
+  dGeomHeightfieldDataBuildDouble(w.heightfield, heights.data(), 1, width, depth,
+                                  static_cast<int>(nx), 2, 1.0, 0.0, 1.0, 0);
+  double lo = 0.0, hi = 0.0;
+  for (double v : h) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  dGeomHeightfieldDataSetBounds(w.heightfield, lo, hi);
+  w.ground = dCreateHeightfield(nullptr, w.heightfield, 1);
+  dGeomSetPosition(w.ground, x_lo + 0.5 * width, settings.ground_height, 0.0);
+}
+
 class OdeBackend final : public PhysicsBackend {
  public:
   OdeBackend() = default;
@@ -213,7 +251,7 @@ class OdeBackend final : public PhysicsBackend {
  private:
   std::string_view DoName() const override { return "ode"; }
   Capabilities DoCapabilities() const override {
-    return Capabilities{.foot_anchoring = true, .three_dimensional = true};
+    return Capabilities{.foot_anchoring = true, .three_dimensional = true, .terrain = true};
   }
 
   void DoReset(const RobotDescription& robot, const WorldSettings& settings,
@@ -279,8 +317,12 @@ void OdeBackend::DoReset(const RobotDescription& robot, const WorldSettings& set
                                        w->threading);
   w->space = dSimpleSpaceCreate(nullptr);
   w->contacts = dJointGroupCreate(0);
-  // The ground: the plane y = ground_height, normal +y.
-  w->ground = dCreatePlane(nullptr, 0, 1, 0, settings.ground_height);
+  // The ground: the plane y = ground_height, normal +y; on a terrain, a heightfield.
+  if (settings.terrain.flat()) {
+    w->ground = dCreatePlane(nullptr, 0, 1, 0, settings.ground_height);
+  } else {
+    build_terrain_ground(*w, settings);
+  }
   dWorldSetGravity(w->world, settings.gravity.x, settings.gravity.y, 0);
   dWorldSetContactSurfaceLayer(w->world, settings.ode_surface_layer);
   dWorldSetQuickStepNumIterations(w->world, settings.ode_quickstep_iterations);
