@@ -34,7 +34,8 @@ std::string to_html(const std::vector<RunResult>& rows, const std::string& comma
   if (markdown.rfind("# ", 0) == 0) markdown.erase(0, markdown.find('\n') + 1);
   // Its note for benchmarks/RESULTS.md ("do not edit by hand ...") is not about this page.
   if (const std::size_t at = markdown.find("; do not edit by hand"); at != std::string::npos) {
-    markdown.replace(at, markdown.find('\n', at) - at, ".");
+    markdown.erase(at, markdown.find('\n', at) - at);
+    markdown.insert(at, 1, '.');
   }
   page.markdown(markdown);
 

@@ -89,7 +89,7 @@ std::string drop_attribute(std::string tag, const std::string& name) {
       --from;
     }
     tag.erase(from, end + 1 - from);
-    tag.insert(from, " ");
+    tag.insert(from, 1, ' ');
     pos = from + 1;
   }
   return tag;
@@ -256,7 +256,8 @@ std::string markdown_to_html(std::string_view markdown) {
         // Continuation lines (indented, not a new item or block).
         while (i < lines.size() && !trim(lines[i]).empty() && lines[i][0] == ' ' &&
                trim(lines[i]).rfind("- ", 0) != 0) {
-          item += " " + trim(lines[i]);
+          item += ' ';
+          item += trim(lines[i]);
           ++i;
         }
         out += "<li>" + inline_markdown(item) + "</li>\n";
@@ -401,8 +402,11 @@ void Page::preformatted(std::string_view text) {
 
 void Page::svg_figure(std::string_view svg, std::string_view caption) {
   ++figures_;
-  body_ += "<figure>\n" + inline_svg(svg, "f" + std::to_string(figures_) + "-") + "\n<figcaption>" +
-           escape(caption) + "</figcaption>\n</figure>\n";
+  std::string prefix = "f";
+  prefix += std::to_string(figures_);
+  prefix += '-';
+  body_ += "<figure>\n" + inline_svg(svg, prefix) + "\n<figcaption>" + escape(caption) +
+           "</figcaption>\n</figure>\n";
 }
 
 void Page::image_figure(std::string_view mime, std::string_view bytes, std::string_view alt,

@@ -141,6 +141,8 @@ class EvolveProgram : public ::testing::Test {
     std::vector<std::string> a = {"--robot",  kHumanoid,        "--backend", "box2d",
                                   "--config", config_.string(), "--out",     out.string()};
     a.insert(a.end(), extra.begin(), extra.end());
+    // The plots, GIF and report.html cost seconds and are tested in tests/report.
+    a.push_back("--no-report");
     return a;
   }
   // The files that must be identical between equivalent runs.
