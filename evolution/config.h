@@ -7,7 +7,7 @@
 //   generations = 300         # gaitlab's choice (the paper does not say)
 //   threads = 0               # 0 = all cores; does not change the result
 //   [algorithm]   name = "simple", pool = 60, elite = 20, mutated = 50, sigma = 0.05,
-//                 init_sigma = 0.5, crossover = false, median_fraction = 0.15
+//                 init_sigma = 0.1, crossover = false, median_fraction = 0.15
 //   [fitness]     stand_generations = 60, head_height_fraction = 0.9, fall_penalty = 1.0,
 //                 foot_switch_bonus = 1.0, foot_switch_hysteresis = 0.05,
 //                 foot_switch_min_advance = 0.1

@@ -26,11 +26,15 @@
 namespace gaitlab {
 
 struct SimpleEvolutionParams {
-  int pool = 60;                  // genomes per generation
-  int elite = 20;                 // the best `elite` are copied over the worst `elite`
-  int mutated = 50;               // the lowest-ranked `mutated` (clones included) get noise
-  double sigma = 0.05;            // standard deviation of the mutation noise, per weight
-  double init_sigma = 0.5;        // standard deviation of the initial weights
+  int pool = 60;        // genomes per generation
+  int elite = 20;       // the best `elite` are copied over the worst `elite`
+  int mutated = 50;     // the lowest-ranked `mutated` (clones included) get noise
+  double sigma = 0.05;  // standard deviation of the mutation noise, per weight
+  // Standard deviation of the initial weights (gaitlab's choice; the paper gives none). 0.1
+  // keeps a random 26-74-26 sigmoid network's outputs near 0.5, which actuation maps to a
+  // spring holding the start pose: the best of 60 random genomes stood 10 s of 10 (0.5: 1.2 s,
+  // its outputs spread over (0.1, 0.9), i.e. random postures and stiffnesses).
+  double init_sigma = 0.1;
   bool crossover = false;         // clones become uniform-crossover children (see above)
   double median_fraction = 0.15;  // the reported median is over the top 15%
 };
