@@ -13,6 +13,8 @@
 //   best.controller.toml       the best genome of the last generation
 //   median.controller.toml     the per-weight median of that generation's top 15%
 //   checkpoint.bin             evolution/checkpoint.h, after every generation
+// (The evolve program adds fitness.*, best.gif and report.html through a RunObserver:
+// apps/report/evolve_report.h. They are made from these files and are not among them.)
 // Every file is deterministic except the wall_s column of log.csv: two runs with the same
 // config, robot, backend and seed (any thread counts, interrupted and resumed or not) give
 // byte-identical files once that column is dropped.

@@ -2,6 +2,7 @@
 //   fitness.svg, fitness.png   best, median and mean fitness per generation (from log.csv),
 //                              the stage boundary marked; drawn by gnuplot from
 //   fitness.dat, fitness.gp    the data and the generated script (gnuplot fitness.gp redraws)
+//   gnuplot.log                gnuplot's messages from the last drawing
 //   best.gif                   the best controller walking (10 s by default), at the end
 //   report.html                one self-contained page with all of it (apps/report/html.h)
 // The plot and the page are refreshed every few generations while the run goes on, on a
