@@ -231,7 +231,7 @@ TEST_F(EvolveReport, FitnessPlotIsWrittenAndRefreshed) {
   cairo_surface_t* png = cairo_image_surface_create_from_png((dir_ / "fitness.png").c_str());
   ASSERT_EQ(cairo_surface_status(png), CAIRO_STATUS_SUCCESS);
   EXPECT_EQ(cairo_image_surface_get_width(png), 960);
-  EXPECT_EQ(cairo_image_surface_get_height(png), 480);
+  EXPECT_EQ(cairo_image_surface_get_height(png), 640);
   cairo_surface_destroy(png);
   // No temporaries left behind.
   for (const auto& e : fs::directory_iterator(dir_)) {
