@@ -18,3 +18,6 @@ target_link_libraries(render PRIVATE gaitlab_cli gaitlab_viz)
 
 add_executable(evaluate evaluate.cc)
 target_link_libraries(evaluate PRIVATE gaitlab_cli gaitlab_evolution tomlplusplus::tomlplusplus)
+
+add_executable(robustness robustness.cc)
+target_link_libraries(robustness PRIVATE gaitlab_cli gaitlab_control gaitlab_evolution gaitlab_util)

@@ -493,6 +493,7 @@ void gait(RunResult& r, const RobotDescription& robot, const WorldSettings& sett
       r.backend, robot, settings, {}, duration(o, 10.0), {},
       [&](Simulation& sim, int) {
         if (controller) {
+          controller->set_ground(sim.settings());  // cheap: the terrain's heights are shared
           controller->act(sim.state(), sim.springs());
         } else {
           gait_pattern(robot, sim.state().time, sim.springs());
@@ -701,6 +702,7 @@ RunResult run_scenario(std::string_view scenario, std::string_view backend, bool
   const RobotDescription robot = humanoid ? load_robot(options.robot) : RobotDescription{};
   WorldSettings settings = with_defaults(WorldSettings{}, robot.world);
   settings.anchoring.enabled = anchoring;
+  settings.terrain = generate_terrain(options.terrain);
   r.timestep = settings.physics_dt();
   r.substeps = settings.substeps;
 

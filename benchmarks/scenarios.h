@@ -74,6 +74,9 @@ struct ScenarioOptions {
   std::filesystem::path robot = default_robot_path();  // the humanoid
   std::filesystem::path controller;  // gait: replay this controller instead of the pattern
   std::uint64_t seed = 1;            // throughput: the random springs
+  // The ground of every scenario (bench-physics --terrain-amplitude/--terrain-seed); flat by
+  // default. The throughput scenario's bare engine loops always run on flat ground.
+  TerrainParams terrain;
 
   static std::filesystem::path default_robot_path();
 };

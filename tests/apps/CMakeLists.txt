@@ -4,3 +4,11 @@ target_link_libraries(apps_test PRIVATE gaitlab_physics gaitlab_test_support
 target_compile_definitions(apps_test PRIVATE GAITLAB_SIMULATE="$<TARGET_FILE:simulate>")
 add_dependencies(apps_test simulate)
 gtest_discover_tests(apps_test DISCOVERY_TIMEOUT 60)
+
+# The robustness program, run as a user runs it.
+add_executable(robustness_test robustness_test.cc)
+target_link_libraries(robustness_test PRIVATE gaitlab_control gaitlab_physics gaitlab_test_support
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(robustness_test PRIVATE GAITLAB_ROBUSTNESS="$<TARGET_FILE:robustness>")
+add_dependencies(robustness_test robustness)
+gtest_discover_tests(robustness_test DISCOVERY_TIMEOUT 60)

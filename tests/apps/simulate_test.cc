@@ -28,8 +28,8 @@ class SimulateOnBackend : public ::testing::TestWithParam<std::string> {};
 // The check: a passive humanoid for 5 s collapses onto the ground, every value finite,
 // no body more than 2 cm below the ground, none faster than 0.5 m/s at the end.
 TEST_P(SimulateOnBackend, PassiveHumanoidCollapsesOntoTheGround) {
-  const auto r = run_program({kSimulate, "--robot", kHumanoid, "--backend", GetParam(),
-                              "--seconds", "5", "--json"});
+  const auto r = run_program(
+      {kSimulate, "--robot", kHumanoid, "--backend", GetParam(), "--seconds", "5", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["backend"], GetParam());
@@ -58,6 +58,35 @@ TEST_P(SimulateOnBackend, PassiveHumanoidCollapsesOntoTheGround) {
   EXPECT_LT(head_y, 0.6);
 }
 
+// On a terrain: the passive humanoid collapses onto the bumpy ground, not into it (no body
+// more than 2 cm below the profile), the same ground on every backend.
+TEST_P(SimulateOnBackend, PassiveHumanoidCollapsesOntoATerrain) {
+  const auto r = run_program({kSimulate, "--robot", kHumanoid, "--backend", GetParam(), "--seconds",
+                              "4", "--json", "--terrain-amplitude", "0.05", "--terrain-seed", "3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["terrain_amplitude"].get<double>(), 0.05);
+  EXPECT_EQ(j["terrain_seed"].get<int>(), 3);
+  WorldSettings settings;
+  TerrainParams p;
+  p.seed = 3;
+  p.amplitude = 0.05;
+  settings.terrain = generate_terrain(p);
+  const RobotDescription robot = load_robot(kHumanoid);
+  for (std::size_t i = 0; i < robot.bodies.size(); ++i) {
+    const nlohmann::json& b = j["bodies"][i];
+    const BodyState s{b["x"], b["y"], b["angle"]};
+    EXPECT_LT(ground_penetration(robot.bodies[i], s, settings), 0.02) << robot.bodies[i].name;
+  }
+}
+
+TEST(Simulate, NegativeTerrainAmplitudeIsAUsageError) {
+  const auto r = run_program({kSimulate, "--robot", kHumanoid, "--backend", "box2d", "--seconds",
+                              "1", "--terrain-amplitude", "-0.1"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(one_line(r.err).find("--terrain-amplitude"), std::string::npos) << r.err;
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, SimulateOnBackend, ::testing::ValuesIn(backend_names()),
                          [](const auto& p) { return p.param; });
 
@@ -65,8 +94,8 @@ TEST(Simulate, WritesTheTrajectoryOfEveryControlStep) {
   const std::filesystem::path out =
       std::filesystem::temp_directory_path() / "gaitlab_simulate_trajectory.csv";
   std::filesystem::remove(out);
-  const auto r = run_program({kSimulate, "--robot", kHumanoid, "--backend", "box2d",
-                              "--seconds", "0.5", "--trajectory", out.string()});
+  const auto r = run_program({kSimulate, "--robot", kHumanoid, "--backend", "box2d", "--seconds",
+                              "0.5", "--trajectory", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(out);
   // apps/TRAJECTORY.md: what the episode was, then the columns.
@@ -89,8 +118,8 @@ TEST(Simulate, MalformedRobotFileIsOneLineNamingFileAndLine) {
   const std::filesystem::path bad =
       std::filesystem::temp_directory_path() / "gaitlab_bad_robot.toml";
   std::ofstream(bad) << "[robot]\nname = \"x\"\n[[body]]\nname = 3\n";
-  const auto r = run_program({kSimulate, "--robot", bad.string(), "--backend", "box2d",
-                              "--seconds", "1"});
+  const auto r =
+      run_program({kSimulate, "--robot", bad.string(), "--backend", "box2d", "--seconds", "1"});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_TRUE(r.out.empty());
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -99,8 +128,8 @@ TEST(Simulate, MalformedRobotFileIsOneLineNamingFileAndLine) {
 }
 
 TEST(Simulate, UnknownBackendIsAUsageError) {
-  const auto r = run_program({kSimulate, "--robot", kHumanoid, "--backend", "havok",
-                              "--seconds", "1"});
+  const auto r =
+      run_program({kSimulate, "--robot", kHumanoid, "--backend", "havok", "--seconds", "1"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(one_line(r.err).find("--backend"), std::string::npos) << r.err;
@@ -116,14 +145,14 @@ TEST(Simulate, HelpExplainsEveryOption) {
   const auto r = run_program({kSimulate, "--help"});
   EXPECT_EQ(r.exit_code, 0);
   for (const char* flag : {"--robot", "--backend", "--seconds", "--controller", "--anchoring",
-                           "--trajectory", "--json"}) {
+                           "--trajectory", "--json", "--terrain-amplitude", "--terrain-seed"}) {
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
   }
 }
 
 TEST(Simulate, SameCommandGivesSameBits) {
-  const std::vector<std::string> cmd = {kSimulate, "--robot", kHumanoid, "--backend", "box2d",
-                                        "--seconds", "2", "--json"};
+  const std::vector<std::string> cmd = {kSimulate, "--robot",   kHumanoid, "--backend",
+                                        "box2d",   "--seconds", "2",       "--json"};
   auto a = nlohmann::json::parse(run_program(cmd).out);
   auto b = nlohmann::json::parse(run_program(cmd).out);
   a.erase("wall_s");
