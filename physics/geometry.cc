@@ -1,6 +1,7 @@
 #include "physics/geometry.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -89,17 +90,53 @@ double ground_penetration(const BodyDesc& body, const BodyState& pose,
     const bool below = c.y < settings.ground_at(c.x);
     depth = std::max(depth, below ? radius + dist : radius - dist);
   };
+  // A terrain sample inside a convex polygon (a peak poking into its face): as deep as its
+  // distance to the polygon's outline. No allocation: at most kMaxCorners corners are checked.
+  constexpr std::size_t kMaxCorners = 16;
+  const auto samples_inside = [&](const Vec2* local, std::size_t n) {
+    if (n < 3 || n > kMaxCorners) return;
+    std::array<Vec2, kMaxCorners> w{};
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo, area2 = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      w[i] = to_world(local[i], origin, pose.angle);
+      lo = std::min(lo, w[i].x);
+      hi = std::max(hi, w[i].x);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2 a = w[i], b = w[(i + 1) % n];
+      area2 += a.x * b.y - a.y * b.x;
+    }
+    const double sign = area2 >= 0.0 ? 1.0 : -1.0;
+    const double first = std::max(0.0, std::ceil((lo - t.x0()) / t.dx()));
+    const double last =
+        std::min(static_cast<double>(t.size() - 1), std::floor((hi - t.x0()) / t.dx()));
+    for (double i = first; i <= last; i += 1.0) {
+      const auto k = static_cast<std::size_t>(i);
+      const Vec2 q{t.x_at(k), settings.ground_height + t.heights()[k]};
+      double inside = std::numeric_limits<double>::infinity();  // distance to the nearest edge
+      for (std::size_t e = 0; e < n && inside > 0.0; ++e) {
+        const Vec2 a = w[e], b = w[(e + 1) % n];
+        const Vec2 ab = b - a;
+        const double len = std::hypot(ab.x, ab.y);
+        if (!(len > 0.0)) continue;
+        // Signed distance of q inside edge ab (positive inside for the polygon's winding).
+        inside = std::min(inside, sign * (ab.x * (q.y - a.y) - ab.y * (q.x - a.x)) / len);
+      }
+      if (inside > 0.0 && std::isfinite(inside)) depth = std::max(depth, inside);
+    }
+  };
   const Shape& s = body.shape;
   switch (s.kind) {
     case ShapeKind::kBox: {
       const Vec2 h = s.half_extents;
-      for (Vec2 p : {Vec2{-h.x, -h.y}, Vec2{h.x, -h.y}, Vec2{h.x, h.y}, Vec2{-h.x, h.y}}) {
-        vertex(p);
-      }
+      const Vec2 corners[] = {{-h.x, -h.y}, {h.x, -h.y}, {h.x, h.y}, {-h.x, h.y}};
+      for (Vec2 p : corners) vertex(p);
+      samples_inside(corners, 4);
       break;
     }
     case ShapeKind::kPolygon:
       for (Vec2 p : s.vertices) vertex(p);
+      samples_inside(s.vertices.data(), s.vertices.size());
       break;
     case ShapeKind::kCircle:
       circle({0.0, 0.0}, s.radius);

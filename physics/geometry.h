@@ -16,7 +16,8 @@ Vec2 lowest_point(const BodyDesc& body, const BodyState& pose);
 // How deep the body's shape reaches below the ground surface (WorldSettings::ground_at), in
 // metres; negative when it is clear of it. On flat ground: ground_height - lowest_point().y.
 // On a terrain: the largest of, for each polygon vertex (box corners, polygon vertices), the
-// ground's height at the vertex's x minus its y, and for each circle (circle, capsule ends) its
+// ground's height at the vertex's x minus its y; for each terrain sample inside a polygon (a
+// peak poking into its face), its distance to the polygon's outline; and for each circle (circle, capsule ends) its
 // radius minus the distance from its centre to the ground's polyline (radius plus it for a
 // centre below the ground).
 double ground_penetration(const BodyDesc& body, const BodyState& pose,

@@ -119,6 +119,9 @@ TEST(Terrain, PenetrationIsMeasuredAgainstTheTerrain) {
   // 0.2) and 0.6 (ground 0.3, 0.1 above the corner's 0.2).
   const BodyState pose{0.5, 0.3, 0.0};
   EXPECT_NEAR(ground_penetration(r.bodies[0], pose, s), 0.1, 1e-12);
+  // Centred on the peak (x = 1, height 0.5) with its bottom at 0.47: the peak is 0.03 inside.
+  const BodyState on_peak{1.0, 0.57, 0.0};
+  EXPECT_NEAR(ground_penetration(r.bodies[0], on_peak, s), 0.03, 1e-12);
   const RobotDescription ball = [] {
     RobotDescription b;
     scenes::add_body(b, "ball", scenes::circle(0.1), 1.0, {0.0, 0.0});
