@@ -122,6 +122,17 @@ start = 1.0
   }
 }
 
+TEST(Curriculum, ShippedCurriculumConfigParses) {
+  const EvolutionConfig c =
+      load_config(std::string(GAITLAB_SOURCE_DIR) + "/evolution/configs/curriculum.toml");
+  EXPECT_EQ(c.network.features, "seed26_terrain");
+  EXPECT_EQ(c.terrain.schedule, "exponential");
+  EXPECT_GT(c.terrain.amplitude, 0.0);
+  EXPECT_EQ(terrain_amplitude(c.terrain, c.fitness.stand_generations), 0.0);
+  EXPECT_GT(terrain_amplitude(c.terrain, c.generations - 1), 0.5 * c.terrain.amplitude);
+  EXPECT_GT(c.episode.feature_noise, 0.0);
+}
+
 TEST(TerrainSensing, FeaturesReadTheGeneratedHeights) {
   const RobotDescription robot = load_robot(kHumanoid);
   FeatureExtractor plain(robot, FeatureSet::kSeed26);
