@@ -100,7 +100,9 @@ TEST(BenchPhysics, OneBackendPrintsTheTableForItAlone) {
   EXPECT_NE(r.out.find("backend"), std::string::npos);  // the header
   EXPECT_NE(r.out.find("ode      pendulum"), std::string::npos) << r.out;
   for (const std::string& other : backend_names()) {
-    if (other != "ode") EXPECT_EQ(r.out.find(other), std::string::npos) << other << "\n" << r.out;
+    if (other != "ode") {
+      EXPECT_EQ(r.out.find(other), std::string::npos) << other << "\n" << r.out;
+    }
   }
 }
 

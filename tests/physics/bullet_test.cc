@@ -509,8 +509,7 @@ TEST(BulletHumanoid, SkatingStudy) {
   for (const Variant& v : variants) {
     const StandResult r = stand(make_bullet_backend(v.options), 800.0);
     std::printf(
-        "[bullet] skating, %-45s head min %.4f (fell at %.2f s), foot travel %.3e m (upright %.3e "
-        "m), slip %.3e m, "
+        "[bullet] skating, %-45s head min %.4f, foot travel %.3e m, slip %.3e m, "
         "penetration %.3e m\n",
         v.name, r.head_min_fraction, r.foot_travel, r.foot_slip, r.max_penetration);
   }
