@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -16,6 +17,7 @@
 
 #include "evolution/evaluator.h"
 #include "evolution/simple_evolution.h"
+#include "physics/registry.h"
 #include "robots/loader.h"
 
 namespace gaitlab {
@@ -42,7 +44,8 @@ seconds = 1.5
 hidden = [8]
 )";
 
-fs::path fresh_dir(const std::string& name) {
+fs::path fresh_dir(std::string name) {
+  std::replace(name.begin(), name.end(), '/', '_');  // parametrised test names hold a '/'
   const fs::path d =
       fs::temp_directory_path() / ("gaitlab_evolve_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
@@ -298,6 +301,25 @@ TEST_F(EvolveProgram, ThreadCountDoesNotChangeTheResult) {
   ASSERT_EQ(evolve(args(root_ / "t2", {"--threads", "2"}), root_).code, 0);
   expect_same_run(root_ / "t1", root_ / "t2");
 }
+
+// Every engine evolves, and the thread count does not change what it evolves: 2 generations
+// of the tiny config on each registered backend, at 1 and at 2 threads.
+class EvolveOnBackend : public EvolveProgram, public ::testing::WithParamInterface<std::string> {};
+
+TEST_P(EvolveOnBackend, TwoGenerationsThreadCountDoesNotChangeTheResult) {
+  const auto on_backend = [&](const fs::path& out, const char* threads) {
+    std::vector<std::string> a = args(out, {"--generations", "2", "--threads", threads});
+    a[3] = GetParam();  // args() puts the backend name after "--backend"
+    return a;
+  };
+  ASSERT_EQ(evolve(on_backend(root_ / "t1", "1"), root_).code, 0);
+  ASSERT_EQ(evolve(on_backend(root_ / "t2", "2"), root_).code, 0);
+  expect_same_run(root_ / "t1", root_ / "t2");
+  EXPECT_EQ(rows(root_ / "t1" / "log.csv"), 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, EvolveOnBackend, ::testing::ValuesIn(backend_names()),
+                         [](const auto& p) { return p.param; });
 
 TEST_F(EvolveProgram, KilledAndResumedEndsIdenticalToUninterrupted) {
   // A longer run, so there is time to kill it in the middle.
