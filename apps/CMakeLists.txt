@@ -20,4 +20,5 @@ add_executable(evaluate evaluate.cc)
 target_link_libraries(evaluate PRIVATE gaitlab_cli gaitlab_evolution tomlplusplus::tomlplusplus)
 
 add_executable(robustness robustness.cc)
-target_link_libraries(robustness PRIVATE gaitlab_cli gaitlab_control gaitlab_evolution gaitlab_util)
+target_link_libraries(robustness PRIVATE gaitlab_cli gaitlab_control gaitlab_evolution gaitlab_util
+                      gaitlab_report_html)

@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "apps/cli.h"
+#include "apps/report/gnuplot.h"
 #include "control/controller.h"
 #include "control/controller_file.h"
 #include "evolution/random.h"
@@ -160,8 +161,7 @@ void write_plot(const std::string& path, const std::vector<Row>& rows) {
   }
   script << "\n";
   write_file_atomically(gp, script.str());
-  const std::string cmd = "gnuplot '" + gp.string() + "'";
-  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("gnuplot failed on " + gp.string());
+  report::run_gnuplot(gp, gp.string() + ".log");
   std::filesystem::rename(svg.string() + ".tmp", svg);
 }
 

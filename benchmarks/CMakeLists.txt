@@ -14,7 +14,8 @@ add_library(gaitlab_raw_loops raw_loops.cc raw_box2d.cc raw_ode.cc raw_bullet.cc
 target_link_libraries(gaitlab_raw_loops PUBLIC gaitlab_physics PRIVATE box2d::box2d PkgConfig::ODE PkgConfig::BULLET)
 
 add_library(gaitlab_scenarios scenarios.cc report.cc)
-target_link_libraries(gaitlab_scenarios PUBLIC gaitlab_control gaitlab_physics PRIVATE gaitlab_raw_loops gaitlab_util)
+target_link_libraries(gaitlab_scenarios PUBLIC gaitlab_control gaitlab_physics PRIVATE gaitlab_raw_loops gaitlab_util
+                      gaitlab_report_html)
 target_compile_definitions(gaitlab_scenarios PRIVATE GAITLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # bench-physics --report: the HTML page, with the apps' report library (benchmarks sit beside

@@ -1,10 +1,5 @@
 #include "benchmarks/report.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -18,9 +13,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "apps/report/gnuplot.h"
 #include "util/atomic_file.h"
-
-extern char** environ;
 
 namespace gaitlab::bench {
 
@@ -201,22 +195,9 @@ std::string to_csv(const std::vector<RunResult>& rows) {
 
 namespace {
 
-std::optional<std::filesystem::path> find_on_path(const std::string& program) {
-  const char* path = std::getenv("PATH");
-  if (path == nullptr) return std::nullopt;
-  std::stringstream dirs(path);
-  for (std::string dir; std::getline(dirs, dir, ':');) {
-    const std::filesystem::path p = std::filesystem::path(dir.empty() ? "." : dir) / program;
-    if (::access(p.c_str(), X_OK) == 0) return p;
-  }
-  return std::nullopt;
-}
-
 // gnuplot's own strings: single-quoted, with ' doubled.
-std::string gp(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
+std::string gp(const std::string& text) {
+  return report::gnuplot_string(text);
 }
 
 const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
@@ -224,7 +205,7 @@ const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
 }  // namespace
 
 void require_gnuplot() {
-  if (!find_on_path("gnuplot")) {
+  if (!report::find_on_path("gnuplot")) {
     throw std::runtime_error(
         "--plots needs gnuplot on PATH (Debian package gnuplot-nox; scripts/setup installs it)");
   }
@@ -232,8 +213,7 @@ void require_gnuplot() {
 
 std::vector<std::filesystem::path> write_plots(const std::filesystem::path& dir,
                                                const std::vector<RunResult>& rows) {
-  const auto gnuplot = find_on_path("gnuplot");
-  if (!gnuplot) require_gnuplot();
+  require_gnuplot();
   std::filesystem::create_directories(dir / "data");
   const std::filesystem::path abs = std::filesystem::absolute(dir);
 
@@ -304,23 +284,11 @@ std::vector<std::filesystem::path> write_plots(const std::filesystem::path& dir,
   if (svgs.empty()) return svgs;
 
   // gnuplot's messages go to DIR/gnuplot.log, so a failure is one line here.
-  const std::string log = (abs / "gnuplot.log").string();
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  const std::string program = gnuplot->string(), arg = script.string();
-  char* argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(arg.c_str()), nullptr};
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv, environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw std::runtime_error("could not start gnuplot (" + program + ")");
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+  try {
+    report::run_gnuplot(script, abs / "gnuplot.log");
+  } catch (const std::runtime_error&) {
     for (const auto& svg : svgs) std::filesystem::remove(svg);
-    throw std::runtime_error("gnuplot failed on " + script.string() + " (see " + log + ")");
+    throw;
   }
   return svgs;
 }
