@@ -1,9 +1,11 @@
 // evaluate: scores a controller for the questions (does it stand 40 s, how far does it
 // go, how often do the feet change places), one episode as in evolution (evolution/score.h).
 //   evaluate --robot FILE --backend NAME --controller FILE [--seconds T] [--config FILE]
-//            [--hysteresis M] [--json]
+//            [--hysteresis M] [--stride RAD] [--json]
 // --config takes the world (physics) and the fitness's head fraction and foot hysteresis from an
 // evolution config, e.g. a run folder's config.toml; without it, the defaults evolve uses.
+// The episode starts from the config's [episode] stride pose (evolution/start_pose.h) when it
+// has one; --stride overrides it (0 = the description's pose).
 #include <toml++/toml.h>
 
 #include <iomanip>
@@ -14,6 +16,7 @@
 #include "control/controller_file.h"
 #include "evolution/config.h"
 #include "evolution/score.h"
+#include "evolution/start_pose.h"
 #include "physics/registry.h"
 #include "robots/loader.h"
 
@@ -24,6 +27,7 @@ struct Options {
   std::string robot, backend, controller, config;
   double seconds = 40.0;
   std::optional<double> hysteresis;
+  std::optional<double> stride;
   bool json = false;
 };
 
@@ -39,6 +43,8 @@ void run(const Options& o) {
   options.head_height_fraction = config.fitness.head_height_fraction;
   options.foot_hysteresis = o.hysteresis.value_or(config.fitness.foot_switch_hysteresis);
   options.foot_min_advance = config.fitness.foot_switch_min_advance;
+  const double stride = o.stride.value_or(config.episode.stride);
+  if (stride != 0.0) options.initial = stride_pose(robot, settings, stride);
   Simulation sim(make_backend(o.backend));
   const EpisodeScore s = score_episode(sim, robot, settings, controller, options);
   if (o.json) {
@@ -48,13 +54,15 @@ void run(const Options& o) {
         {"min_x_m", s.min_x_m},     {"foot_changes", s.foot_changes}, {"steps", s.steps},
         {"failed", s.failed}};
     if (s.failed) out.insert("error", s.error);
+    if (stride != 0.0) out.insert("stride_rad", stride);
     std::cout << toml::json_formatter{out} << "\n";
     return;
   }
   std::cout << std::fixed << std::setprecision(2) << robot.name << " on " << o.backend << ", "
-            << s.seconds << " s" << (s.failed ? " (physics blew up: " + s.error + ")" : "")
-            << "\n  upright (head above " << std::setprecision(0)
-            << 100 * options.head_height_fraction
+            << s.seconds << " s"
+            << (stride != 0.0 ? ", stride " + std::to_string(stride) + " rad" : "")
+            << (s.failed ? " (physics blew up: " + s.error + ")" : "") << "\n  upright (head above "
+            << std::setprecision(0) << 100 * options.head_height_fraction
             << "% until it first drops): " << std::setprecision(2) << s.upright_s
             << " s\n  head high in all: " << s.head_high_s
             << " s\n  distance (centre of mass x): " << s.distance_m
@@ -86,6 +94,9 @@ int main(int argc, char** argv) {
                  "Metres the feet must pass each other by to count a change (default: the "
                  "config's foot_switch_hysteresis)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--stride", o.stride,
+                 "Start with the hips at +-RAD/2 (evolution/start_pose.h; default: the config's "
+                 "[episode] stride, 0 = the description's pose)");
   app.add_flag("--json", o.json, "Print one JSON object");
   return run_program(app, argc, argv, [&] { run(o); });
 }

@@ -10,6 +10,7 @@ add_library(gaitlab_evolution
   run.cc
   score.cc
   simple_evolution.cc
+  start_pose.cc
   thread_pool.cc
 )
 target_link_libraries(gaitlab_evolution

@@ -246,6 +246,7 @@ EvolutionConfig parse_config(std::string_view text, std::string_view source) {
     r.get("feature_noise", c.episode.feature_noise);
     r.get("torque_noise", c.episode.torque_noise);
     r.get("pose_noise", c.episode.pose_noise);
+    r.get("stride", c.episode.stride);
     r.get("episodes", c.episode.episodes);
     r.get("aggregate", c.episode.aggregate);
     r.finish();
@@ -259,6 +260,8 @@ EvolutionConfig parse_config(std::string_view text, std::string_view source) {
             "must be a finite number >= 0");
     r.check(finite_at_least(c.episode.pose_noise, 0.0) && c.episode.pose_noise <= 1.0, "pose_noise",
             "must be between 0 and 1 rad");
+    r.check(std::isfinite(c.episode.stride) && std::fabs(c.episode.stride) <= 1.0, "stride",
+            "must be between -1 and 1 rad");
     r.check(c.episode.episodes >= 1 && c.episode.episodes <= 1000, "episodes",
             "must be between 1 and 1000");
     r.check(c.episode.aggregate == "mean" || c.episode.aggregate == "worst", "aggregate",
@@ -452,6 +455,8 @@ std::string to_toml(const EvolutionConfig& c, bool for_hash) {
   s << "feature_noise = " << toml_double(c.episode.feature_noise) << "\n";
   s << "torque_noise = " << toml_double(c.episode.torque_noise) << "\n";
   s << "pose_noise = " << toml_double(c.episode.pose_noise) << "\n";
+  // Only when on, so that every config from before the option keeps its text and hash.
+  if (c.episode.stride != 0.0) s << "stride = " << toml_double(c.episode.stride) << "\n";
   s << "episodes = " << c.episode.episodes << "\n";
   s << "aggregate = " << toml_string(c.episode.aggregate) << "\n";
   s << "\n[network]\n";

@@ -12,7 +12,7 @@
 //                 foot_switch_bonus = 1.0, foot_switch_hysteresis = 0.05,
 //                 foot_switch_min_advance = 0.1
 //   [episode]     seconds = 40.0, state_noise = 0.0, feature_noise = 0.0, torque_noise = 0.0,
-//                 pose_noise = 0.0, episodes = 1, aggregate = "mean"
+//                 pose_noise = 0.0, stride = 0.0, episodes = 1, aggregate = "mean"
 //   [terrain]     amplitude = 0.0, seed = 0, per_generation = true, schedule = "constant",
 //                 tau = 50.0, from_generation = 0, table = [], length = 40.0,
 //                 resolution = 0.05, roughness = 0.6, start = 0.5
@@ -70,6 +70,14 @@ struct FitnessConfig {
 //                  (added after the spring's clamp: a disturbance, not a weaker actuator)
 //   pose_noise     the whole robot starts tilted by N(0, s) radians about the point between
 //                  its feet (lifted, if need be, so that nothing starts inside the ground)
+// Not noise but a fixed symmetry break (gaitlab's, not the paper's):
+//   stride         radians; every episode starts with the left hip at +stride/2 and the right
+//                  at -stride/2, the rest of the description's pose unchanged, standing on the
+//                  ground (evolution/start_pose.h: stride_pose). 0 = the description's pose, in
+//                  which the humanoid's legs coincide, so that a mirrored controller sees
+//                  mirrored features equal to the plain ones and drives both legs alike forever.
+//                  With pose_noise as well, the stride pose is then tilted. Written to the
+//                  resolved config only when != 0, so configs without it keep their hash.
 // Several episodes per genome (episodes > 1): episode k of genome i gets index i * episodes + k
 // (so episodes = 1 keeps the single-episode seeds) and terrain k of the generation; the
 // genome's fitness is their mean or their worst (aggregate).
@@ -79,6 +87,7 @@ struct EpisodeConfig {
   double feature_noise = 0.0;  // std dev on each feature
   double torque_noise = 0.0;   // N m, std dev of a disturbance torque per joint
   double pose_noise = 0.0;     // rad, std dev of the initial tilt
+  double stride = 0.0;         // rad, hips at +-stride/2 at the start (0 = off)
   int episodes = 1;            // per genome and generation
   std::string aggregate = "mean";  // mean | worst
 };

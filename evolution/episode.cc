@@ -4,10 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <stdexcept>
 
 #include "evolution/random.h"
+#include "evolution/start_pose.h"
 #include "physics/error.h"
-#include "physics/geometry.h"
 #include "physics/registry.h"
 
 namespace gaitlab {
@@ -44,58 +45,19 @@ EpisodeRunner::EpisodeRunner(const RobotDescription& robot, std::unique_ptr<Phys
       controller_(robot, controller_spec(config.network)) {
   steps_ = static_cast<int>(std::lround(config.episode.seconds / settings_.control_dt));
   // A world that cannot even be built is a setup error, reported now, not a genome's failure.
-  sim_.reset(robot_, settings_);
+  if (config.episode.stride != 0.0) {
+    // A robot without hips, or a stride beyond their limits, is a setup error too.
+    try {
+      initial_ = stride_pose(robot_, settings_, config.episode.stride);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(std::string("episode.stride: ") + e.what());
+    }
+    sim_.reset(robot_, settings_, initial_);
+  } else {
+    sim_.reset(robot_, settings_);
+  }
   FitnessTracker(robot_, config_.fitness, Stage::kWalk, settings_.control_dt);
 }
-
-namespace {
-
-// The description's pose tilted by `angle` about the point midway between the feet's lowest
-// points (the lowest point of all bodies when the robot has no feet), then lifted so that no
-// body starts inside the ground. Velocities zero.
-std::vector<BodyState> tilted_pose(const RobotDescription& robot, const WorldSettings& settings,
-                                   double angle) {
-  std::vector<BodyState> pose(robot.bodies.size());
-  for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
-    pose[b] =
-        BodyState{robot.bodies[b].position.x, robot.bodies[b].position.y, robot.bodies[b].angle};
-  }
-  Vec2 pivot;
-  int n = 0;
-  for (BodyRole role : {BodyRole::kLeftFoot, BodyRole::kRightFoot}) {
-    const int f = robot.body_with_role(role);
-    if (f < 0) continue;
-    pivot = pivot + lowest_point(robot.bodies[f], pose[f]);
-    ++n;
-  }
-  if (n == 0) {
-    pivot = lowest_point(robot.bodies[0], pose[0]);
-    for (std::size_t b = 1; b < pose.size(); ++b) {
-      const Vec2 p = lowest_point(robot.bodies[b], pose[b]);
-      if (p.y < pivot.y) pivot = p;
-    }
-  } else {
-    pivot = (1.0 / n) * pivot;
-  }
-  for (std::size_t b = 0; b < pose.size(); ++b) {
-    if (robot.bodies[b].fixed) continue;
-    const Vec2 p = pivot + rotate(Vec2{pose[b].x, pose[b].y} - pivot, angle);
-    pose[b].x = p.x;
-    pose[b].y = p.y;
-    pose[b].angle += angle;
-  }
-  double lift = 0.0;
-  for (std::size_t b = 0; b < pose.size(); ++b) {
-    if (robot.bodies[b].fixed) continue;
-    lift = std::max(lift, ground_penetration(robot.bodies[b], pose[b], settings));
-  }
-  for (std::size_t b = 0; b < pose.size(); ++b) {
-    if (!robot.bodies[b].fixed) pose[b].y += lift;
-  }
-  return pose;
-}
-
-}  // namespace
 
 EpisodeResult EpisodeRunner::run(std::span<const double> genome, Stage stage, std::uint64_t seed,
                                  const Terrain& terrain) {
@@ -113,10 +75,15 @@ EpisodeResult EpisodeRunner::run(std::span<const double> genome, Stage stage, st
   std::vector<double> draws;
   settings_.terrain = terrain;
   try {
-    if (ep.pose_noise > 0.0) {
-      double tilt = 0.0;
-      fill_gaussian(pose_rng, ep.pose_noise, std::span<double>(&tilt, 1));
-      initial_ = tilted_pose(robot_, settings_, tilt);
+    if (ep.pose_noise > 0.0 || ep.stride != 0.0) {
+      // The stride first (legs apart, standing on this episode's ground), then the tilt.
+      initial_ =
+          ep.stride != 0.0 ? stride_pose(robot_, settings_, ep.stride) : description_pose(robot_);
+      if (ep.pose_noise > 0.0) {
+        double tilt = 0.0;
+        fill_gaussian(pose_rng, ep.pose_noise, std::span<double>(&tilt, 1));
+        initial_ = tilted_pose(robot_, settings_, std::move(initial_), tilt);
+      }
       sim_.reset(robot_, settings_, initial_);
     } else {
       sim_.reset(robot_, settings_);

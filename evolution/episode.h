@@ -57,7 +57,7 @@ class EpisodeRunner {
   Controller controller_;
   State noisy_;  // the State the controller sees when state_noise > 0
   std::vector<double> feature_noise_;
-  std::vector<BodyState> initial_;  // the perturbed start pose (pose_noise > 0)
+  std::vector<BodyState> initial_;  // the start pose when stride != 0 or pose_noise > 0
   int steps_ = 0;
 };
 

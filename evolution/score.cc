@@ -35,7 +35,7 @@ EpisodeScore score_episode(Simulation& sim, const RobotDescription& robot,
 
   EpisodeScore score;
   const long steps = std::lround(options.seconds / settings.control_dt);
-  sim.reset(robot, settings);
+  sim.reset(robot, settings, options.initial);
   walk.begin(sim.state());
   stand.begin(sim.state());
   const double start_com = com_x(robot, sim.state());

@@ -1,6 +1,7 @@
 // Scoring a controller after a run: what the experiment counts, for one episode.
 //
-// One episode from the robot's start pose (a fresh world), `seconds` long, the controller
+// One episode from the robot's start pose (a fresh world; `initial` when given, e.g. the
+// stride_pose() of a run with [episode] stride), `seconds` long, the controller
 // acting every control step, exactly as in evolution (EpisodeRunner) but without noise and
 // without ending early. Measured from the State after every control step:
 //   upright_s      time until the head first drops below head_height_fraction of its start
@@ -20,6 +21,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "control/controller.h"
 #include "physics/simulation.h"
@@ -32,6 +34,7 @@ struct ScoreOptions {
   double head_height_fraction = 0.9;  // the paper's 90%
   double foot_hysteresis = 0.05;      // m, the fitness's default
   double foot_min_advance = 0.1;      // m, the fitness's default
+  std::vector<BodyState> initial;     // the start pose; empty = the description's
 };
 
 struct EpisodeScore {

@@ -1,0 +1,260 @@
+// [episode] stride: the start pose with the legs apart (evolution/start_pose.h), the symmetry
+// break mirrored control needs on the humanoid, whose legs coincide in the description's pose.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "control/controller.h"
+#include "evolution/config.h"
+#include "evolution/episode.h"
+#include "evolution/run.h"
+#include "evolution/score.h"
+#include "evolution/start_pose.h"
+#include "physics/geometry.h"
+#include "physics/registry.h"
+#include "robots/loader.h"
+
+namespace gaitlab {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kHumanoid = std::string(GAITLAB_SOURCE_DIR) + "/robots/models/humanoid.toml";
+
+std::string message_of(std::string_view text) {
+  try {
+    parse_config(text, "bad.toml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Stride, ParsesRoundTripsAndIsLeftOutWhenOff) {
+  const EvolutionConfig c = parse_config("[episode]\nstride = 0.15\n", "s.toml");
+  EXPECT_EQ(c.episode.stride, 0.15);
+  EXPECT_EQ(parse_config("[episode]\nstride = -1\n", "s.toml").episode.stride, -1.0);
+  const EvolutionConfig back = parse_config(to_toml(c), "back.toml");
+  EXPECT_EQ(back.episode.stride, 0.15);
+  EXPECT_EQ(to_toml(back), to_toml(c));
+  EXPECT_NE(config_hash(c), config_hash(EvolutionConfig{}));
+  // Off (the default): the resolved config has no stride line, so every config from before
+  // the option keeps its text and checkpoint hash.
+  EXPECT_EQ(to_toml(EvolutionConfig{}).find("stride"), std::string::npos);
+  EXPECT_EQ(config_hash(parse_config("[episode]\nstride = 0.0\n", "s.toml")),
+            config_hash(EvolutionConfig{}));
+}
+
+TEST(Stride, BadValuesNameFileLineAndKey) {
+  EXPECT_NE(message_of("[episode]\nstride = 1.5\n")
+                .find("bad.toml:2:10: episode.stride: must be between -1 and 1 rad"),
+            std::string::npos)
+      << message_of("[episode]\nstride = 1.5\n");
+  EXPECT_NE(message_of("[episode]\nstride = nan\n").find("episode.stride: must be between"),
+            std::string::npos);
+  EXPECT_NE(message_of("[episode]\nstride = \"wide\"\n").find("episode.stride: expected a number"),
+            std::string::npos);
+}
+
+TEST(Stride, FindsTheHumanoidsHips) {
+  const RobotDescription robot = load_robot(kHumanoid);
+  const HipJoints h = find_hips(robot);
+  EXPECT_EQ(h.left, robot.find_joint("hip_l"));
+  EXPECT_EQ(h.right, robot.find_joint("hip_r"));
+  RobotDescription no_feet = robot;
+  for (BodyDesc& b : no_feet.bodies) b.role = BodyRole::kNone;
+  EXPECT_THROW(find_hips(no_feet), std::invalid_argument);
+  RobotDescription unpaired = robot;
+  for (JointDesc& j : unpaired.joints) j.mirror = -1;
+  EXPECT_THROW(find_hips(unpaired), std::invalid_argument);
+}
+
+double joint_angle(const std::vector<BodyState>& pose, const JointDesc& j) {
+  const double parent = j.parent == kGround ? 0.0 : pose[static_cast<std::size_t>(j.parent)].angle;
+  return pose[static_cast<std::size_t>(j.child)].angle - parent - j.reference_angle;
+}
+
+TEST(Stride, StartPoseHasTheHipAnglesAndStandsOnTheGround) {
+  const RobotDescription robot = load_robot(kHumanoid);
+  const WorldSettings settings = world_settings(EvolutionConfig{}, robot);
+  for (double stride : {0.15, -0.3, 0.6}) {
+    const std::vector<BodyState> pose = stride_pose(robot, settings, stride);
+    ASSERT_EQ(pose.size(), robot.bodies.size());
+    for (const JointDesc& j : robot.joints) {
+      const double expected = j.name == "hip_l"   ? 0.5 * stride
+                              : j.name == "hip_r" ? -0.5 * stride
+                                                  : 0.0;
+      EXPECT_NEAR(joint_angle(pose, j), expected, 1e-12) << j.name << " stride " << stride;
+    }
+    // Every joint still holds: both bodies put the anchor at the same world point.
+    State s;
+    s.bodies = pose;
+    for (const JointDesc& j : robot.joints) {
+      const Vec2 a = parent_anchor(j, s), b = child_anchor(j, s);
+      EXPECT_NEAR(a.x, b.x, 1e-12) << j.name;
+      EXPECT_NEAR(a.y, b.y, 1e-12) << j.name;
+    }
+    // Nothing below the ground, and the lowest point on it.
+    double deepest = -1.0;
+    for (std::size_t b = 0; b < pose.size(); ++b) {
+      const double d = ground_penetration(robot.bodies[b], pose[b], settings);
+      EXPECT_LE(d, 1e-12) << robot.bodies[b].name;
+      deepest = std::max(deepest, d);
+    }
+    EXPECT_NEAR(deepest, 0.0, 1e-12);
+    // The left foot forward for a positive stride; the trunk upright, only moved vertically.
+    const int fl = robot.find_body("foot_l"), fr = robot.find_body("foot_r");
+    EXPECT_EQ(pose[fl].x > pose[fr].x, stride > 0.0);
+    const int torso = robot.find_body("upper_torso");
+    EXPECT_EQ(pose[torso].x, robot.bodies[torso].position.x);
+    EXPECT_EQ(pose[torso].angle, robot.bodies[torso].angle);
+  }
+  EXPECT_THROW(stride_pose(robot, settings, std::nan("")), std::invalid_argument);
+  RobotDescription stiff = robot;
+  stiff.joints[robot.find_joint("hip_r")].lower = -0.05;  // -stride/2 = -0.075 is beyond it
+  EXPECT_THROW(stride_pose(stiff, settings, 0.15), std::invalid_argument);
+  EvolutionConfig c;
+  c.episode.stride = 0.15;
+  EXPECT_THROW(EpisodeRunner(stiff, "box2d", c), ConfigError);
+}
+
+TEST(Stride, TheSimulationStartsThereAndStandsWithOutputsAtOneHalf) {
+  const RobotDescription robot = load_robot(kHumanoid);
+  EvolutionConfig config;
+  const WorldSettings settings = world_settings(config, robot);
+  Simulation sim(make_backend("box2d"));
+  sim.reset(robot, settings, stride_pose(robot, settings, 0.15));
+  for (std::size_t j = 0; j < robot.joints.size(); ++j) {
+    const std::string& name = robot.joints[j].name;
+    const double expected = name == "hip_l" ? 0.075 : name == "hip_r" ? -0.075 : 0.0;
+    EXPECT_NEAR(sim.state().joints[j].angle, expected, 1e-6) << name;  // Box2D is float
+  }
+  // All weights zero: every output sigmoid(0) = 0.5 (rest angle 0, half stiffness). With a
+  // stride of up to 0.06 rad the robot pulls its legs together and stays upright (5 s here).
+  // From 0.07 rad it tips over backwards after 2-4 s, on every backend: the tilted feet stand
+  // on the back foot's toe and the front foot's heel, both ahead of the centre of mass
+  // (evolution/README.md).
+  Controller controller(robot, controller_spec(config.network));
+  controller.set_parameters(std::vector<double>(controller.parameter_count(), 0.0));
+  ScoreOptions options;
+  options.seconds = 5.0;
+  for (double stride : {0.05, -0.05}) {
+    options.initial = stride_pose(robot, settings, stride);
+    const EpisodeScore s = score_episode(sim, robot, settings, controller, options);
+    EXPECT_FALSE(s.failed) << s.error;
+    EXPECT_NEAR(s.upright_s, 5.0, 1e-9) << stride;
+    EXPECT_NEAR(s.head_high_s, 5.0, 1e-9) << stride;
+    EXPECT_LT(std::abs(s.distance_m), 0.05) << stride;
+  }
+  options.initial = stride_pose(robot, settings, 0.15);
+  EXPECT_LT(score_episode(sim, robot, settings, controller, options).upright_s, 3.0);
+}
+
+std::vector<double> wavy_genome(int n) {
+  std::vector<double> g(static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = 0.05 * std::sin(0.37 * static_cast<double>(i));
+  return g;
+}
+
+TEST(Stride, BreaksTheMirroredControllersSymmetry) {
+  const RobotDescription robot = load_robot(kHumanoid);
+  EvolutionConfig config;
+  config.network.mirrored = true;
+  const WorldSettings settings = world_settings(config, robot);
+  Controller controller(robot, controller_spec(config.network));
+  controller.set_parameters(wavy_genome(controller.parameter_count()));
+  Simulation sim(make_backend("box2d"));
+  std::vector<SpringCommand> springs(robot.joints.size());
+  const auto hips = find_hips(robot);
+  sim.reset(robot, settings);
+  controller.act(sim.state(), springs);
+  EXPECT_EQ(springs[hips.left].rest, springs[hips.right].rest);  // coincident legs: locked
+  sim.reset(robot, settings, stride_pose(robot, settings, 0.15));
+  controller.act(sim.state(), springs);
+  EXPECT_NE(springs[hips.left].rest, springs[hips.right].rest);
+}
+
+TEST(Stride, EpisodesAreReproducibleAndDifferFromNoStride) {
+  const RobotDescription robot = load_robot(kHumanoid);
+  EvolutionConfig c;
+  c.episode.seconds = 2.0;
+  c.network.hidden = {6};
+  c.network.mirrored = true;
+  EvolutionConfig s = c;
+  s.episode.stride = 0.15;
+  EpisodeRunner plain(robot, "box2d", c);
+  EpisodeRunner stride(robot, "box2d", s);
+  const std::vector<double> genome = wavy_genome(stride.parameter_count());
+  const EpisodeResult a = stride.run(genome, Stage::kWalk, 3);
+  const EpisodeResult b = stride.run(genome, Stage::kWalk, 3);
+  ASSERT_FALSE(a.failed) << a.error;
+  EXPECT_EQ(a.fitness, b.fitness);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_NE(a.fitness, plain.run(genome, Stage::kWalk, 3).fitness);
+  // With pose noise as well: the stride pose tilted, reproducible per seed.
+  s.episode.pose_noise = 0.03;
+  EpisodeRunner both(robot, "box2d", s);
+  const EpisodeResult t = both.run(genome, Stage::kWalk, 3);
+  ASSERT_FALSE(t.failed) << t.error;
+  EXPECT_EQ(t.fitness, both.run(genome, Stage::kWalk, 3).fitness);
+  EXPECT_NE(t.fitness, a.fitness);
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string log_without_wall(const fs::path& p) {
+  std::istringstream in(read(p));
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+// Two tiny mirrored generations with a stride, at 1 and at 2 threads: identical run folders
+// (but wall time), and the stride in the resolved config.
+TEST(Stride, TinyRunIsIdenticalForAnyThreadCount) {
+  const fs::path root =
+      fs::temp_directory_path() / ("gaitlab_stride_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root);
+  EvolutionConfig c;
+  c.algorithm.simple.pool = 6;
+  c.algorithm.simple.elite = 2;
+  c.algorithm.simple.mutated = 4;
+  c.fitness.stand_generations = 1;
+  c.episode.seconds = 0.75;
+  c.episode.stride = 0.15;
+  c.network.hidden = {6};
+  c.network.mirrored = true;
+  c.generations = 2;
+  { std::ofstream(root / "c.toml") << to_toml(c); }
+  RunOptions o;
+  o.robot = kHumanoid;
+  o.backend = "box2d";
+  o.config = root / "c.toml";
+  std::ostringstream log;
+  RunOptions one = o, two = o;
+  one.threads = 1;
+  one.out = root / "one";
+  two.threads = 2;
+  two.out = root / "two";
+  ASSERT_EQ(run_evolve(one, log), 0) << log.str();
+  ASSERT_EQ(run_evolve(two, log), 0) << log.str();
+  EXPECT_NE(read(one.out / "config.toml").find("stride = 0.15"), std::string::npos);
+  EXPECT_EQ(read(one.out / "best.controller.toml"), read(two.out / "best.controller.toml"));
+  EXPECT_EQ(read(one.out / "report.csv"), read(two.out / "report.csv"));
+  EXPECT_EQ(log_without_wall(one.out / "log.csv"), log_without_wall(two.out / "log.csv"));
+  if (!HasFailure()) fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace gaitlab
