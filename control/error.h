@@ -2,6 +2,9 @@
 #pragma once
 
 #include <stdexcept>
+#include <string>
+
+#include "robots/description.h"
 
 namespace gaitlab {
 
@@ -12,5 +15,12 @@ class ControllerError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// How control errors name a robot: "robot 'humanoid' (robots/models/humanoid.toml)".
+inline std::string robot_label(const RobotDescription& robot) {
+  std::string label = "robot '" + robot.name + "'";
+  if (!robot.source.empty()) label += " (" + robot.source + ")";
+  return label;
+}
 
 }  // namespace gaitlab

@@ -8,12 +8,6 @@
 namespace gaitlab {
 namespace {
 
-std::string robot_label(const RobotDescription& robot) {
-  std::string label = "robot '" + robot.name + "'";
-  if (!robot.source.empty()) label += " (" + robot.source + ")";
-  return label;
-}
-
 int require_role(const RobotDescription& robot, BodyRole role, std::string_view role_name) {
   const int body = robot.body_with_role(role);
   if (body < 0) {

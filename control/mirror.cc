@@ -10,12 +10,6 @@
 namespace gaitlab {
 namespace {
 
-std::string robot_label(const RobotDescription& robot) {
-  std::string label = "robot '" + robot.name + "'";
-  if (!robot.source.empty()) label += " (" + robot.source + ")";
-  return label;
-}
-
 // Joints on the chain from `body` up to the root, following each body's parent joint.
 std::vector<bool> chain_to_root(const RobotDescription& robot, int body) {
   const int joint_count = static_cast<int>(robot.joints.size());
