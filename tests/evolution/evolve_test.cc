@@ -19,6 +19,7 @@
 #include "evolution/simple_evolution.h"
 #include "physics/registry.h"
 #include "robots/loader.h"
+#include "tests/support/tiny_evolution.h"
 
 namespace gaitlab {
 namespace {
@@ -27,22 +28,7 @@ namespace fs = std::filesystem;
 
 const std::string kHumanoid = std::string(GAITLAB_SOURCE_DIR) + "/robots/models/humanoid.toml";
 
-// Small enough that a whole run takes about a second: pool 8, 1.5 s episodes, a small network,
-// the stage switch at generation 3 so both stages run.
-constexpr const char* kTinyConfig = R"(seed = 3
-generations = 8
-[algorithm]
-pool = 8
-elite = 2
-mutated = 6
-sigma = 0.1
-[fitness]
-stand_generations = 3
-[episode]
-seconds = 1.5
-[network]
-hidden = [8]
-)";
+constexpr const char* kTinyConfig = ::gaitlab::testing::kTinyEvolutionConfig;
 
 fs::path fresh_dir(std::string name) {
   std::replace(name.begin(), name.end(), '/', '_');  // parametrised test names hold a '/'

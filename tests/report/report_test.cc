@@ -19,6 +19,7 @@
 
 #include "apps/report/html.h"
 #include "tests/support/subprocess.h"
+#include "tests/support/tiny_evolution.h"
 
 namespace gaitlab {
 namespace {
@@ -31,21 +32,7 @@ const std::string kEvolve = GAITLAB_EVOLVE;
 const std::string kBench = GAITLAB_BENCH_PHYSICS;
 const std::string kHumanoid = std::string(GAITLAB_SOURCE_DIR) + "/robots/models/humanoid.toml";
 
-// As tests/evolution's: a whole run in about a second, both stages.
-constexpr const char* kTinyConfig = R"(seed = 3
-generations = 8
-[algorithm]
-pool = 8
-elite = 2
-mutated = 6
-sigma = 0.1
-[fitness]
-stand_generations = 3
-[episode]
-seconds = 1.5
-[network]
-hidden = [8]
-)";
+constexpr const char* kTinyConfig = ::gaitlab::testing::kTinyEvolutionConfig;
 
 std::string read(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
