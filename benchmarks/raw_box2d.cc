@@ -25,6 +25,7 @@ RawRun raw_box2d(const RobotDescription& robot, const WorldSettings& settings,
   check_raw_supported(robot);
   auto world = std::make_unique<b2World>(v2(settings.gravity));
   world->SetAllowSleeping(false);
+  world->SetContinuousPhysics(false);  // as the backend (physics/box2d/box2d_backend.cc)
 
   b2BodyDef gd;
   gd.type = b2_staticBody;

@@ -20,6 +20,11 @@
 // - Bodies of the robot never collide with each other: all their fixtures share the
 //   negative collision group -1 (the seed paper's choice). They collide only with the ground.
 // - Sleeping is off: a sleeping body would hide drift and make results depend on its timer.
+// - Continuous collision (Box2D's time of impact) is off: at 8 substeps of 1/60 s a body
+//   would need about 17 m/s to sink half of the humanoid's thinnest part (7 cm feet and
+//   forearms) into the ground in one step; a fall from its height lands at 6 m/s. The TOI
+//   pass cost a third of every step (a 40 s episode: 155 ms with it, 103 ms without;
+//   evolution_bench). The bare loop (benchmarks/raw_box2d.cc) does the same.
 // - Foot anchors (add_anchor): a b2WheelJoint between the ground and the foot, its axis
 //   vertical (translation along it is free: no spring, stiffness 0, no limit), anchored at the
 //   ground point on the ground and at the foot's point there on the foot; its motor is off, so
@@ -170,6 +175,7 @@ void Box2dBackend::DoReset(const RobotDescription& robot, const WorldSettings& s
   last_dt_ = 0.0;
   world_ = std::make_unique<b2World>(to_b2(settings.gravity));
   world_->SetAllowSleeping(false);
+  world_->SetContinuousPhysics(false);
   world_->SetContactListener(this);
 
   build_ground();
