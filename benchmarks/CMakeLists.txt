@@ -4,7 +4,7 @@ target_link_libraries(control_bench PRIVATE gaitlab_control gaitlab_robots bench
 target_compile_definitions(control_bench PRIVATE GAITLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 add_executable(evolution_bench evolution_bench.cc)
-target_link_libraries(evolution_bench PRIVATE gaitlab_evolution gaitlab_physics CLI11::CLI11)
+target_link_libraries(evolution_bench PRIVATE gaitlab_evolution gaitlab_physics gaitlab_raw_loops CLI11::CLI11)
 target_compile_definitions(evolution_bench PRIVATE GAITLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # bench-physics: the artefact study. The scenarios are a library shared with tests/bench; the

@@ -6,6 +6,10 @@
 //      evaluations per second and the speed-up (read the ratio, not the milliseconds), and
 //      cpu_used, CPU seconds per wall second: on a shared machine a speed-up below the thread
 //      count with cpu_used as low shows the cores were busy, not that evaluation scales poorly.
+//   3. The bare-engine yardstick of that generation: each of its episodes replayed on the
+//      engine's own API (benchmarks/raw_loops.h) with the springs its controller chose, and
+//      the generation's time against 1.3 x (that bare time) / threads. Box2D and ODE replay
+//      an episode bit for bit (final_com_diff 0), so the gap is what gaitlab adds per step.
 // Usage: evolution_bench [--robot FILE] [--backend NAME|all] [--seconds S] [--pool N]
 //                        [--repeats R] [--threads N]
 #include <sys/resource.h>
@@ -17,8 +21,10 @@
 #include <iostream>
 #include <limits>
 
+#include "benchmarks/raw_loops.h"
 #include "evolution/evaluator.h"
 #include "evolution/simple_evolution.h"
+#include "physics/geometry.h"
 #include "physics/registry.h"
 #include "robots/loader.h"
 
@@ -36,6 +42,49 @@ double cpu_seconds() {
   getrusage(RUSAGE_SELF, &u);
   return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+struct BareReplay {
+  double wall_s = 0.0;          // the bare loops' timed parts, summed over the episodes
+  double final_com_diff = 0.0;  // m, the largest final centre-of-mass gap to gaitlab's run
+};
+
+// Runs each genome's walk-stage episode in gaitlab (flat ground, no noise: the paper's
+// episode), records the springs its controller chose at every control step, and replays them
+// on the bare loop of the backend.
+BareReplay bare_replay(const gaitlab::RobotDescription& robot, const std::string& backend,
+                       const gaitlab::EvolutionConfig& config,
+                       std::span<const gaitlab::Genome> genomes) {
+  using namespace gaitlab;
+  const bench::RawLoop raw = bench::raw_loop(backend);
+  if (raw == nullptr) throw std::invalid_argument("backend '" + backend + "' has no bare loop");
+  bench::check_raw_supported(robot);
+  const WorldSettings settings = world_settings(config, robot);
+  const int steps = static_cast<int>(std::lround(config.episode.seconds / settings.control_dt));
+  const std::size_t joints = robot.joints.size();
+  Simulation sim(make_backend(backend));
+  Controller controller(robot, controller_spec(config.network));
+  std::vector<SpringCommand> schedule(static_cast<std::size_t>(steps) * joints);
+  BareReplay out;
+  for (const Genome& genome : genomes) {
+    sim.reset(robot, settings);
+    controller.set_parameters(genome);
+    controller.set_ground(settings);
+    for (int k = 0; k < steps; ++k) {
+      controller.act(sim.state(), sim.springs());
+      std::copy(sim.springs().begin(), sim.springs().end(),
+                schedule.begin() + static_cast<std::ptrdiff_t>(k * joints));
+      sim.step();
+    }
+    const bench::RawRun run = raw(robot, settings, schedule, steps);
+    out.wall_s += run.wall_s;
+    for (std::size_t b = 0; b < run.com.size(); ++b) {
+      const Vec2 c = center_of_mass(robot.bodies[b], sim.state().bodies[b]);
+      out.final_com_diff =
+          std::max(out.final_com_diff, std::hypot(run.com[b].x - c.x, run.com[b].y - c.y));
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -94,7 +143,7 @@ int main(int argc, char** argv) {
                 gen_backend.c_str());
     std::printf("%-8s %12s %12s %10s %10s\n", "threads", "gen_s", "evals_per_s", "speedup",
                 "cpu_used");
-    double single = 0.0;
+    double single = 0.0, parallel = 0.0;
     for (int t : {1, all}) {
       if (t == 1 && single > 0.0) continue;
       PopulationEvaluator evaluator(robot, gen_backend, config, t);
@@ -112,10 +161,29 @@ int main(int argc, char** argv) {
         }
       }
       if (t == 1) single = best;
+      parallel = best;
       std::printf("%-8d %12.3f %12.1f %10.2f %10.2f\n", t, best, pool / best, single / best,
                   cpu_ratio);
       if (all == 1) break;
     }
+
+    std::printf("\nbare %s: the same %d episodes replayed on the engine's own API\n",
+                gen_backend.c_str(), pool);
+    // The generation's genomes: the same optimizer, the same seed.
+    SimpleEvolution evo(params,
+                        Controller(robot, controller_spec(config.network)).parameter_count(), 1);
+    double bare = std::numeric_limits<double>::infinity();
+    double com_diff = 0.0;
+    for (int r = 0; r < repeats; ++r) {
+      const BareReplay replay = bare_replay(robot, gen_backend, config, evo.ask());
+      bare = std::min(bare, replay.wall_s);
+      com_diff = replay.final_com_diff;
+    }
+    const double bound = 1.3 * bare / all;
+    std::printf("%12s %14s %10s %14s %16s %8s\n", "bare_gen_s", "final_com_diff", "threads",
+                "gen_s", "1.3*bare/threads", "within");
+    std::printf("%12.3f %14.2g %10d %14.3f %16.3f %8s\n", bare, com_diff, all, parallel, bound,
+                parallel <= bound ? "yes" : "no");
   } catch (const std::exception& e) {
     std::cerr << "evolution_bench: " << e.what() << "\n";
     return 1;
