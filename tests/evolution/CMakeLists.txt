@@ -13,3 +13,11 @@ target_link_libraries(evolution_test PRIVATE gaitlab_evolution gaitlab_physics G
 target_compile_definitions(evolution_test PRIVATE GAITLAB_EVOLVE="$<TARGET_FILE:evolve>")
 add_dependencies(evolution_test evolve)
 gtest_discover_tests(evolution_test DISCOVERY_TIMEOUT 60)
+
+# scripts/campaign, run on this build's programs.
+add_executable(campaign_test campaign_test.cc)
+target_link_libraries(campaign_test PRIVATE gaitlab_test_support GTest::gtest_main)
+target_compile_definitions(campaign_test PRIVATE GAITLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                 GAITLAB_BUILD_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(campaign_test evolve evaluate bench-physics)
+gtest_discover_tests(campaign_test DISCOVERY_TIMEOUT 60)
