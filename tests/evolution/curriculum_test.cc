@@ -17,6 +17,7 @@
 #include "physics/geometry.h"
 #include "physics/registry.h"
 #include "robots/loader.h"
+#include "tests/support/files.h"
 
 namespace gaitlab {
 namespace {
@@ -244,19 +245,8 @@ TEST(Evaluator, SeveralEpisodesPerGenomeAggregate) {
   EXPECT_NE(grounds[0].heights()[100], grounds[1].heights()[100]);
 }
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string log_without_wall(const fs::path& p) {
-  std::istringstream in(read(p));
-  std::string line, out;
-  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
-}
+using ::gaitlab::testing::log_without_wall;
+using ::gaitlab::testing::read;
 
 class CurriculumRun : public ::testing::TestWithParam<std::string> {};
 

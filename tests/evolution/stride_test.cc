@@ -18,6 +18,7 @@
 #include "physics/geometry.h"
 #include "physics/registry.h"
 #include "robots/loader.h"
+#include "tests/support/files.h"
 
 namespace gaitlab {
 namespace {
@@ -205,19 +206,8 @@ TEST(Stride, EpisodesAreReproducibleAndDifferFromNoStride) {
   EXPECT_NE(t.fitness, a.fitness);
 }
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string log_without_wall(const fs::path& p) {
-  std::istringstream in(read(p));
-  std::string line, out;
-  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
-}
+using ::gaitlab::testing::log_without_wall;
+using ::gaitlab::testing::read;
 
 // Two tiny mirrored generations with a stride, at 1 and at 2 threads: identical run folders
 // (but wall time), and the stride in the resolved config.

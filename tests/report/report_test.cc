@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "apps/report/html.h"
+#include "tests/support/files.h"
 #include "tests/support/subprocess.h"
 #include "tests/support/tiny_evolution.h"
 
@@ -34,19 +35,8 @@ const std::string kHumanoid = std::string(GAITLAB_SOURCE_DIR) + "/robots/models/
 
 constexpr const char* kTinyConfig = ::gaitlab::testing::kTinyEvolutionConfig;
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string log_without_wall(const fs::path& p) {
-  std::istringstream in(read(p));
-  std::string line, out;
-  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
-}
+using ::gaitlab::testing::log_without_wall;
+using ::gaitlab::testing::read;
 
 int data_rows(const fs::path& dat) {
   std::istringstream in(read(dat));
