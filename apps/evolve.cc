@@ -79,8 +79,8 @@ struct Flags {
   gaitlab::TerrainParams terrain;
   std::vector<std::string> engine_options;
   gaitlab::report::ReporterOptions report;
-  bool help_config = false;
   bool no_report = false;
+  bool help_config = false;
   CLI::Option *robot_opt = nullptr, *backend_opt = nullptr, *config_opt = nullptr,
               *out_opt = nullptr, *generations_opt = nullptr, *threads_opt = nullptr,
               *seed_opt = nullptr, *resume_opt = nullptr;
@@ -181,10 +181,8 @@ int main(int argc, char** argv) {
       "backend (DIR/checkpoint.bin) and the config (DIR/config.toml) from it; --generations and "
       "--threads may change. --robot, --backend, --config, --seed and --terrain-* given with "
       "--resume must be the run's, and can be left out. --engine-option adds to the config's "
-      "[physics]. "
-      "Every config key with its default: evolve --help-config. A folder made before run folders "
-      "kept "
-      "robot.toml resumes with --robot given.");
+      "[physics]. Every config key with its default: evolve --help-config. A folder made before "
+      "run folders kept robot.toml resumes with --robot given.");
   Flags flags;
   add_run_options(app, flags);
   add_report_options(app, flags);

@@ -7,6 +7,18 @@ add_executable(evolution_bench evolution_bench.cc)
 target_link_libraries(evolution_bench PRIVATE gaitlab_evolution gaitlab_physics CLI11::CLI11)
 target_compile_definitions(evolution_bench PRIVATE GAITLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# optimizer_bench: gaitlab's optimizers against pagmo2's cmaes and xnes (benchmarks/OPTIMIZERS.md);
+# the one target that links pagmo.
+find_package(pagmo REQUIRED)
+add_executable(optimizer_bench optimizer_bench.cc)
+target_link_libraries(optimizer_bench PRIVATE gaitlab_evolution gaitlab_cli Pagmo::pagmo)
+# pagmo's algorithms hold Eigen matrices that libpagmo (built without sanitizers) allocates with
+# plain malloc and this program's inlined destructors free. Under AddressSanitizer Eigen stops
+# trusting glibc's malloc alignment and frees with its own aligned allocator, which reads before
+# such blocks (heap-buffer-overflow). glibc's malloc is 16-byte aligned on x86-64, all Eigen
+# wants without AVX (Debian's pagmo is built so), so say so in every build.
+target_compile_definitions(optimizer_bench PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+
 # bench-physics: the artefact study. The scenarios are a library shared with tests/bench; the
 # bare engine loops of the throughput scenario come from the registry (physics/bare_loop.h).
 add_library(gaitlab_scenarios scenarios.cc report.cc)

@@ -32,41 +32,191 @@ Schema<RunKeys> make_run_schema() {
   return s;
 }
 
-Schema<AlgorithmConfig> make_algorithm_schema() {
+// The names of [algorithm] name, and the keys of each algorithm's own (the rest apply to all).
+const std::vector<std::pair<std::string, Algorithm>> kAlgorithmNames = {
+    {"simple", Algorithm::kSimple},
+    {"sep-cmaes", Algorithm::kSepCmaes},
+    {"openai-es", Algorithm::kOpenAiEs}};
+const std::vector<std::string> kSimpleKeys = {"pool", "elite", "mutated", "sigma", "crossover"};
+const std::vector<std::string> kSepCmaesKeys = {"lambda",  "mu",      "step_size", "c_c",
+                                                "c_sigma", "d_sigma", "c_1",       "c_mu"};
+const std::vector<std::string> kOpenAiEsKeys = {"population",   "noise_sigma", "learning_rate",
+                                                "weight_decay", "adam_beta1",  "adam_beta2",
+                                                "adam_epsilon"};
+
+const std::vector<std::string>& own_keys(Algorithm a) {
+  switch (a) {
+    case Algorithm::kSepCmaes:
+      return kSepCmaesKeys;
+    case Algorithm::kOpenAiEs:
+      return kOpenAiEsKeys;
+    case Algorithm::kSimple:
+      break;
+  }
+  return kSimpleKeys;
+}
+
+// The keys of `owner` apply only with name = owner; else this says which keys the config's
+// name takes.
+Schema<AlgorithmConfig>::Rule only_with(Algorithm owner) {
+  return [owner](const AlgorithmConfig& a) -> std::string {
+    if (a.name == owner) return "";
+    std::string keys;
+    for (const std::string& k : own_keys(a.name)) keys += (keys.empty() ? "" : ", ") + k;
+    return "applies only with name = \"" + std::string(to_string(owner)) + "\"; name = \"" +
+           std::string(to_string(a.name)) + "\" takes " + keys +
+           " (and init_sigma, median_fraction, start_from)";
+  };
+}
+
+// A learning rate that may be -1, the default: "" when it is -1 or in its interval.
+std::string rate_check(double v, bool zero_ok, bool one_ok) {
+  if (v == -1.0) return "";
+  const bool ok = (zero_ok ? v >= 0.0 : v > 0.0) && (one_ok ? v <= 1.0 : v < 1.0);
+  if (ok) return "";
+  return std::string("must be -1 (the default) or in ") + (zero_ok ? "[0" : "(0") + ", 1" +
+         (one_ok ? "]" : ")");
+}
+
+void add_shared_keys(Schema<AlgorithmConfig>& s) {
   using A = AlgorithmConfig;
-  Schema<A> s("algorithm");
-  s.choice("name", &A::name,
-           std::vector<std::pair<std::string, Algorithm>>{{"simple", Algorithm::kSimple}},
-           "the optimizer: the seed paper's simple evolution algorithm");
+  s.choice("name", &A::name, kAlgorithmNames,
+           "the optimizer: \"simple\" (the seed paper's), \"sep-cmaes\" (Ros & Hansen 2008), "
+           "\"openai-es\" (Salimans et al. 2017)");
+  s.text("start_from", &A::start_from,
+         "a controller file to start from (relative to this file's folder); \"\" = none, "
+         "N(0, init_sigma)");
+}
+
+void add_simple_keys(Schema<AlgorithmConfig>& s) {
+  using A = AlgorithmConfig;
   s.integer(
-      "pool", [](A& a) -> int& { return a.simple.pool; }, 2, 100000, "genomes per generation");
+      "pool", [](A& a) -> int& { return a.simple.pool; }, 2, 100000,
+      "simple: genomes per generation");
   s.integer(
       "elite", [](A& a) -> int& { return a.simple.elite; }, 1, 100000,
-      "the best `elite` are copied over the worst `elite`");
+      "simple: the best `elite` are copied over the worst `elite`");
   s.integer(
       "mutated", [](A& a) -> int& { return a.simple.mutated; }, 0, 100000,
-      "the lowest-ranked `mutated` (the clones among them) get noise");
+      "simple: the lowest-ranked `mutated` (the clones among them) get noise");
   s.real(
       "sigma", [](A& a) -> double& { return a.simple.sigma; }, Range::at_least(0.0),
-      "standard deviation of the mutation noise, per weight");
-  s.real(
-      "init_sigma", [](A& a) -> double& { return a.simple.init_sigma; }, Range::at_least(0.0),
-      "standard deviation of the initial weights");
+      "simple: standard deviation of the mutation noise, per weight");
+  FieldSpec init = spec("init_sigma", FieldKind::kReal,
+                        "standard deviation of the initial weights (simple: of the pool; the ES "
+                        "optimizers: of the initial mean)");
+  init.range = Range::at_least(0.0);
+  s.field(
+      init, [](const A& a) { return Value{a.simple.init_sigma}; },
+      [](A& a, const Value& v) {
+        const double x = std::get<double>(v.v);
+        a.simple.init_sigma = a.sep_cmaes.init_sigma = a.openai_es.init_sigma = x;
+      });
   s.flag(
       "crossover", [](A& a) -> bool& { return a.simple.crossover; },
-      "clones become uniform-crossover children of two elite genomes");
+      "simple: clones become uniform-crossover children of two elite genomes");
   FieldSpec median = spec("median_fraction", FieldKind::kReal,
                           "the reported per-weight median is over this top fraction");
   median.range = {0.0, 1.0, true, false};
   s.field(
       median, [](const A& a) { return Value{a.simple.median_fraction}; },
-      [](A& a, const Value& v) { a.simple.median_fraction = std::get<double>(v.v); });
+      [](A& a, const Value& v) {
+        const double x = std::get<double>(v.v);
+        a.simple.median_fraction = a.sep_cmaes.median_fraction = a.openai_es.median_fraction = x;
+      });
   s.rule({"elite", "pool"}, [](const A& a) {
     return a.simple.elite <= a.simple.pool / 2 ? "" : std::string("must be at most pool / 2");
   });
   s.rule({"mutated", "pool"}, [](const A& a) {
     return a.simple.mutated <= a.simple.pool ? "" : std::string("must be at most pool");
   });
+  s.only_if(kSimpleKeys, only_with(Algorithm::kSimple));
+}
+
+void add_sep_cmaes_keys(Schema<AlgorithmConfig>& s) {
+  using A = AlgorithmConfig;
+  s.integer(
+      "lambda", [](A& a) -> int& { return a.sep_cmaes.lambda; }, 0, 100000,
+      "sep-cmaes: samples per generation; 0 = 4 + floor(3 ln n) (28 for 3948 weights)");
+  s.integer(
+      "mu", [](A& a) -> int& { return a.sep_cmaes.mu; }, 0, 100000,
+      "sep-cmaes: parents, the best mu recombined with log weights; 0 = floor(lambda / 2)");
+  s.real(
+      "step_size", [](A& a) -> double& { return a.sep_cmaes.step_size; }, Range::positive(),
+      "sep-cmaes: the initial step size sigma, per weight (gaitlab's choice: simple's sigma)");
+  const auto rate = [&s](const char* key, double SepCmaesParams::*m, const char* doc) {
+    s.real(
+        key, [m](A& a) -> double& { return a.sep_cmaes.*m; }, Range::at_least(-1.0), doc);
+  };
+  rate("c_c", &SepCmaesParams::c_c,
+       "sep-cmaes: cumulation of the C path, in (0, 1]; -1 = 4 / (n + 4)");
+  rate("c_sigma", &SepCmaesParams::c_sigma,
+       "sep-cmaes: cumulation of the sigma path, in (0, 1); -1 = (mu_eff + 2) / (n + mu_eff + 3)");
+  rate("d_sigma", &SepCmaesParams::d_sigma,
+       "sep-cmaes: damping of sigma, > 0; -1 = 1 + 2 max(0, sqrt((mu_eff - 1) / (n + 1)) - 1) + "
+       "c_sigma");
+  rate("c_1", &SepCmaesParams::c_1,
+       "sep-cmaes: rank-one rate, in [0, 1]; -1 = (n + 2) / 3 c_cov / mu_eff (sep_cmaes.h)");
+  rate("c_mu", &SepCmaesParams::c_mu,
+       "sep-cmaes: rank-mu rate, in [0, 1], c_1 + c_mu <= 1; -1 = (n + 2) / 3 c_cov (1 - 1 / "
+       "mu_eff)");
+  s.rule({"mu", "lambda"}, [](const A& a) {
+    const SepCmaesParams& p = a.sep_cmaes;
+    if (p.lambda == 1) return std::string("must be 0 (the default) or at least 2");
+    return p.lambda == 0 || p.mu <= p.lambda ? "" : std::string("must be at most lambda");
+  });
+  s.rule({"c_c"}, [](const A& a) { return rate_check(a.sep_cmaes.c_c, false, true); });
+  s.rule({"c_sigma"}, [](const A& a) { return rate_check(a.sep_cmaes.c_sigma, false, false); });
+  s.rule({"d_sigma"}, [](const A& a) {
+    const double d = a.sep_cmaes.d_sigma;
+    return d == -1.0 || d > 0.0 ? "" : std::string("must be -1 (the default) or > 0");
+  });
+  s.rule({"c_1"}, [](const A& a) { return rate_check(a.sep_cmaes.c_1, true, true); });
+  s.rule({"c_mu"}, [](const A& a) { return rate_check(a.sep_cmaes.c_mu, true, true); });
+  s.rule({"c_mu", "c_1"}, [](const A& a) {
+    const SepCmaesParams& p = a.sep_cmaes;
+    return p.c_1 == -1.0 || p.c_mu == -1.0 || p.c_1 + p.c_mu <= 1.0
+               ? ""
+               : std::string("c_1 + c_mu must be at most 1");
+  });
+  s.only_if(kSepCmaesKeys, only_with(Algorithm::kSepCmaes));
+}
+
+void add_openai_es_keys(Schema<AlgorithmConfig>& s) {
+  using A = AlgorithmConfig;
+  s.integer(
+      "population", [](A& a) -> int& { return a.openai_es.population; }, 2, 100000,
+      "openai-es: samples per generation, even: population / 2 antithetic pairs");
+  s.real(
+      "noise_sigma", [](A& a) -> double& { return a.openai_es.sigma; }, Range::positive(),
+      "openai-es: standard deviation of the perturbations, fixed (the paper's 0.02)");
+  s.real(
+      "learning_rate", [](A& a) -> double& { return a.openai_es.learning_rate; },
+      Range::at_least(0.0), "openai-es: Adam's step size (the paper's 0.01)");
+  s.real(
+      "weight_decay", [](A& a) -> double& { return a.openai_es.weight_decay; },
+      Range::at_least(0.0), "openai-es: L2 coefficient (the paper's 0.005)");
+  s.real(
+      "adam_beta1", [](A& a) -> double& { return a.openai_es.beta1; }, {0.0, 1.0, false, true},
+      "openai-es: Adam's first-moment decay");
+  s.real(
+      "adam_beta2", [](A& a) -> double& { return a.openai_es.beta2; }, {0.0, 1.0, false, true},
+      "openai-es: Adam's second-moment decay");
+  s.real(
+      "adam_epsilon", [](A& a) -> double& { return a.openai_es.epsilon; }, Range::positive(),
+      "openai-es: Adam's epsilon");
+  s.rule({"population"}, [](const A& a) {
+    return a.openai_es.population % 2 == 0 ? "" : std::string("must be even (antithetic pairs)");
+  });
+  s.only_if(kOpenAiEsKeys, only_with(Algorithm::kOpenAiEs));
+}
+
+Schema<AlgorithmConfig> make_algorithm_schema() {
+  Schema<AlgorithmConfig> s("algorithm");
+  add_shared_keys(s);
+  add_simple_keys(s);
+  add_sep_cmaes_keys(s);
+  add_openai_es_keys(s);
   return s;
 }
 
@@ -329,6 +479,10 @@ std::string_view to_string(Algorithm algorithm) {
   switch (algorithm) {
     case Algorithm::kSimple:
       return "simple";
+    case Algorithm::kSepCmaes:
+      return "sep-cmaes";
+    case Algorithm::kOpenAiEs:
+      return "openai-es";
   }
   return "?";
 }
@@ -490,10 +644,14 @@ std::string describe_config() {
 }
 
 std::unique_ptr<Optimizer> make_optimizer(const AlgorithmConfig& config, int dimension,
-                                          std::uint64_t seed) {
+                                          std::uint64_t seed, std::span<const double> start) {
   switch (config.name) {
     case Algorithm::kSimple:
-      return std::make_unique<SimpleEvolution>(config.simple, dimension, seed);
+      return std::make_unique<SimpleEvolution>(config.simple, dimension, seed, start);
+    case Algorithm::kSepCmaes:
+      return std::make_unique<SepCmaes>(config.sep_cmaes, dimension, seed, start);
+    case Algorithm::kOpenAiEs:
+      return std::make_unique<OpenAiEs>(config.openai_es, dimension, seed, start);
   }
   throw ConfigError("unknown algorithm");
 }

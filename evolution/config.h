@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -26,7 +27,9 @@
 
 #include "control/controller.h"
 #include "control/episode.h"
+#include "evolution/openai_es.h"
 #include "evolution/optimizer.h"
+#include "evolution/sep_cmaes.h"
 #include "evolution/simple_evolution.h"
 #include "physics/settings.h"
 #include "robots/description.h"
@@ -40,12 +43,24 @@ class ConfigError : public Error {
   using Error::Error;
 };
 
-enum class Algorithm { kSimple };
-std::string_view to_string(Algorithm algorithm);  // "simple"
+enum class Algorithm { kSimple, kSepCmaes, kOpenAiEs };
+std::string_view to_string(Algorithm algorithm);  // "simple", "sep-cmaes", "openai-es"
 
+// [algorithm]: the optimizer and its parameters. Each algorithm's own keys apply only with its
+// name (a config for one written with another's keys is refused, naming the key); init_sigma,
+// median_fraction and start_from apply to all (the schema sets init_sigma and median_fraction
+// in all three params).
 struct AlgorithmConfig {
   Algorithm name = Algorithm::kSimple;
   SimpleEvolutionParams simple;
+  SepCmaesParams sep_cmaes;
+  OpenAiEsParams openai_es;
+  // A controller file (control/controller_file.h) whose weights start the search: simple's
+  // pool member 0 and the centre of the rest, the ES optimizers' initial mean. Relative to
+  // the config file's folder; kept as written, so that the resolved config and its hash stay
+  // the same on --resume (which restores the optimizer from the checkpoint and does not read
+  // the file again). "" = none: the optimizer's own N(0, init_sigma).
+  std::string start_from;
 };
 
 // The walk stage's progress term: the paper's least x, or the centre of mass's advance while
@@ -165,8 +180,9 @@ std::uint64_t config_hash(const EvolutionConfig& config);
 // Every table's keys with their defaults and documentation (evolve --help-config).
 std::string describe_config();
 
-// A new optimizer for the configured algorithm.
+// A new optimizer for the configured algorithm; `start`: the start genome (dimension
+// weights), or empty for none. Throws std::invalid_argument if the parameters cannot work.
 std::unique_ptr<Optimizer> make_optimizer(const AlgorithmConfig& config, int dimension,
-                                          std::uint64_t seed);
+                                          std::uint64_t seed, std::span<const double> start = {});
 
 }  // namespace gaitlab

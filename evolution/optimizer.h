@@ -1,7 +1,15 @@
 // The optimizer interface, ask/tell style (as in CMA-ES's and Nevergrad's APIs): the optimizer
 // proposes a population of genomes, is told their fitness, and keeps all of its own state,
 // which it can write into a checkpoint and restore bit-exactly. Evaluation knows nothing about
-// the algorithm, so CMA-ES or OpenAI-ES can be added as another subclass without touching it.
+// the algorithm. The optimizers: the seed paper's simple algorithm (simple_evolution.h),
+// sep-CMA-ES (sep_cmaes.h) and OpenAI-ES (openai_es.h); evolution/config.h makes one from the
+// config's [algorithm].
+//
+// What every one of them promises: each random number comes from a generator seeded by
+// derive_seed(run seed, stream, generation, index) (util/random.h), so what genome i of
+// generation g is depends neither on the thread count nor on the order of evaluation; tell()
+// depends only on the fitness values in ask()'s order; save_state then load_state continues
+// bit for bit as if never stopped.
 #pragma once
 
 #include <cstdint>
@@ -41,6 +49,10 @@ class Optimizer {
   virtual const Genome& best() const = 0;
   virtual double best_fitness() const = 0;
   virtual const Genome& median() const = 0;
+  // The centre of the search distribution, the genome the next generation is sampled around
+  // (sep-CMA-ES's mean m, OpenAI-ES's theta), for the optimizers that have one; nullptr for
+  // those that do not (simple: a pool has no centre). Valid after the first tell() as well.
+  virtual const Genome* mean() const { return nullptr; }
 
   // Everything needed to continue exactly as if never stopped.
   virtual void save_state(ByteWriter& out) const = 0;
@@ -59,5 +71,40 @@ int top_count(int pool, double fraction);
 // For each weight, the median of that weight over `genomes` (the middle value, or the mean of
 // the two middle values for an even count). A new genome, not necessarily one of them.
 Genome per_weight_median(std::span<const Genome> genomes);
+// The same over genomes[which[0]], genomes[which[1]], ..., into `out` (resized to the genomes'
+// length), with `column` as scratch space: no allocation once both have their size.
+void per_weight_median(std::span<const Genome> genomes, std::span<const int> which, Genome& out,
+                       std::vector<double>& column);
+
+// Throws std::invalid_argument unless `start` is empty (no start genome) or has `dimension`
+// weights, all finite.
+void check_start(std::span<const double> start, int dimension);
+
+// The reports every optimizer gives of the generation it was told last (Optimizer::best,
+// best_fitness, median), and their part of its saved state.
+class GenerationReport {
+ public:
+  // From the generation's genomes, their fitness and `order` = rank_order(fitness): the best
+  // genome, its fitness (NaN as -infinity), the per-weight median of the top
+  // top_count(genomes, median_fraction).
+  void update(std::span<const Genome> genomes, std::span<const double> fitness,
+              std::span<const int> order, double median_fraction);
+
+  bool valid() const { return valid_; }
+  const Genome& best() const { return best_; }
+  double best_fitness() const { return best_fitness_; }
+  const Genome& median() const { return median_; }
+
+  void save(ByteWriter& out) const;
+  // Throws CheckpointError "WHAT: ..." if the reported genomes do not have `dimension` weights.
+  void load(ByteReader& in, int dimension, std::string_view what);
+
+ private:
+  bool valid_ = false;
+  Genome best_;
+  double best_fitness_ = 0.0;
+  Genome median_;
+  std::vector<double> column_;  // scratch for the median
+};
 
 }  // namespace gaitlab

@@ -18,6 +18,7 @@
 #include "evolution/run_folder.h"
 #include "evolution/run_inputs.h"
 #include "evolution/run_progress.h"
+#include "evolution/start_genome.h"
 
 namespace gaitlab {
 
@@ -28,6 +29,14 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// A new run's start genome ([algorithm] start_from, relative to the config file's folder). A
+// resumed run restores its optimizer from the checkpoint and does not read the file again.
+Genome start_genome(const RunInputs& in, const RunOptions& options) {
+  if (in.checkpoint) return {};
+  const fs::path config_dir = options.config ? options.config->parent_path() : fs::path();
+  return read_start_genome(in.config.algorithm, in.config.network, config_dir, in.robot);
 }
 
 // One generation evolved: its log record and its per-weight median genome.
@@ -79,8 +88,8 @@ EvolutionRun::EvolutionRun(RunInputs inputs, const RunOptions& options,
       in_(std::move(inputs)),
       spec_(in_.config.network),
       evaluator_(in_.robot, in_.backend, in_.config, in_.config.threads),
-      optimizer_(
-          make_optimizer(in_.config.algorithm, evaluator_.parameter_count(), in_.config.seed)),
+      optimizer_(make_optimizer(in_.config.algorithm, evaluator_.parameter_count(), in_.config.seed,
+                                start_genome(in_, options))),
       total_(in_.config.generations),
       progress_(out, options.live, total_) {
   in_.config.threads = evaluator_.threads();
@@ -159,6 +168,9 @@ Generation EvolutionRun::evolve(int g) {
 void EvolutionRun::write(Generation& generation) {
   save_controller(in_.folder.dir() / "best.controller.toml", optimizer_->best());
   save_controller(in_.folder.dir() / "median.controller.toml", generation.median);
+  if (const Genome* mean = optimizer_->mean()) {
+    save_controller(in_.folder.dir() / "mean.controller.toml", *mean);
+  }
   generation.record.wall_s = wall_before_ + seconds_since(session_start_);
   in_.folder.append(generation.record);
   save_checkpoint(generation.record.generation + 1, generation.record.wall_s);

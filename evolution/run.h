@@ -13,6 +13,8 @@
 //                              failed: episodes of the generation that blew up the physics)
 //   best.controller.toml       the best genome of the last generation
 //   median.controller.toml     the per-weight median of that generation's top 15%
+//   mean.controller.toml       sep-CMA-ES and OpenAI-ES only: the search distribution's mean
+//                              after that generation (Optimizer::mean), the centre of the next
 //   checkpoint.bin             evolution/checkpoint.h, after every generation; it also records
 //                              the backend, and the robot's name and hash
 // (The evolve program adds fitness.*, best.gif and report.html through a RunObserver:

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <numeric>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -11,36 +9,6 @@
 #include "util/random.h"
 
 namespace gaitlab {
-
-std::vector<int> rank_order(std::span<const double> fitness) {
-  std::vector<int> order(fitness.size());
-  std::iota(order.begin(), order.end(), 0);
-  auto key = [&](int i) {
-    const double f = fitness[i];
-    return std::isnan(f) ? -std::numeric_limits<double>::infinity() : f;
-  };
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key(a) > key(b); });
-  return order;
-}
-
-int top_count(int pool, double fraction) {
-  const long n = std::lround(fraction * pool);
-  return static_cast<int>(std::clamp<long>(n, 1, pool));
-}
-
-Genome per_weight_median(std::span<const Genome> genomes) {
-  if (genomes.empty()) return {};
-  const std::size_t dim = genomes.front().size();
-  const std::size_t n = genomes.size();
-  Genome out(dim);
-  std::vector<double> column(n);
-  for (std::size_t w = 0; w < dim; ++w) {
-    for (std::size_t g = 0; g < n; ++g) column[g] = genomes[g][w];
-    std::sort(column.begin(), column.end());
-    out[w] = n % 2 == 1 ? column[n / 2] : 0.5 * (column[n / 2 - 1] + column[n / 2]);
-  }
-  return out;
-}
 
 void validate(const SimpleEvolutionParams& p) {
   auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
@@ -65,14 +33,20 @@ void validate(const SimpleEvolutionParams& p) {
 }
 
 SimpleEvolution::SimpleEvolution(const SimpleEvolutionParams& params, int dimension,
-                                 std::uint64_t seed)
+                                 std::uint64_t seed, std::span<const double> start)
     : params_(params), dimension_(dimension), seed_(seed) {
   validate(params_);
   if (dimension < 1) throw std::invalid_argument("genome dimension must be at least 1");
+  check_start(start, dimension);
   population_.assign(params_.pool, Genome(dimension_));
   for (int i = 0; i < params_.pool; ++i) {
     std::mt19937_64 rng(derive_seed(seed_, SeedStream::kInitial, 0, i));
-    fill_gaussian(rng, params_.init_sigma, population_[i]);
+    if (start.empty()) {
+      fill_gaussian(rng, params_.init_sigma, population_[i]);
+    } else {
+      std::copy(start.begin(), start.end(), population_[i].begin());
+      if (i > 0) add_gaussian(rng, params_.init_sigma, population_[i]);
+    }
   }
 }
 
@@ -83,16 +57,9 @@ void SimpleEvolution::tell(std::span<const double> fitness) {
                                 std::to_string(fitness.size()));
   }
   const std::vector<int> order = rank_order(fitness);
+  report_.update(population_, fitness, order, params_.median_fraction);
   std::vector<Genome> ranked(pool);
   for (int r = 0; r < pool; ++r) ranked[r] = std::move(population_[order[r]]);
-
-  // Reports on the generation just evaluated.
-  best_ = ranked[0];
-  best_fitness_ =
-      std::isnan(fitness[order[0]]) ? -std::numeric_limits<double>::infinity() : fitness[order[0]];
-  median_ = per_weight_median(
-      std::span<const Genome>(ranked.data(), top_count(pool, params_.median_fraction)));
-  has_report_ = true;
 
   // The best `elite` replace the worst `elite`; then the lowest `mutated` get noise.
   std::vector<Genome> next = ranked;
@@ -135,10 +102,7 @@ void SimpleEvolution::save_state(ByteWriter& out) const {
   out.u64(seed_);
   out.i64(generation_);
   for (const Genome& g : population_) out.f64s(g);
-  out.u32(has_report_ ? 1 : 0);
-  out.f64s(best_);
-  out.f64(best_fitness_);
-  out.f64s(median_);
+  report_.save(out);
 }
 
 void SimpleEvolution::load_state(ByteReader& in) {
@@ -174,20 +138,9 @@ void SimpleEvolution::load_state(ByteReader& in) {
     g = in.f64s();
     if (static_cast<int>(g.size()) != dimension_) fail("a genome has the wrong length");
   }
-  const bool has_report = in.u32() != 0;
-  Genome best = in.f64s();
-  const double best_fitness = in.f64();
-  Genome median = in.f64s();
-  if (has_report && (static_cast<int>(best.size()) != dimension_ ||
-                     static_cast<int>(median.size()) != dimension_)) {
-    fail("the reported genomes have the wrong length");
-  }
+  report_.load(in, dimension_, "simple evolution state");
   generation_ = static_cast<int>(generation);
   population_ = std::move(population);
-  has_report_ = has_report;
-  best_ = std::move(best);
-  best_fitness_ = best_fitness;
-  median_ = std::move(median);
 }
 
 }  // namespace gaitlab

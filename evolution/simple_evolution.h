@@ -13,6 +13,10 @@
 // chosen uniformly at random; each weight is A's or B's with probability 1/2. The child is then
 // mutated like every genome of the lowest 50. With elite = 1 there is no partner: a plain copy.
 //
+// A start genome (`[algorithm] start_from`, a controller file) replaces the zero of the initial
+// pool: genome 0 is the start genome itself, genome i > 0 the start genome plus
+// N(0, init_sigma) in every weight, so the pool begins around it with the start kept intact.
+//
 // Randomness: the noise (and crossover choices) of new-pool index i made at generation g come
 // from std::mt19937_64(derive_seed(seed, kMutation, g, i)); initial genome i from
 // derive_seed(seed, kInitial, 0, i). Nothing else is random, so the optimizer's "RNG state" is
@@ -45,17 +49,19 @@ void validate(const SimpleEvolutionParams& params);
 
 class SimpleEvolution final : public Optimizer {
  public:
-  SimpleEvolution(const SimpleEvolutionParams& params, int dimension, std::uint64_t seed);
+  // `start`: the start genome (dimension weights), or empty for none.
+  SimpleEvolution(const SimpleEvolutionParams& params, int dimension, std::uint64_t seed,
+                  std::span<const double> start = {});
 
   std::string_view name() const override { return "simple"; }
   int dimension() const override { return dimension_; }
   int generation() const override { return generation_; }
   const std::vector<Genome>& ask() const override { return population_; }
   void tell(std::span<const double> fitness) override;
-  bool has_report() const override { return has_report_; }
-  const Genome& best() const override { return best_; }
-  double best_fitness() const override { return best_fitness_; }
-  const Genome& median() const override { return median_; }
+  bool has_report() const override { return report_.valid(); }
+  const Genome& best() const override { return report_.best(); }
+  double best_fitness() const override { return report_.best_fitness(); }
+  const Genome& median() const override { return report_.median(); }
   void save_state(ByteWriter& out) const override;
   void load_state(ByteReader& in) override;
 
@@ -67,10 +73,7 @@ class SimpleEvolution final : public Optimizer {
   std::uint64_t seed_ = 0;
   int generation_ = 0;
   std::vector<Genome> population_;
-  bool has_report_ = false;
-  Genome best_;
-  double best_fitness_ = 0.0;
-  Genome median_;
+  GenerationReport report_;
 };
 
 }  // namespace gaitlab

@@ -125,6 +125,8 @@ std::string expected_text(const FieldSpec& s) {
     case FieldKind::kIndexedReals:
       return "an array of " + size_text(s) + "[integer" + integer_range_text(s) + ", number" +
              range_text(s.range) + "] pairs";
+    case FieldKind::kText:
+      return "a string";
   }
   return "";
 }
@@ -239,6 +241,9 @@ Value SchemaBase::check(const Setting& setting, std::string_view context) const 
     case FieldKind::kFlag:
       if (std::holds_alternative<bool>(v.v)) checked = v;
       break;
+    case FieldKind::kText:
+      if (std::holds_alternative<std::string>(v.v)) checked = v;
+      break;
     case FieldKind::kChoice:
       checked = choice_value(*spec, v);
       break;
@@ -270,18 +275,19 @@ std::string SchemaBase::describe(std::string_view key_prefix) const {
   return out;
 }
 
-std::string SchemaBase::write_values(std::span<const Value> values) const {
+std::string SchemaBase::write_values(std::span<const Value> values,
+                                     const std::vector<bool>& used) const {
   std::string out;
   for (std::size_t i = 0; i < values.size(); ++i) {
-    out += specs_[i].key + " = " + to_toml_text(values[i]) + "\n";
+    if (used[i]) out += specs_[i].key + " = " + to_toml_text(values[i]) + "\n";
   }
   return out;
 }
 
 void SchemaBase::hash_values(Fnv1a& hash, std::span<const Value> values,
-                             std::span<const Value> defaults) const {
+                             std::span<const Value> defaults, const std::vector<bool>& used) const {
   for (std::size_t i = 0; i < values.size(); ++i) {
-    if (values[i] == defaults[i]) continue;
+    if (!used[i] || values[i] == defaults[i]) continue;
     hash.str(specs_[i].key);
     hash_value(hash, values[i]);
   }

@@ -15,6 +15,7 @@
 #include <functional>
 #include <limits>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -42,6 +43,7 @@ enum class FieldKind {
   kRealPairs,     // an array of [a, b] pairs of numbers
   kIndexedReals,  // an array of [integer, number] pairs
   kChoiceArray,   // an array of names, each one of a few, none twice
+  kText,          // a string (a path, a name)
 };
 
 // The values a number may take: [lo, hi], either end open, and whether +-inf may be given.
@@ -111,11 +113,11 @@ class SchemaBase {
 
  protected:
   void add_spec(FieldSpec spec);
-  // Writes "key = value" lines from the fields' current values.
-  std::string write_values(std::span<const Value> values) const;
-  // FNV-1a over the (key, value) of every field whose value differs from its default.
-  void hash_values(Fnv1a& hash, std::span<const Value> values,
-                   std::span<const Value> defaults) const;
+  // Writes "key = value" lines from the fields' current values, of the fields marked in `used`.
+  std::string write_values(std::span<const Value> values, const std::vector<bool>& used) const;
+  // FNV-1a over the (key, value) of every used field whose value differs from its default.
+  void hash_values(Fnv1a& hash, std::span<const Value> values, std::span<const Value> defaults,
+                   const std::vector<bool>& used) const;
   [[noreturn]] void fail(std::string_view where, std::string_view context, std::string_view key,
                          const std::string& message) const;
 
@@ -163,6 +165,13 @@ class Schema : public SchemaBase {
         [at](T& t, const Value& v) { at(t) = static_cast<M>(std::get<std::int64_t>(v.v)); });
   }
   template <class At>
+  Schema& text(std::string key, At at, std::string doc) {
+    return field(
+        spec(std::move(key), FieldKind::kText, std::move(doc)),
+        [at](const T& t) { return Value{std::string(at(mut(t)))}; },
+        [at](T& t, const Value& v) { at(t) = std::get<std::string>(v.v); });
+  }
+  template <class At>
   Schema& flag(std::string key, At at, std::string doc) {
     return field(
         spec(std::move(key), FieldKind::kFlag, std::move(doc)),
@@ -201,6 +210,9 @@ class Schema : public SchemaBase {
   Schema& flag(std::string key, bool T::*m, std::string doc) {
     return flag(std::move(key), member(m), std::move(doc));
   }
+  Schema& text(std::string key, std::string T::*m, std::string doc) {
+    return text(std::move(key), member(m), std::move(doc));
+  }
   template <class E>
   Schema& choice(std::string key, E T::*m, std::vector<std::pair<std::string, E>> names,
                  std::string doc) {
@@ -210,12 +222,29 @@ class Schema : public SchemaBase {
     rules_.push_back({std::move(keys), std::move(check)});
     return *this;
   }
+  // The fields `keys` apply only when `applies(t)` returns "" (an algorithm's own parameters,
+  // with that algorithm only); otherwise it says why not, and a setting of any of them is the
+  // error "KEY: why", whatever its value. Fields that do not apply keep their defaults and are
+  // left out of to_toml, settings and hash, so a config says only what it uses.
+  Schema& only_if(std::vector<std::string> keys, Rule applies) {
+    for (const std::string& k : keys) {
+      if (find(k) == nullptr) throw std::logic_error("only_if: no field '" + k + "'");
+    }
+    conditions_.push_back({std::move(keys), std::move(applies)});
+    return *this;
+  }
 
   // Applies `settings` (every key one of this schema's) to `target` in order, then the rules.
   void apply(T& target, std::span<const Setting> settings, std::string_view context) const {
     for (const Setting& s : settings) {
       const Value v = check(s, context);
       sets_[index_of(s.key)](target, v);
+    }
+    // After every setting, so that the order of the keys in a file does not matter.
+    for (const Setting& s : settings) {
+      if (const std::string why = why_not_applied(target, s.key); !why.empty()) {
+        fail(s.where, context, s.key, why);
+      }
     }
     for (const auto& [keys, check_rule] : rules_) {
       const std::string why = check_rule(target);
@@ -234,15 +263,18 @@ class Schema : public SchemaBase {
   std::vector<Setting> settings(const T& t, std::string_view where = "") const {
     std::vector<Setting> out;
     const std::vector<Value> v = values(t);
+    const std::vector<bool> used = applying(t);
     for (std::size_t i = 0; i < v.size(); ++i) {
-      out.push_back({fields()[i].key, v[i], std::string(where)});
+      if (used[i]) out.push_back({fields()[i].key, v[i], std::string(where)});
     }
     return out;
   }
-  // "key = value" lines, one per field, in the order of definition.
-  std::string to_toml(const T& t) const { return write_values(values(t)); }
-  // Feeds the fields that differ from a default-constructed T into `hash`.
-  void hash(Fnv1a& hash, const T& t) const { hash_values(hash, values(t), values(T{})); }
+  // "key = value" lines, one per field that applies, in the order of definition.
+  std::string to_toml(const T& t) const { return write_values(values(t), applying(t)); }
+  // Feeds the fields that apply and differ from a default-constructed T into `hash`.
+  void hash(Fnv1a& hash, const T& t) const {
+    hash_values(hash, values(t), values(T{}), applying(t));
+  }
   std::vector<Value> defaults() const override { return values(T{}); }
 
  private:
@@ -258,6 +290,21 @@ class Schema : public SchemaBase {
     for (const Get& g : gets_) out.push_back(g(t));
     return out;
   }
+  // "" when the field `key` applies to `t`, else why not (the first condition that fails).
+  std::string why_not_applied(const T& t, std::string_view key) const {
+    for (const auto& [keys, applies] : conditions_) {
+      for (const std::string& k : keys) {
+        if (k != key) continue;
+        if (std::string why = applies(t); !why.empty()) return why;
+      }
+    }
+    return "";
+  }
+  std::vector<bool> applying(const T& t) const {
+    std::vector<bool> out;
+    for (const FieldSpec& f : fields()) out.push_back(why_not_applied(t, f.key).empty());
+    return out;
+  }
   std::size_t index_of(std::string_view key) const {
     const auto f = fields();
     for (std::size_t i = 0; i < f.size(); ++i) {
@@ -269,6 +316,7 @@ class Schema : public SchemaBase {
   std::vector<Get> gets_;
   std::vector<Set> sets_;
   std::vector<std::pair<std::vector<std::string>, Rule>> rules_;
+  std::vector<std::pair<std::vector<std::string>, Rule>> conditions_;
 };
 
 }  // namespace gaitlab

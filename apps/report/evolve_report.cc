@@ -85,6 +85,22 @@ std::string duration_text(double seconds) {
   return o.str();
 }
 
+// "simple, pool 60", "sep-cmaes, lambda 28", "openai-es, population 60": the algorithm and
+// its samples per generation.
+std::string algorithm_text(const AlgorithmConfig& a) {
+  const std::string name(to_string(a.name));
+  switch (a.name) {
+    case Algorithm::kSepCmaes:
+      return name + ", lambda " +
+             (a.sep_cmaes.lambda == 0 ? "4 + floor(3 ln n)" : std::to_string(a.sep_cmaes.lambda));
+    case Algorithm::kOpenAiEs:
+      return name + ", population " + std::to_string(a.openai_es.population);
+    case Algorithm::kSimple:
+      break;
+  }
+  return name + ", pool " + std::to_string(a.simple.pool);
+}
+
 std::string temporary(const fs::path& path) {
   return path.string() + ".tmp." + std::to_string(::getpid());
 }
@@ -288,8 +304,7 @@ void write_run_report(const RunFacts& run, const std::vector<GenerationRow>& row
   network += ", " + std::string(to_string(c.network.activation)) + ", features " +
              std::string(to_string(c.network.features)) + (c.network.mirrored ? ", mirrored" : "");
   fact("Network", network);
-  fact("Algorithm", std::string(to_string(c.algorithm.name)) + ", pool " +
-                        std::to_string(c.algorithm.simple.pool));
+  fact("Algorithm", algorithm_text(c.algorithm));
   fact("Episodes", cell(c.episode.seconds, 1) + " s simulated each, " +
                        std::to_string(c.episode.episodes) + " per genome");
   fact("Stages", "stand for generations 0-" + std::to_string(c.fitness.stand_generations - 1) +

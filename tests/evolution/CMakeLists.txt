@@ -3,6 +3,7 @@ add_executable(evolution_test
   config_test.cc
   curriculum_test.cc
   evaluator_test.cc
+  es_optimizers_test.cc
   evolve_test.cc
   fitness_test.cc
   optimizer_test.cc

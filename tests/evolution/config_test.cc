@@ -166,9 +166,11 @@ TEST(Config, HashIsOfTheValues) {
 // Every key of every table is documented with its default.
 TEST(Config, DescribeListsEveryKeyWithItsDefault) {
   const std::string doc = describe_config();
-  for (const char* line : {"seed = 1  # ", "pool = 60  # ", "substeps = 8  # ",
-                           "ode.solver = \"worldstep\"  # ", "box2d.velocity_iterations = 8  # ",
-                           "bullet.solver_iterations = 10  # ", "aggregate = \"mean\"  # "}) {
+  for (const char* line :
+       {"seed = 1  # ", "pool = 60  # ", "substeps = 8  # ", "name = \"simple\"  # ",
+        "lambda = 0  # ", "noise_sigma = 0.02  # ", "start_from = \"\"  # ",
+        "ode.solver = \"worldstep\"  # ", "box2d.velocity_iterations = 8  # ",
+        "bullet.solver_iterations = 10  # ", "aggregate = \"mean\"  # "}) {
     EXPECT_NE(doc.find(line), std::string::npos) << line;
   }
 }
@@ -186,6 +188,144 @@ TEST(Config, HashIgnoresGenerationsAndThreadsOnly) {
   EXPECT_NE(config_hash(a), config_hash(b));
 }
 
+TEST(Config, ReadsEachAlgorithmsKeys) {
+  const EvolutionConfig cma = parse_config(R"([algorithm]
+name = "sep-cmaes"
+lambda = 40
+mu = 10
+step_size = 0.2
+c_c = 0.1
+c_sigma = 0.2
+d_sigma = 2
+c_1 = 0.01
+c_mu = 0.3
+init_sigma = 0.05
+median_fraction = 0.5
+start_from = "best.controller.toml"
+)",
+                                           "cma.toml");
+  EXPECT_EQ(cma.algorithm.name, Algorithm::kSepCmaes);
+  const SepCmaesParams& p = cma.algorithm.sep_cmaes;
+  EXPECT_EQ(p.lambda, 40);
+  EXPECT_EQ(p.mu, 10);
+  EXPECT_EQ(p.step_size, 0.2);
+  EXPECT_EQ(p.c_c, 0.1);
+  EXPECT_EQ(p.c_sigma, 0.2);
+  EXPECT_EQ(p.d_sigma, 2.0);
+  EXPECT_EQ(p.c_1, 0.01);
+  EXPECT_EQ(p.c_mu, 0.3);
+  EXPECT_EQ(p.init_sigma, 0.05);
+  EXPECT_EQ(p.median_fraction, 0.5);
+  EXPECT_EQ(cma.algorithm.start_from, "best.controller.toml");
+
+  const EvolutionConfig es = parse_config(R"([algorithm]
+name = "openai-es"
+population = 100
+noise_sigma = 0.05
+learning_rate = 0.02
+weight_decay = 0.0
+adam_beta1 = 0.8
+adam_beta2 = 0.99
+adam_epsilon = 1e-6
+init_sigma = 0.2
+)",
+                                          "es.toml");
+  const OpenAiEsParams& q = es.algorithm.openai_es;
+  EXPECT_EQ(es.algorithm.name, Algorithm::kOpenAiEs);
+  EXPECT_EQ(q.population, 100);
+  EXPECT_EQ(q.sigma, 0.05);
+  EXPECT_EQ(q.learning_rate, 0.02);
+  EXPECT_EQ(q.weight_decay, 0.0);
+  EXPECT_EQ(q.beta1, 0.8);
+  EXPECT_EQ(q.beta2, 0.99);
+  EXPECT_EQ(q.epsilon, 1e-6);
+  EXPECT_EQ(q.init_sigma, 0.2);
+}
+
+// The literature's defaults: the paper's formulas for sep-CMA-ES (-1 and 0 stand for them),
+// the paper's code's values for OpenAI-ES.
+TEST(Config, EsDefaultsAreTheLiteratures) {
+  const EvolutionConfig c = parse_config("", "empty.toml");
+  EXPECT_EQ(c.algorithm.sep_cmaes.lambda, 0);
+  EXPECT_EQ(c.algorithm.sep_cmaes.mu, 0);
+  EXPECT_EQ(c.algorithm.sep_cmaes.c_c, -1.0);
+  EXPECT_EQ(c.algorithm.sep_cmaes.c_mu, -1.0);
+  EXPECT_EQ(c.algorithm.openai_es.sigma, 0.02);
+  EXPECT_EQ(c.algorithm.openai_es.learning_rate, 0.01);
+  EXPECT_EQ(c.algorithm.openai_es.weight_decay, 0.005);
+  EXPECT_EQ(c.algorithm.openai_es.beta1, 0.9);
+  EXPECT_EQ(c.algorithm.openai_es.beta2, 0.999);
+  EXPECT_EQ(c.algorithm.openai_es.epsilon, 1e-8);
+  EXPECT_TRUE(c.algorithm.start_from.empty());
+}
+
+// A config for one algorithm written with another's keys is refused at the key, whatever the
+// order of the keys, with the keys its own name takes.
+TEST(Config, AnotherAlgorithmsKeysAreRefused) {
+  EXPECT_EQ(error_of("[algorithm]\nname = \"sep-cmaes\"\npool = 30\n"),
+            "run.toml:3:8: algorithm: pool: applies only with name = \"simple\"; name = "
+            "\"sep-cmaes\" takes lambda, mu, step_size, c_c, c_sigma, d_sigma, c_1, c_mu (and "
+            "init_sigma, median_fraction, start_from)");
+  EXPECT_EQ(error_of("[algorithm]\nsigma = 0.02\nname = \"openai-es\"\n"),
+            "run.toml:2:9: algorithm: sigma: applies only with name = \"simple\"; name = "
+            "\"openai-es\" takes population, noise_sigma, learning_rate, weight_decay, "
+            "adam_beta1, adam_beta2, adam_epsilon (and init_sigma, median_fraction, start_from)");
+  EXPECT_EQ(error_of("[algorithm]\nlambda = 12\n"),
+            "run.toml:2:10: algorithm: lambda: applies only with name = \"sep-cmaes\"; name = "
+            "\"simple\" takes pool, elite, mutated, sigma, crossover (and init_sigma, "
+            "median_fraction, start_from)");
+  // Even at its default value: the key says the config was meant for another algorithm.
+  EXPECT_EQ(error_of("[algorithm]\nname = \"sep-cmaes\"\npopulation = 60\n"),
+            "run.toml:3:14: algorithm: population: applies only with name = \"openai-es\"; name = "
+            "\"sep-cmaes\" takes lambda, mu, step_size, c_c, c_sigma, d_sigma, c_1, c_mu (and "
+            "init_sigma, median_fraction, start_from)");
+}
+
+TEST(Config, EsValuesOutOfRangeNameTheKey) {
+  EXPECT_EQ(error_of("[algorithm]\nname = \"openai-es\"\npopulation = 7\n"),
+            "run.toml:3:14: algorithm: population: must be even (antithetic pairs)");
+  EXPECT_EQ(error_of("[algorithm]\nname = \"sep-cmaes\"\nc_sigma = 1.5\n"),
+            "run.toml:3:11: algorithm: c_sigma: must be -1 (the default) or in (0, 1)");
+  EXPECT_EQ(error_of("[algorithm]\nname = \"sep-cmaes\"\nlambda = 6\nmu = 7\n"),
+            "run.toml:4:6: algorithm: mu: must be at most lambda");
+  EXPECT_EQ(error_of("[algorithm]\nname = \"sep-cmaes\"\nc_1 = 0.5\nc_mu = 0.6\n"),
+            "run.toml:4:8: algorithm: c_mu: c_1 + c_mu must be at most 1");
+  EXPECT_EQ(error_of("[algorithm]\nname = \"cma\"\n"),
+            "run.toml:2:8: algorithm: name: expected one of \"simple\", \"sep-cmaes\" or "
+            "\"openai-es\", got \"cma\"");
+  EXPECT_EQ(error_of("[algorithm]\nstart_from = 3\n"),
+            "run.toml:2:14: algorithm: start_from: expected a string, got 3");
+}
+
+// The resolved config holds the keys its algorithm uses and no others, and reads back to the
+// same config and hash; a simple config's hash does not see the other algorithms' keys.
+TEST(Config, ResolvedConfigHoldsOnlyItsAlgorithmsKeys) {
+  const EvolutionConfig cma = parse_config(
+      "[algorithm]\nname = \"sep-cmaes\"\nlambda = 12\nstart_from = \"../a.toml\"\n", "a.toml");
+  const std::string text = to_toml(cma);
+  EXPECT_NE(text.find("\nlambda = 12\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nc_mu = -1.0\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nstart_from = \"../a.toml\"\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\ninit_sigma = 0.1\n"), std::string::npos) << text;
+  for (const char* other : {"\npool = ", "\nelite = ", "\nsigma = ", "\npopulation = "}) {
+    EXPECT_EQ(text.find(other), std::string::npos) << other;
+  }
+  const EvolutionConfig back = parse_config(text, "resolved.toml");
+  EXPECT_EQ(to_toml(back), text);
+  EXPECT_EQ(config_hash(back), config_hash(cma));
+
+  const std::string simple = to_toml(EvolutionConfig{});
+  for (const char* key : {"\npool = 60\n", "\nmedian_fraction = 0.15\n", "\nstart_from = \"\"\n"}) {
+    EXPECT_NE(simple.find(key), std::string::npos) << key;
+  }
+  EXPECT_EQ(simple.find("\nlambda = "), std::string::npos);
+  EvolutionConfig other = EvolutionConfig{};
+  other.algorithm.sep_cmaes.lambda = 40;  // not simple's: no part of its hash
+  EXPECT_EQ(config_hash(other), config_hash(EvolutionConfig{}));
+  other.algorithm.name = Algorithm::kSepCmaes;
+  EXPECT_NE(config_hash(other), config_hash(EvolutionConfig{}));
+}
+
 TEST(Config, ShippedConfigsParse) {
   const EvolutionConfig paper =
       load_config(std::string(GAITLAB_SOURCE_DIR) + "/evolution/configs/paper.toml");
@@ -196,6 +336,16 @@ TEST(Config, ShippedConfigsParse) {
   const EvolutionConfig quick =
       load_config(std::string(GAITLAB_SOURCE_DIR) + "/evolution/configs/quick.toml");
   EXPECT_GT(quick.generations, 0);
+  const EvolutionConfig cma =
+      load_config(std::string(GAITLAB_SOURCE_DIR) + "/evolution/configs/sep-cmaes.toml");
+  EXPECT_EQ(cma.algorithm.name, Algorithm::kSepCmaes);
+  EXPECT_EQ(cma.generations, 300);
+  EXPECT_EQ(cma.fitness.stand_generations, 60);
+  const EvolutionConfig es =
+      load_config(std::string(GAITLAB_SOURCE_DIR) + "/evolution/configs/openai-es.toml");
+  EXPECT_EQ(es.algorithm.name, Algorithm::kOpenAiEs);
+  EXPECT_EQ(es.generations, 300);
+  EXPECT_EQ(es.algorithm.openai_es.population % 2, 0);
 }
 
 }  // namespace

@@ -17,7 +17,9 @@
 #include <sstream>
 #include <stop_token>
 #include <thread>
+#include <tuple>
 
+#include "control/controller_file.h"
 #include "evolution/evaluator.h"
 #include "evolution/run.h"
 #include "evolution/simple_evolution.h"
@@ -156,10 +158,13 @@ class EvolveProgram : public ::testing::Test {
     a.push_back("--no-report");
     return a;
   }
-  // The files that must be identical between equivalent runs.
+  // The files that must be identical between equivalent runs (mean.controller.toml: the ES
+  // optimizers only).
   void expect_same_run(const fs::path& a, const fs::path& b) {
     EXPECT_EQ(read(a / "best.controller.toml"), read(b / "best.controller.toml"));
     EXPECT_EQ(read(a / "median.controller.toml"), read(b / "median.controller.toml"));
+    EXPECT_EQ(fs::exists(a / "mean.controller.toml"), fs::exists(b / "mean.controller.toml"));
+    EXPECT_EQ(read(a / "mean.controller.toml"), read(b / "mean.controller.toml"));
     EXPECT_EQ(read(a / "report.csv"), read(b / "report.csv"));
     EXPECT_EQ(log_without_wall(a / "log.csv"), log_without_wall(b / "log.csv"));
     EXPECT_FALSE(read(a / "best.controller.toml").empty());
@@ -295,6 +300,8 @@ TEST_F(EvolveProgram, WritesTheRunFolder) {
                           "threads = 1", "generations = 8", "median_fraction = 0.15"}) {
     EXPECT_NE(config.find(key), std::string::npos) << key;
   }
+  // Simple has no mean genome: no mean.controller.toml.
+  EXPECT_FALSE(fs::exists(out / "mean.controller.toml"));
   // No temporaries left.
   for (const auto& e : fs::directory_iterator(out)) {
     EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
@@ -310,26 +317,60 @@ TEST_F(EvolveProgram, ThreadCountDoesNotChangeTheResult) {
   expect_same_run(root_ / "t1", root_ / "t2");
 }
 
-// Every engine evolves, and the thread count does not change what it evolves: 2 generations
-// of the tiny config on each registered backend, at 1 and at 2 threads.
-class EvolveOnBackend : public EvolveProgram, public ::testing::WithParamInterface<std::string> {};
+const std::vector<std::string> kOptimizers = {"simple", "sep-cmaes", "openai-es"};
+
+// "sep-cmaes" -> "sep_cmaes": a test name holds letters, digits and '_' only.
+std::string test_name(std::string text) {
+  std::replace(text.begin(), text.end(), '-', '_');
+  return text;
+}
+
+// Every engine evolves with every optimizer, and the thread count does not change what it
+// evolves: 2 generations of the tiny config on each registered backend, at 1 and at 2 threads.
+class EvolveOnBackend : public EvolveProgram,
+                        public ::testing::WithParamInterface<std::tuple<std::string, std::string>> {
+};
 
 TEST_P(EvolveOnBackend, TwoGenerationsThreadCountDoesNotChangeTheResult) {
+  const auto& [backend, optimizer] = GetParam();
+  write(config_, ::gaitlab::testing::tiny_evolution_config(optimizer));
   const auto on_backend = [&](const fs::path& out, const char* threads) {
     std::vector<std::string> a = args(out, {"--generations", "2", "--threads", threads});
-    a[3] = GetParam();  // args() puts the backend name after "--backend"
+    a[3] = backend;  // args() puts the backend name after "--backend"
     return a;
   };
   ASSERT_EQ(evolve(on_backend(root_ / "t1", "1"), root_).code, 0);
   ASSERT_EQ(evolve(on_backend(root_ / "t2", "2"), root_).code, 0);
   expect_same_run(root_ / "t1", root_ / "t2");
   EXPECT_EQ(rows(root_ / "t1" / "log.csv"), 2);
+  // The ES optimizers' mean is a controller for the robot too; simple has none.
+  EXPECT_EQ(fs::exists(root_ / "t1" / "mean.controller.toml"), optimizer != "simple");
+  if (optimizer != "simple") {
+    EXPECT_NO_THROW(load_controller(root_ / "t1" / "mean.controller.toml", load_robot(kHumanoid)));
+  }
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, EvolveOnBackend, ::testing::ValuesIn(backend_names()),
-                         [](const auto& p) { return p.param; });
+INSTANTIATE_TEST_SUITE_P(Backends, EvolveOnBackend,
+                         ::testing::Combine(::testing::ValuesIn(backend_names()),
+                                            ::testing::ValuesIn(kOptimizers)),
+                         [](const auto& p) {
+                           return std::get<0>(p.param) + "_" + test_name(std::get<1>(p.param));
+                         });
 
-TEST_F(EvolveProgram, KilledAndResumedEndsIdenticalToUninterrupted) {
+// The tiny run with each optimizer.
+class EvolveWithOptimizer : public EvolveProgram,
+                            public ::testing::WithParamInterface<std::string> {
+ protected:
+  void SetUp() override {
+    EvolveProgram::SetUp();
+    write(config_, ::gaitlab::testing::tiny_evolution_config(GetParam()));
+  }
+};
+
+INSTANTIATE_TEST_SUITE_P(Optimizers, EvolveWithOptimizer, ::testing::ValuesIn(kOptimizers),
+                         [](const auto& p) { return test_name(p.param); });
+
+TEST_P(EvolveWithOptimizer, KilledAndResumedEndsIdenticalToUninterrupted) {
   // A longer run, so there is time to kill it in the middle.
   const std::vector<std::string> more = {"--generations", "30", "--threads", "2"};
   ASSERT_EQ(evolve(args(root_ / "whole", more), root_).code, 0);
@@ -541,6 +582,95 @@ TEST_F(EvolveProgram, ResumeCanExtendARun) {
   expect_same_run(root_ / "long", root_ / "short");
 }
 
+// The fields of generation `g`'s row of a log.csv: generation, stage, best, median, mean, ...
+std::vector<std::string> log_row(const fs::path& log, int g) {
+  std::istringstream in(read(log));
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(std::to_string(g) + ",", 0) != 0) continue;
+    std::vector<std::string> fields;
+    std::istringstream row(line);
+    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+    return fields;
+  }
+  ADD_FAILURE() << "no generation " << g << " in " << log;
+  return std::vector<std::string>(8);
+}
+
+// The tiny config in the walk stage throughout (a fitness that does not saturate), with
+// `line` added to its [algorithm] table.
+std::string tiny_config_with(const std::string& line) {
+  std::string text = kTinyConfig;
+  text.replace(text.find("stand_generations = 3"), 21, "stand_generations = 0");
+  return text.replace(text.find("[algorithm]\n"), 12, "[algorithm]\n" + line + "\n");
+}
+
+// [algorithm] start_from names a controller file relative to the config file's folder. Simple
+// starts its pool from it: member 0 is the genome itself and, with init_sigma = 0, so is every
+// other, so generation 0 scores the genome's fitness throughout (best = median = mean = worst,
+// no noise in the episodes). The resolved config keeps the path as written, and a resume does
+// not read the file again.
+TEST_F(EvolveProgram, StartsFromAControllerFileRelativeToTheConfig) {
+  write(config_, tiny_config_with(""));
+  ASSERT_EQ(evolve(args(root_ / "a", {"--generations", "3"}), root_).code, 0);
+  const std::string start_fitness = log_row(root_ / "a" / "log.csv", 2)[2];
+  fs::create_directories(root_ / "cfg");
+  const fs::path config = root_ / "cfg" / "start.toml";
+  write(config, tiny_config_with("start_from = \"../a/best.controller.toml\"\ninit_sigma = 0.0"));
+  const auto from = [&](const fs::path& out, const char* generations) {
+    std::vector<std::string> a = args(out, {"--generations", generations});
+    a[5] = config.string();  // args() puts the config after "--config"
+    return a;
+  };
+  ASSERT_EQ(evolve(from(root_ / "whole", "4"), root_).code, 0);
+  const std::vector<std::string> first = log_row(root_ / "whole" / "log.csv", 0);
+  EXPECT_EQ(std::vector<std::string>(first.begin() + 2, first.begin() + 6),
+            std::vector<std::string>(4, start_fitness));
+  EXPECT_NE(
+      read(root_ / "whole" / "config.toml").find("\nstart_from = \"../a/best.controller.toml\"\n"),
+      std::string::npos);
+
+  ASSERT_EQ(evolve(from(root_ / "b", "2"), root_).code, 0);
+  fs::rename(root_ / "a", root_ / "moved");
+  const Result r =
+      evolve({"--resume", (root_ / "b").string(), "--generations", "4", "--no-report"}, root_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_same_run(root_ / "whole", root_ / "b");
+}
+
+// A start genome made for another robot, or for another network than the config's, is refused
+// with one line naming the file, before anything is written.
+TEST_F(EvolveProgram, AStartGenomeForAnotherRobotOrNetworkIsRefused) {
+  ASSERT_EQ(evolve(args(root_ / "a", {"--generations", "1"}), root_).code, 0);
+  std::string controller = read(root_ / "a" / "best.controller.toml");
+  controller.replace(controller.find("name = \"humanoid\""), 17, "name = \"walker\"");
+  write(root_ / "walker.controller.toml", controller);
+  const fs::path out = root_ / "never";
+
+  write(config_, tiny_config_with("start_from = \"walker.controller.toml\""));
+  Result r = evolve(args(out), root_);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "evolve: " + (root_ / "walker.controller.toml").string() +
+                       ": made for robot 'walker', not for robot 'humanoid' (" + kHumanoid + ")\n");
+
+  std::string wider = tiny_config_with("start_from = \"a/best.controller.toml\"");
+  wider.replace(wider.find("hidden = [8]"), 12, "hidden = [9]");
+  write(config_, wider);
+  r = evolve(args(out), root_);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "evolve: " + (root_ / "a" / "best.controller.toml").string() +
+                       ": network [26, 8, 26] sigmoid seed26, but the config's [network] is "
+                       "[26, 9, 26] sigmoid seed26\n");
+
+  write(config_, tiny_config_with("start_from = \"missing.controller.toml\""));
+  r = evolve(args(out), root_);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "evolve: " + (root_ / "missing.controller.toml").string() +
+                       ":1:1: file: cannot open (No such file or directory); expected a "
+                       "controller file (.controller.toml)\n");
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST_F(EvolveProgram, CorruptCheckpointIsOneClearLine) {
   const fs::path out = root_ / "run";
   ASSERT_EQ(evolve(args(out, {"--generations", "2"}), root_).code, 0);
@@ -636,6 +766,14 @@ TEST_F(EvolveProgram, BadInputsGiveOneLineAndNoFiles) {
   EXPECT_EQ(help.code, 0);
   EXPECT_NE(help.out.find("--resume [DIR]"), std::string::npos) << help.out;
   EXPECT_NE(help.out.find("takes the robot (DIR/robot.toml)"), std::string::npos) << help.out;
+  // --help-config: every key of a config file, with its default and what it is.
+  const Result keys = evolve({"--help-config"}, root_);
+  EXPECT_EQ(keys.code, 0) << keys.err;
+  for (const char* line : {"\nname = \"simple\"  # the optimizer", "\npool = 60  # simple: ",
+                           "\nlambda = 0  # sep-cmaes: ", "\nnoise_sigma = 0.02  # openai-es: ",
+                           "\nstart_from = \"\"  # a controller file"}) {
+    EXPECT_NE(keys.out.find(line), std::string::npos) << line;
+  }
 }
 
 }  // namespace
