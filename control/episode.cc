@@ -38,6 +38,10 @@ void Episode::reset(const WorldSettings& world, const EpisodeSettings& settings,
   }
 }
 
+int episode_control_steps(double seconds, double control_dt) {
+  return static_cast<int>(std::lround(seconds / control_dt));
+}
+
 EpisodeOutcome Episode::run(Policy* policy, const WorldSettings& world,
                             const EpisodeSettings& settings, std::uint64_t seed,
                             std::span<EpisodeObserver* const> observers) {
@@ -45,7 +49,7 @@ EpisodeOutcome Episode::run(Policy* policy, const WorldSettings& world,
   std::mt19937_64 state_rng(seed);
   std::mt19937_64 feature_rng(splitmix64(seed ^ kFeatureNoise));
   std::mt19937_64 torque_rng(splitmix64(seed ^ kTorqueNoise));
-  const int steps = static_cast<int>(std::lround(settings.seconds / world.control_dt));
+  const int steps = episode_control_steps(settings.seconds, world.control_dt);
   try {
     reset(world, settings, seed);
   } catch (const std::invalid_argument&) {

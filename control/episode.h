@@ -83,6 +83,9 @@ struct EpisodeOutcome {
   std::string error;     // its message
 };
 
+// The control steps of an episode of `seconds` at control period `control_dt` (rounded).
+int episode_control_steps(double seconds, double control_dt);
+
 class Episode {
  public:
   // `robot` must outlive the episode.

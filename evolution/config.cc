@@ -248,6 +248,9 @@ Schema<FitnessConfig> make_fitness_schema() {
          "walk stage: added per metre of step length (each step's advance past the last)");
   s.real("energy_cost", &F::energy_cost, Range::at_least(0.0),
          "walk stage: subtracted per joule of the actuators' work (sum of |torque x rate| dt)");
+  s.flag("end_on_fall", &F::end_on_fall,
+         "walk stage: the episode ends when the head first drops, every remaining control step "
+         "counted with the head low (false: the paper's, a fallen robot may get up)");
   return s;
 }
 

@@ -84,6 +84,9 @@ struct FitnessConfig {
   double airborne_penalty = 0.0;   // per control step with no body on the ground
   double step_length_bonus = 0.0;  // per metre of step length (each step's advance)
   double energy_cost = 0.0;        // per joule of the actuators' work
+  // The walk stage ends an episode when the head first drops, every remaining control step
+  // counted as one with the head low (evolution/fitness.h).
+  bool end_on_fall = false;
 };
 
 // How a genome's several episodes make one fitness.

@@ -22,7 +22,7 @@ EpisodeRunner::EpisodeRunner(const RobotDescription& robot, std::unique_ptr<Phys
   if (anchoring) settings_.anchoring.enabled = *anchoring;
   // What cannot work for any genome is a setup error, reported now: a fitness without the
   // roles it needs, a world that cannot be built, a stride outside the hips' limits.
-  FitnessTracker(robot_, config_.fitness, Stage::kWalk, settings_.control_dt);
+  FitnessTracker(robot_, config_.fitness, Stage::kWalk, settings_.control_dt, 0);
   EpisodeSettings probe = config.episode;
   probe.seconds = 0.0;
   EpisodeOutcome built;
@@ -38,7 +38,8 @@ EpisodeResult EpisodeRunner::run(std::span<const double> genome, Stage stage, st
                                  const Terrain& terrain) {
   controller_.set_parameters(genome);
   settings_.terrain = terrain;
-  FitnessTracker fitness(robot_, config_.fitness, stage, settings_.control_dt);
+  FitnessTracker fitness(robot_, config_.fitness, stage, settings_.control_dt,
+                         episode_control_steps(config_.episode.seconds, settings_.control_dt));
   const EpisodeOutcome outcome =
       episode_.run(&controller_, settings_, config_.episode, seed, {&fitness});
   EpisodeResult result;

@@ -23,8 +23,8 @@ StepTermsConfig step_terms_config(const FitnessConfig& config) {
 }
 
 FitnessTracker::FitnessTracker(const RobotDescription& robot, const FitnessConfig& config,
-                               Stage stage, double control_dt)
-    : config_(config), stage_(stage), control_dt_(control_dt) {
+                               Stage stage, double control_dt, int episode_steps)
+    : config_(config), stage_(stage), control_dt_(control_dt), episode_steps_(episode_steps) {
   if (robot.body_with_role(BodyRole::kHead) < 0) {
     throw std::invalid_argument("robot '" + robot.name +
                                 "' has no body with role \"head\"; the fitness needs one");
@@ -55,6 +55,10 @@ bool FitnessTracker::observe(const EpisodeStep& step) {
     }
     ++upright_steps_;
     return true;
+  }
+  if (t.head_low && config_.end_on_fall) {
+    low_steps_ += std::max(1, episode_steps_ - steps_ + 1);
+    return false;
   }
   if (t.head_low) ++low_steps_;
   last_min_x_ = t.min_x;

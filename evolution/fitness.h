@@ -30,6 +30,13 @@
 // step_min_advance). Measured before the min_advance rule, evolution found feet shuffled in
 // place (11 changes in 20 s, 0.1 m of progress, best fitness 11) rather than a walk.
 //
+// end_on_fall (off by default: the paper's robot may get up again) ends a walk-stage episode at
+// the first control step with the head low, counting it and every control step the episode had
+// left as steps with the head low, and nothing more of progress, steps or energy: the fitness a
+// robot that stays down would get, without simulating the rest. Once a genome can stand, most
+// of an evolution's time goes into the full 40 s of genomes that fell early (their lying on the
+// ground is simulated to the end); a robot that fell and got up, or crawled on, is no walker.
+//
 // A physics blow-up (SimulationError: a non-finite State) ends the episode with -infinity, the
 // worst fitness, not the fitness so far: a genome that wins by breaking the engine (bodies
 // flung forward) must not be rewarded. The evaluator counts these as failures.
@@ -60,11 +67,13 @@ class FitnessTracker final : public EpisodeObserver {
  public:
   // Throws std::invalid_argument if the robot has no head (or, for the walk stage, lacks a
   // left or right foot role).
+  // episode_steps: the control steps of the whole episode (end_on_fall counts those left).
   FitnessTracker(const RobotDescription& robot, const FitnessConfig& config, Stage stage,
-                 double control_dt);
+                 double control_dt, int episode_steps);
 
   void begin(const State& initial, const StepTerms& terms) override;
-  // Returns false once the fitness can no longer change (the stand stage's head dropped).
+  // Returns false once the fitness can no longer change (the head dropped in the stand stage,
+  // or in the walk stage with end_on_fall).
   bool observe(const EpisodeStep& step) override;
   // The fitness of what has been observed so far.
   double fitness() const;
@@ -82,6 +91,7 @@ class FitnessTracker final : public EpisodeObserver {
   FitnessConfig config_;
   Stage stage_;
   double control_dt_;
+  int episode_steps_;
   double start_min_x_ = 0.0;
   double last_min_x_ = 0.0;
   int steps_ = 0;          // control steps observed

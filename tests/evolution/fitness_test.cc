@@ -34,12 +34,14 @@ State pose(double head_y, double left_x, double right_x, double head_x = 0.0) {
 }
 
 constexpr double kDt = 1.0 / 60.0;
+constexpr int kEpisodeSteps = 100;  // the control steps of the fed episodes, for end_on_fall
 
 // Hand-made States through the step terms into a FitnessTracker, as the episode loop feeds it.
 class Feed {
  public:
   Feed(const RobotDescription& robot, const FitnessConfig& config, Stage stage)
-      : terms_(robot, step_terms_config(config)), tracker_(robot, config, stage, kDt) {}
+      : terms_(robot, step_terms_config(config)),
+        tracker_(robot, config, stage, kDt, kEpisodeSteps) {}
   void begin(const State& s) { tracker_.begin(s, terms_.begin(s)); }
   bool observe(const State& s, double energy = 0.0) {
     const StepTerms& t = terms_.observe(s, energy);
@@ -146,6 +148,25 @@ TEST(WalkFitness, OnlyChangesThatMoveTheFrontFootForwardEarnTheBonus) {
 
 // The terms that reward walking, on a scripted stride with a hand-computed fitness. The three
 // bodies weigh 1 kg each, so the centre of mass is the mean of their x.
+TEST(WalkFitness, EndOnFallCountsEveryStepLeftAsLow) {
+  const RobotDescription robot = three_bodies();
+  FitnessConfig c;
+  c.fall_penalty = 0.5;
+  c.foot_switch_bonus = 2.0;
+  c.foot_switch_min_advance = 0.0;
+  c.end_on_fall = true;
+  Feed t(robot, c, Stage::kWalk);
+  t.begin(pose(1.0, 0.0, 0.0, 0.0));
+  EXPECT_TRUE(t.observe(pose(1.0, 0.10, 0.0, 0.1)));  // left in front: established
+  EXPECT_TRUE(t.observe(pose(1.0, 0.1, 0.25, 0.3)));  // right in front: change 1; least x 0.1
+  // Step 3 of the 100: the head drops. It and the 97 after it count as low; the episode ends,
+  // and what this step would add (the change back to the left foot, least x 0.35) is not counted.
+  EXPECT_FALSE(t.observe(pose(0.8, 0.4, 0.35, 0.5)));
+  EXPECT_EQ(t.low_head_steps(), 98);
+  EXPECT_EQ(t.foot_switches(), 1);
+  EXPECT_DOUBLE_EQ(t.fitness(), 0.1 - 0.5 * 98 + 2.0 * 1);
+}
+
 TEST(WalkFitness, TermsThatRewardWalking) {
   RobotDescription robot = three_bodies();
   for (BodyDesc& b : robot.bodies) b.mass.mass = 1.0;
@@ -194,12 +215,13 @@ TEST(WalkFitness, TermsThatRewardWalking) {
 TEST(Fitness, NeedsTheRoles) {
   RobotDescription robot = three_bodies();
   robot.bodies[2].role = BodyRole::kNone;
-  EXPECT_NO_THROW(FitnessTracker(robot, FitnessConfig{}, Stage::kStand, kDt));
+  EXPECT_NO_THROW(FitnessTracker(robot, FitnessConfig{}, Stage::kStand, kDt, kEpisodeSteps));
   EXPECT_THROW_MESSAGE(
-      FitnessTracker(robot, FitnessConfig{}, Stage::kWalk, kDt), std::invalid_argument,
+      FitnessTracker(robot, FitnessConfig{}, Stage::kWalk, kDt, kEpisodeSteps),
+      std::invalid_argument,
       "robot 'toy' needs bodies with roles \"left_foot\" and \"right_foot\" for the walk fitness");
   robot.bodies[0].role = BodyRole::kNone;
-  EXPECT_THROW_MESSAGE(FitnessTracker(robot, FitnessConfig{}, Stage::kStand, kDt),
+  EXPECT_THROW_MESSAGE(FitnessTracker(robot, FitnessConfig{}, Stage::kStand, kDt, kEpisodeSteps),
                        std::invalid_argument,
                        "robot 'toy' has no body with role \"head\"; the fitness needs one");
 }
