@@ -50,6 +50,9 @@ Schema<ControllerSpec> make_controller_spec_schema() {
                {"seed26", FeatureSet::kSeed26}, {"seed26_terrain", FeatureSet::kSeed26Terrain}},
            "the feature set (control/features.h)");
   s.flag("mirrored", &N::mirrored, "one policy for both legs (the paper's lost enhancement)");
+  s.real("clock_period", &N::clock_period, Range::between(0.0, 1000.0),
+         "s, the period of a clock fed to the network (sin and cos of its phase; mirrored: the "
+         "left side's half a period on); 0 = none, the paper's network");
   return s;
 }
 
@@ -61,12 +64,12 @@ const Schema<ControllerSpec>& controller_spec_schema() {
 }
 
 std::vector<int> network_shape(const RobotDescription& robot, const ControllerSpec& spec) {
-  return shape_of(FeatureExtractor(robot, spec.features), robot, spec);
+  return shape_of(FeatureExtractor(robot, spec.features, spec.clock_period), robot, spec);
 }
 
 Controller::Controller(const RobotDescription& robot, const ControllerSpec& spec)
     : spec_(spec),
-      features_(robot, spec.features),
+      features_(robot, spec.features, spec.clock_period),
       network_(shape_of(features_, robot, spec), spec.activation),
       joints_(robot.joints) {
   features_a_.assign(features_.size(), 0.0);

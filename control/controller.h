@@ -21,6 +21,8 @@ struct ControllerSpec {
   Activation activation = Activation::kSigmoid;
   FeatureSet features = FeatureSet::kSeed26;
   bool mirrored = false;  // one policy for both sides (see Controller)
+  // s; > 0 feeds the network a clock of this period (control/features.h), 0 = none (the paper's)
+  double clock_period = 0.0;
   friend bool operator==(const ControllerSpec&, const ControllerSpec&) = default;
 };
 

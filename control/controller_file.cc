@@ -79,7 +79,11 @@ std::string render(const ControllerFile& file, const fs::path& path) {
   out += "hidden = " + shape_text(file.spec.hidden) + "\n";
   out += "activation = \"" + std::string(to_string(file.spec.activation)) + "\"\n";
   out += "features = \"" + std::string(to_string(file.spec.features)) + "\"\n";
-  out += std::string("mirrored = ") + (file.spec.mirrored ? "true" : "false") + "\n\n";
+  out += std::string("mirrored = ") + (file.spec.mirrored ? "true" : "false") + "\n";
+  if (file.spec.clock_period > 0.0) {
+    out += "clock_period = " + format_toml_double(file.spec.clock_period) + "  # s\n";
+  }
+  out += "\n";
   out += "[weights]\n";
   out += "count = " + std::to_string(file.weights.size()) + "\n";
   out += "# Per layer from the input side: the weight matrix row-major (row i: the weights into\n";
@@ -168,7 +172,9 @@ void read_robot(const TomlTable& root, ControllerFile& file) {
 }
 
 // [network]: every key of the ControllerSpec (none is left to a default: a file says what it
-// was made with), and optionally the whole shape as layers.
+// was made with) but clock_period, which a network without a clock leaves out (so the files
+// written before the clock existed read as they did, and new files of such networks are the
+// same bytes), and optionally the whole shape as layers.
 void read_network(const TomlTable& root, ControllerFile& file) {
   const toml::table* t = root.table("network");
   if (t == nullptr) root.fail_missing("network", "a [network] table");
@@ -177,7 +183,9 @@ void read_network(const TomlTable& root, ControllerFile& file) {
   std::vector<std::string> keys = schema.keys();
   keys.push_back("layers");
   network.check_keys(keys);
-  for (const FieldSpec& f : schema.fields()) network.required(f.key, expected_text(f));
+  for (const FieldSpec& f : schema.fields()) {
+    if (f.key != "clock_period") network.required(f.key, expected_text(f));
+  }
   std::vector<Setting> settings;
   for (Setting& s : settings_of(*t, root.source())) {
     if (s.key != "layers") settings.push_back(std::move(s));

@@ -1,9 +1,12 @@
 #include "control/features.h"
 
+#include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 
 #include "control/error.h"
+#include "util/format.h"
 
 namespace gaitlab {
 namespace {
@@ -44,8 +47,13 @@ void FeatureExtractor::set_ground(const WorldSettings& settings) {
   terrain_ = settings.terrain;
 }
 
-FeatureExtractor::FeatureExtractor(const RobotDescription& robot, FeatureSet set)
-    : set_(set), mirror_(mirror_joints(robot)) {
+FeatureExtractor::FeatureExtractor(const RobotDescription& robot, FeatureSet set,
+                                   double clock_period)
+    : set_(set), clock_period_(clock_period), mirror_(mirror_joints(robot)) {
+  if (!(clock_period >= 0.0) || !std::isfinite(clock_period)) {
+    throw ControllerError(robot_label(robot) + ": clock period " + format_double(clock_period) +
+                          " s: must be 0 (no clock) or a positive number of seconds");
+  }
   head_ = require_role(robot, BodyRole::kHead, "head");
   left_foot_ = require_role(robot, BodyRole::kLeftFoot, "left_foot");
   right_foot_ = require_role(robot, BodyRole::kRightFoot, "right_foot");
@@ -72,6 +80,10 @@ FeatureExtractor::FeatureExtractor(const RobotDescription& robot, FeatureSet set
       std::snprintf(buf, sizeof buf, "terrain:%+.2f", d);
       names_.emplace_back(buf);
     }
+  }
+  if (clock_period_ > 0.0) {
+    names_.emplace_back("clock_sin");
+    names_.emplace_back("clock_cos");
   }
   size_ = static_cast<int>(names_.size());
 }
@@ -137,6 +149,12 @@ void FeatureExtractor::fill(const State& state, std::span<double> out, bool mirr
     for (double d : kTerrainSampleOffsets) {
       out[k++] = ground_height_ + terrain_.height_at(com.x + d) - com.y;
     }
+  }
+  if (clock_period_ > 0.0) {
+    const double phase = 2.0 * std::numbers::pi * state.time / clock_period_;
+    const double sign = mirrored ? -1.0 : 1.0;  // half a period on: sin and cos negated
+    out[k++] = sign * std::sin(phase);
+    out[k++] = sign * std::cos(phase);
   }
 }
 

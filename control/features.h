@@ -49,6 +49,11 @@ inline constexpr double kTerrainSampleOffsets[] = {-0.5, -0.25, 0.0, 0.25, 0.5, 
 //   J + 13 + i  ground height at x = com x + d, minus com y (m; negative: the ground is below)
 // read from the ground given by set_ground() (flat at height 0 until it is called). The
 // samples do not change under a left/right swap (they lie in the sagittal plane).
+// A clock (clock_period T > 0, gaitlab's: the seed paper's network sees no time) appends last
+//   sin(2 pi t / T), cos(2 pi t / T)   with t the State's time since the world was reset,
+// a phase the network can turn into a rhythm of period T. In the mirrored features the clock is
+// half a period on (both values negated), so that in mirrored control the left leg does what
+// the right leg did T / 2 earlier: one policy, legs in antiphase, the pattern of a walk.
 // The centre of mass is mass-weighted over the robot's non-fixed bodies, each at its own centre
 // of mass (body origin + rotate(center, angle)), with its velocity likewise (origin velocity +
 // omega x r). Feet and head are likewise taken at their bodies' centres of mass. The feet and
@@ -62,7 +67,9 @@ class FeatureExtractor {
  public:
   // Throws ControllerError naming the robot and the missing role if it has no head, left_foot
   // or right_foot body, or if its movable bodies have no mass.
-  FeatureExtractor(const RobotDescription& robot, FeatureSet set = FeatureSet::kSeed26);
+  // clock_period: s, 0 for no clock (see above).
+  FeatureExtractor(const RobotDescription& robot, FeatureSet set = FeatureSet::kSeed26,
+                   double clock_period = 0.0);
 
   int size() const { return size_; }
   FeatureSet set() const { return set_; }
@@ -96,6 +103,7 @@ class FeatureExtractor {
   void fill(const State& state, std::span<double> out, bool mirrored) const;
 
   FeatureSet set_;
+  double clock_period_ = 0.0;
   int size_ = 0;
   double ground_height_ = 0.0;
   Terrain terrain_;

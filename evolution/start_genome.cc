@@ -4,6 +4,7 @@
 
 #include "control/controller_file.h"
 #include "control/error.h"
+#include "util/format.h"
 
 namespace gaitlab {
 
@@ -17,6 +18,7 @@ std::string network_text(const RobotDescription& robot, const ControllerSpec& sp
   }
   out +=
       "] " + std::string(to_string(spec.activation)) + " " + std::string(to_string(spec.features));
+  if (spec.clock_period > 0.0) out += " clock " + format_double(spec.clock_period) + " s";
   return spec.mirrored ? out + " mirrored" : out;
 }
 

@@ -45,9 +45,9 @@ class ControllerFileTest : public ::testing::Test {
   }
 
   // A valid controller for test_humanoid with awkward weights.
-  static ControllerFile sample(bool mirrored = false) {
+  static ControllerFile sample(bool mirrored = false, double clock_period = 0.0) {
     const RobotDescription robot = test_humanoid();
-    Controller c(robot, ControllerSpec{.mirrored = mirrored});
+    Controller c(robot, ControllerSpec{.mirrored = mirrored, .clock_period = clock_period});
     std::vector<double> w(static_cast<std::size_t>(c.parameter_count()));
     std::mt19937_64 rng(42);
     std::normal_distribution<double> normal(0.0, 1.0);
@@ -149,6 +149,18 @@ TEST_F(ControllerFileTest, FileIsReadableText) {
         "# layer 2: 26 biases\n", " -0.0,", " 0.1,", " 1.0,", " 0.3333333333333333,"}) {
     EXPECT_NE(text.find(line), std::string::npos) << line;
   }
+}
+
+TEST_F(ControllerFileTest, AClockIsWrittenOnlyWhenTheNetworkHasOne) {
+  save_controller(path("plain.toml"), sample(true));
+  EXPECT_EQ(read(path("plain.toml")).find("clock_period"), std::string::npos);
+  const ControllerFile saved = sample(true, 1.25);
+  save_controller(path("clock.toml"), saved);
+  EXPECT_NE(read(path("clock.toml")).find("\nclock_period = 1.25  # s\n"), std::string::npos);
+  const ControllerFile loaded = load_controller(path("clock.toml"), test_humanoid());
+  EXPECT_EQ(loaded.spec.clock_period, 1.25);
+  EXPECT_EQ(loaded.layers, (std::vector<int>{28, 74, 26}));
+  expect_bit_exact(saved.weights, loaded.weights);
 }
 
 TEST_F(ControllerFileTest, SaveReplacesAtomicallyAndLeavesNoTemporary) {

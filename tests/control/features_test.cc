@@ -183,6 +183,35 @@ TEST(FeaturesTest, MirroredFeaturesSwapLeftAndRight) {
   for (int k = 0; k < 26; ++k) EXPECT_NEAR(of_swapped[k], mirrored[k], 1e-14) << k;
 }
 
+TEST(FeaturesTest, ClockIsTheLastTwoAndHalfAPeriodOnWhenMirrored) {
+  const RobotDescription robot = test_humanoid();
+  const FeatureExtractor f(robot, FeatureSet::kSeed26, 1.2);
+  ASSERT_EQ(f.size(), 28);
+  EXPECT_EQ(f.names()[26], "clock_sin");
+  EXPECT_EQ(f.names()[27], "clock_cos");
+  State s = random_state(robot, 3);
+  s.time = 0.3;  // a quarter of the period: phase pi / 2
+  std::vector<double> plain(28), mirrored(28), seed(26);
+  f.compute(s, plain);
+  f.compute_mirrored(s, mirrored);
+  EXPECT_NEAR(plain[26], 1.0, 1e-15);
+  EXPECT_NEAR(plain[27], 0.0, 1e-15);
+  EXPECT_EQ(mirrored[26], -plain[26]);
+  EXPECT_EQ(mirrored[27], -plain[27]);
+  // The features before it are the seed set's, untouched.
+  FeatureExtractor(robot).compute(s, seed);
+  EXPECT_EQ(std::vector<double>(plain.begin(), plain.begin() + 26), seed);
+  // The same world half a period later: the plain clock is what the mirrored one was.
+  s.time = 0.9;
+  std::vector<double> later(28);
+  f.compute(s, later);
+  EXPECT_NEAR(later[26], mirrored[26], 1e-15);
+  EXPECT_NEAR(later[27], mirrored[27], 1e-15);
+  EXPECT_THROW_MESSAGE(FeatureExtractor(robot, FeatureSet::kSeed26, -1.0), ControllerError,
+                       "robot 'test_humanoid' (test_robot.h): clock period -1 s: must be 0 (no "
+                       "clock) or a positive number of seconds");
+}
+
 TEST(FeaturesTest, ComputeDoesNotAllocate) {
   const RobotDescription robot = test_humanoid();
   const FeatureExtractor f(robot);
