@@ -86,6 +86,10 @@ void add_shared_keys(Schema<AlgorithmConfig>& s) {
   s.text("start_from", &A::start_from,
          "a controller file to start from (relative to this file's folder); \"\" = none, "
          "N(0, init_sigma)");
+  s.real("clock_basis", &A::clock_basis, Range::between(0.0, 100.0),
+         "with a network clock and no start_from: > 0 starts from a bank of oscillators, hidden "
+         "unit i = sigmoid(G sin(phase + 2 pi i / H)) for G this value, every other weight 0 "
+         "(evolution/start_genome.h); 0 = N(0, init_sigma)");
 }
 
 void add_simple_keys(Schema<AlgorithmConfig>& s) {

@@ -61,6 +61,10 @@ struct AlgorithmConfig {
   // the same on --resume (which restores the optimizer from the checkpoint and does not read
   // the file again). "" = none: the optimizer's own N(0, init_sigma).
   std::string start_from;
+  // With a clock in the network ([network] clock_period) and no start_from: > 0 makes the start
+  // genome a bank of oscillators (evolution/start_genome.h), 0 = the optimizer's N(0,
+  // init_sigma).
+  double clock_basis = 0.0;
 };
 
 // The walk stage's progress term: the paper's least x, or the centre of mass's advance while
