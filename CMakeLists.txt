@@ -29,6 +29,14 @@ find_package(box2d REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 # Bullet: the float64 build (see physics/bullet/bullet_backend.cc for why).
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+# MuJoCo: Debian's libmujoco-dev 2.2.2. Its CMake config (mujoco::mujoco) names
+# /usr/include/libqhull_r/, which that package does not install, so CMake refuses the target:
+# the library and header are found directly.
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+add_library(gaitlab_mujoco_engine INTERFACE)
+target_link_libraries(gaitlab_mujoco_engine INTERFACE ${MUJOCO_LIBRARY})
+target_include_directories(gaitlab_mujoco_engine SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # render draws its frames with it
 pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)  # and frees its font caches
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -16,6 +16,7 @@ target_link_libraries(gaitlab_physics_core PUBLIC gaitlab_robots gaitlab_util)
 add_subdirectory(box2d)
 add_subdirectory(ode)
 add_subdirectory(bullet)
+add_subdirectory(mujoco)
 
 add_library(gaitlab_physics registry.cc world.cc)
-target_link_libraries(gaitlab_physics PUBLIC gaitlab_physics_core PRIVATE gaitlab_box2d gaitlab_ode gaitlab_bullet)
+target_link_libraries(gaitlab_physics PUBLIC gaitlab_physics_core PRIVATE gaitlab_box2d gaitlab_ode gaitlab_bullet gaitlab_mujoco)

@@ -28,7 +28,7 @@ class PhysicsBackend {
   PhysicsBackend(const PhysicsBackend&) = delete;
   PhysicsBackend& operator=(const PhysicsBackend&) = delete;
 
-  // The registry name: "box2d", "ode", "bullet".
+  // The registry name: "box2d", "ode", "bullet", "mujoco".
   std::string_view name() const { return DoName(); }
   Capabilities capabilities() const { return DoCapabilities(); }
 

@@ -6,6 +6,8 @@
 #include "physics/box2d/box2d_options.h"
 #include "physics/bullet/bullet_backend.h"
 #include "physics/bullet/bullet_options.h"
+#include "physics/mujoco/mujoco_backend.h"
+#include "physics/mujoco/mujoco_options.h"
 #include "physics/ode/ode_backend.h"
 #include "physics/ode/ode_options.h"
 
@@ -26,8 +28,10 @@ const std::vector<Entry>& entries() {
        &box2d_bare_loop},
       {"ode", &make_ode_backend, []() -> const SchemaBase& { return ode_option_schema(); },
        &ode_bare_loop},
-      {"bullet", &make_bullet_backend,
-       []() -> const SchemaBase& { return bullet_option_schema(); }, &bullet_bare_loop},
+      {"bullet", &make_bullet_backend, []() -> const SchemaBase& { return bullet_option_schema(); },
+       &bullet_bare_loop},
+      {"mujoco", &make_mujoco_backend, []() -> const SchemaBase& { return mujoco_option_schema(); },
+       &mujoco_bare_loop},
   };
   return all;
 }

@@ -14,7 +14,7 @@
 
 namespace gaitlab {
 
-// Names of the registered backends, in a fixed order ("box2d", "ode", "bullet").
+// Names of the registered backends, in a fixed order ("box2d", "ode", "bullet", "mujoco").
 const std::vector<std::string>& backend_names();
 
 // A new, empty backend (call reset() to build a world). Throws std::invalid_argument naming

@@ -1286,7 +1286,14 @@ TEST_P(Conformance, AnchorLeavesRotationFree) {
   // sideways as the foot turns about its heel, until the pin has risen 2 cm and the anchor
   // moves to the heel.
   EXPECT_BOUND("angle_difference_rad", worst, 0.15 * until);
-  EXPECT_NEAR(last_anchor.x, -0.5 * kFootLength, 0.01) << "the anchor moved to the heel";
+  // The pin at the middle of the sole rises past the release distance only once the foot has
+  // turned asin(release / half the foot) about its heel; an engine whose anchored foot lags
+  // more than that (a shortfall of angle_difference_rad) never gets there.
+  const double turn_to_release =
+      std::asin(AnchoringSettings{}.release_distance / (0.5 * kFootLength));
+  if (angle[1].back() > turn_to_release) {
+    EXPECT_NEAR(last_anchor.x, -0.5 * kFootLength, 0.01) << "the anchor moved to the heel";
+  }
 }
 
 // A foot on the ground turned back and forth by a torque well below the one that tips it

@@ -70,7 +70,7 @@ TEST(World, BadWorldValuesNameFileLineAndKey) {
             "t.toml:12:11: world: substep: unknown key (did you mean 'substeps'?)");
   EXPECT_EQ(error("[world.odee]\nsolver = \"quickstep\"\n"),
             "t.toml:12:10: world: odee.solver: unknown engine 'odee' (did you mean 'ode'?); "
-            "known: box2d, ode, bullet");
+            "known: box2d, ode, bullet, mujoco");
   EXPECT_EQ(error("[world.bullet]\nsolver = \"pgs\"\n"),
             "t.toml:12:10: world.bullet: solver: expected one of \"sequential_impulse\", "
             "\"nncg\" or \"dantzig\", got \"pgs\"");

@@ -1,0 +1,2 @@
+add_library(gaitlab_mujoco mujoco_backend.cc mujoco_bare_loop.cc mujoco_model.cc mujoco_options.cc)
+target_link_libraries(gaitlab_mujoco PUBLIC gaitlab_physics_core PRIVATE gaitlab_mujoco_engine)

@@ -1,0 +1,65 @@
+// The throughput scene on bare MuJoCo (physics/bare_loop.h): the backend's very model (the same
+// MJCF from mujoco_model.h, compiled the same way, started from the same pose), stepped by
+// mj_step with the spring torques in qfrc_applied, evaluated at every step from qpos and qvel
+// (a hinge's qpos is the joint angle itself). What the backend adds per step and this loop
+// leaves out: the input checks, reading MuJoCo's warnings, the State read-out.
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "physics/mujoco/mujoco_backend.h"
+#include "physics/mujoco/mujoco_model.h"
+#include "physics/mujoco/mujoco_options.h"
+
+namespace gaitlab {
+
+BareLoopRun mujoco_bare_loop(const RobotDescription& robot, const WorldSettings& settings,
+                             std::span<const SpringCommand> schedule, int control_steps) {
+  check_bare_loop_supported(robot);
+  const MujocoOptions options = engine_options(mujoco_option_schema(), settings);
+  const ModelPtr model = compile_mujoco_model(mujoco_xml(robot, settings, options), settings);
+  const MujocoLayout layout = mujoco_layout(robot, *model);
+  mjModel* m = model.get();
+  const DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  set_mujoco_pose(robot, layout, *m, *d, {});
+  mj_forward(m, d);
+
+  const std::size_t nj = robot.joints.size();
+  const double dt = settings.physics_dt();
+  const double c = settings.spring_damping;
+  m->opt.timestep = dt;
+  const auto control_step = [&](int i) {
+    const SpringCommand* springs = schedule.data() + static_cast<std::size_t>(i) * nj;
+    for (int sub = 0; sub < settings.substeps; ++sub) {
+      for (std::size_t j = 0; j < nj; ++j) {
+        const double a = d->qpos[layout.joint_qpos[j]];
+        const double w = d->qvel[layout.joint_dof[j]];
+        const double spring = springs[j].stiffness * (springs[j].rest - a) - c * w;
+        const double limit = robot.joints[j].max_torque;
+        d->qfrc_applied[layout.joint_dof[j]] = std::clamp(spring, -limit, limit);
+      }
+      engage_stops_early(layout, *m, *d, dt);
+      mj_step(m, d);
+      restore_stops(layout, *m);
+    }
+  };
+
+  control_step(0);
+  const auto start = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_seconds();
+  for (int i = 1; i < control_steps; ++i) control_step(i);
+  BareLoopRun out;
+  out.cpu_s = thread_cpu_seconds() - cpu0;
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.timed_steps = static_cast<long>(control_steps - 1) * settings.substeps;
+  mj_kinematics(m, d);  // the centres of mass of the final qpos, not of the last step's start
+  for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
+    const mjtNum* p = d->xipos + 3 * layout.body_id[b];
+    out.com.push_back({p[0], p[2]});
+  }
+  return out;
+}
+
+}  // namespace gaitlab
