@@ -31,8 +31,12 @@ std::string rotation(double angle) {
   return "0 -1 0 " + num(angle);
 }
 
-std::string body_name(int b) {
-  return "b" + std::to_string(b);
+// A model element's name: a prefix and a description index ("b3": body 3). Appended rather than
+// "b" + std::to_string(b), on which GCC 12 warns wrongly (-Wrestrict).
+std::string named(const char* prefix, std::size_t index) {
+  std::string out(prefix);
+  out += std::to_string(index);
+  return out;
 }
 
 // The kinematic tree (MujocoLink): fixed bodies first, then the bodies hanging from the ground,
@@ -253,8 +257,8 @@ std::string mujoco_xml(const RobotDescription& robot, const WorldSettings& setti
       pos = in_parent - rotate(hinge_at, l.rho);
       angle = l.rho;
     }
-    x << "<body name=\"" << body_name(l.body) << "\" pos=\"" << point(pos) << "\" axisangle=\""
-      << rotation(angle) << "\">\n";
+    x << "<body name=\"" << named("b", static_cast<std::size_t>(l.body)) << "\" pos=\""
+      << point(pos) << "\" axisangle=\"" << rotation(angle) << "\">\n";
     if (!bd.fixed) {
       x << "<inertial pos=\"" << point(bd.mass.center) << "\" mass=\"" << num(bd.mass.mass)
         << "\" diaginertia=\"" << num(bd.mass.inertia) << " " << num(bd.mass.inertia) << " "
@@ -377,23 +381,22 @@ MujocoLayout mujoco_layout(const RobotDescription& robot, const mjModel& m) {
   out.anchors.assign(n, MujocoAnchor{});
   out.joint_qpos.assign(robot.joints.size(), -1);
   out.joint_dof.assign(robot.joints.size(), -1);
-  auto id = [&](mjtObj type, const std::string& name) {
-    return mj_name2id(&m, type, name.c_str());
+  auto id = [&](mjtObj type, const char* prefix, auto index) {
+    return mj_name2id(&m, type, named(prefix, static_cast<std::size_t>(index)).c_str());
   };
-  out.ground_geom = id(mjOBJ_GEOM, "ground");
+  out.ground_geom = mj_name2id(&m, mjOBJ_GEOM, "ground");
   for (std::size_t b = 0; b < n; ++b) {
-    const std::string s = std::to_string(b);
-    out.body_id[b] = id(mjOBJ_BODY, "b" + s);
+    out.body_id[b] = id(mjOBJ_BODY, "b", b);
     if (is_foot(robot.bodies[b])) {
       MujocoAnchor& a = out.anchors[b];
-      a.foot_site = id(mjOBJ_SITE, "af" + s);
-      a.world_site = id(mjOBJ_SITE, "aw" + s);
-      a.tendon = id(mjOBJ_TENDON, "at" + s);
-      a.equality = id(mjOBJ_EQUALITY, "ae" + s);
+      a.foot_site = id(mjOBJ_SITE, "af", b);
+      a.world_site = id(mjOBJ_SITE, "aw", b);
+      a.tendon = id(mjOBJ_TENDON, "at", b);
+      a.equality = id(mjOBJ_EQUALITY, "ae", b);
     }
   }
   out.geom_of_body.assign(n, -1);
-  for (std::size_t b = 0; b < n; ++b) out.geom_of_body[b] = id(mjOBJ_GEOM, "g" + std::to_string(b));
+  for (std::size_t b = 0; b < n; ++b) out.geom_of_body[b] = id(mjOBJ_GEOM, "g", b);
   // The compiler may put either geom first in a pair.
   for (int p = 0; p < m.npair; ++p) {
     const int geom = m.pair_geom1[p] == out.ground_geom ? m.pair_geom2[p] : m.pair_geom1[p];
@@ -403,11 +406,11 @@ MujocoLayout mujoco_layout(const RobotDescription& robot, const mjModel& m) {
   }
   for (MujocoLink& l : out.links) {
     if (l.kind == MujocoLink::kRoot) {
-      const int j = id(mjOBJ_JOINT, "rx" + std::to_string(l.body));
+      const int j = id(mjOBJ_JOINT, "rx", l.body);
       l.qpos = m.jnt_qposadr[j];
       l.dof = m.jnt_dofadr[j];
     } else if (l.kind == MujocoLink::kHinge) {
-      const int j = id(mjOBJ_JOINT, "j" + std::to_string(l.joint));
+      const int j = id(mjOBJ_JOINT, "j", l.joint);
       l.qpos = m.jnt_qposadr[j];
       l.dof = m.jnt_dofadr[j];
       out.joint_qpos[static_cast<std::size_t>(l.joint)] = l.qpos;
