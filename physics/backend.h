@@ -1,7 +1,7 @@
 // PhysicsBackend: what every engine must do, behind one interface. Each engine is one subclass
 // in its own folder (physics/box2d/, physics/ode/, physics/bullet/, physics/mujoco/), registered
-// by name in physics/registry.cc. The public methods are non-virtual: they check their inputs once, here,
-// and call the private Do* overrides, so every backend gets the same checks for free.
+// by name in physics/registry.cc. The public methods are non-virtual: they check their inputs
+// once, here, and call the private Do* overrides, so every backend gets the same checks for free.
 #pragma once
 
 #include <span>
