@@ -134,6 +134,7 @@ class MujocoBackend final : public PhysicsBackend {
   std::vector<char> geom_touches_;  // scratch: per geom, in contact after the last step
   std::vector<std::pair<double, double>> dampratios_;  // restitution -> its damping ratio
   mutable std::vector<double> angle_, omega_;          // scratch of read_state
+  mutable std::vector<Vec2> position_, velocity_;      // of the body origins, scratch of read_state
   double anchor_max_force_ = 0.0;
   double threshold_ = 0.0;
   int warnings_ = 0;  // MuJoCo warnings counted so far (all of them end the episode)
@@ -182,6 +183,8 @@ void MujocoBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
   geom_touches_.assign(static_cast<std::size_t>(m.ngeom), 0);
   angle_.assign(robot.bodies.size(), 0.0);
   omega_.assign(robot.bodies.size(), 0.0);
+  position_.assign(robot.bodies.size(), Vec2{});
+  velocity_.assign(robot.bodies.size(), Vec2{});
   anchor_max_force_ = settings.anchoring.max_force;
   threshold_ = settings.restitution_threshold;
   warnings_ = 0;
@@ -251,26 +254,44 @@ void MujocoBackend::DoReadJoints(std::span<JointState> out) const {
 void MujocoBackend::DoReadState(State& out) const {
   const mjModel& m = *m_;
   mjData& d = *d_;
-  // After mj_step the positions MuJoCo computed are those the step started from: bring them to
-  // the current qpos and qvel (the next step recomputes them all from qpos and qvel anyway).
-  mj_kinematics(&m, &d);
-  mj_comPos(&m, &d);
-  mj_comVel(&m, &d);
+  // The bodies' poses and velocities follow from qpos and qvel along the tree, in the plane.
+  // Not MuJoCo's own (xpos, cvel): after mj_step those are of the state the step started from,
+  // and bringing them up to date (mj_kinematics, mj_comPos, mj_comVel) made gaitlab 5-13%
+  // slower than the bare loop in the throughput scene. MuJoCo's joints hold every body in the
+  // plane: z and tilt are 0 by construction.
   for (const MujocoLink& l : layout_.links) {
     const auto b = static_cast<std::size_t>(l.body);
     switch (l.kind) {
       case MujocoLink::kFixed:
         angle_[b] = l.angle;
         omega_[b] = 0.0;
+        position_[b] = l.at_parent;
+        velocity_[b] = {0.0, 0.0};
         break;
       case MujocoLink::kRoot:
         angle_[b] = d.qpos[l.qpos + 2];
         omega_[b] = d.qvel[l.dof + 2];
+        position_[b] = {d.qpos[l.qpos], d.qpos[l.qpos + 1]};
+        velocity_[b] = {d.qvel[l.dof], d.qvel[l.dof + 1]};  // the slides move the origin
         break;
       case MujocoLink::kHinge: {
-        const auto p = static_cast<std::size_t>(l.parent);
-        angle_[b] = (l.parent >= 0 ? angle_[p] : 0.0) + l.rho + l.sign * d.qpos[l.qpos];
-        omega_[b] = (l.parent >= 0 ? omega_[p] : 0.0) + l.sign * d.qvel[l.dof];
+        // The anchor's position and velocity from the parent's (or the world's), then the
+        // origin's.
+        Vec2 anchor = l.at_parent, anchor_velocity{0.0, 0.0};
+        double parent_angle = 0.0, parent_omega = 0.0;
+        if (l.parent >= 0) {
+          const auto p = static_cast<std::size_t>(l.parent);
+          parent_angle = angle_[p];
+          parent_omega = omega_[p];
+          const Vec2 r = rotate(l.at_parent, parent_angle);
+          anchor = position_[p] + r;
+          anchor_velocity = velocity_[p] + Vec2{-parent_omega * r.y, parent_omega * r.x};
+        }
+        angle_[b] = parent_angle + l.rho + l.sign * d.qpos[l.qpos];
+        omega_[b] = parent_omega + l.sign * d.qvel[l.dof];
+        const Vec2 r = rotate(l.at_body, angle_[b]);  // from the origin to the anchor
+        position_[b] = anchor - r;
+        velocity_[b] = anchor_velocity + Vec2{omega_[b] * r.y, -omega_[b] * r.x};
         break;
       }
     }
@@ -278,21 +299,15 @@ void MujocoBackend::DoReadState(State& out) const {
   const std::size_t n = layout_.body_id.size();
   out.bodies.resize(n);
   for (std::size_t b = 0; b < n; ++b) {
-    const int id = layout_.body_id[b];
-    const mjtNum* p = d.xpos + 3 * id;
-    const mjtNum* r = d.xmat + 9 * id;
-    mjtNum v[6];
-    mj_objectVelocity(&m, &d, mjOBJ_XBODY, id, v, 0);
     BodyState& s = out.bodies[b];
-    s.x = p[0];
-    s.y = p[2];
-    s.z = p[1];
+    s.x = position_[b].x;
+    s.y = position_[b].y;
+    s.z = 0.0;
     s.angle = angle_[b];
-    s.vx = v[3];
-    s.vy = v[5];
+    s.vx = velocity_[b].x;
+    s.vy = velocity_[b].y;
     s.omega = omega_[b];
-    // The angle between the body's axis of rotation (its -y, column 1 of xmat) and the world's.
-    s.tilt = std::atan2(std::hypot(r[1], r[7]), r[4]);
+    s.tilt = 0.0;
   }
   out.joints.resize(layout_.joint_qpos.size());
   DoReadJoints(out.joints);

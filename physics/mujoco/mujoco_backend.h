@@ -16,4 +16,9 @@ std::unique_ptr<PhysicsBackend> make_mujoco_backend();
 BareLoopRun mujoco_bare_loop(const RobotDescription& robot, const WorldSettings& settings,
                              std::span<const SpringCommand> schedule, int control_steps);
 
+// The damping ratio of MuJoCo's contact spring-damper (solref's second number) that bounces at
+// restitution e in (0, 1): the contact entered at speed v and let go as soon as it would pull
+// leaves at e v (mujoco_backend.cc). Exposed for the tests, without MuJoCo types.
+double dampratio_for_restitution(double e);
+
 }  // namespace gaitlab

@@ -10,6 +10,7 @@
 
 #include "physics/engine_rules.h"
 #include "physics/error.h"
+#include "physics/mujoco/mujoco_backend.h"
 
 namespace gaitlab {
 
@@ -68,6 +69,8 @@ std::vector<MujocoLink> build_tree(const RobotDescription& robot) {
         const bool reversed = jd.child == u;
         l.rho = reversed ? -jd.reference_angle : jd.reference_angle;
         l.sign = reversed ? -1.0 : 1.0;
+        l.at_parent = reversed ? jd.local_anchor_child : jd.local_anchor_parent;
+        l.at_body = reversed ? jd.local_anchor_parent : jd.local_anchor_child;
         links.push_back(l);
       }
     }
@@ -79,6 +82,7 @@ std::vector<MujocoLink> build_tree(const RobotDescription& robot) {
     l.kind = MujocoLink::kFixed;
     l.body = b;
     l.angle = bd.angle;
+    l.at_parent = bd.position;
     placed[static_cast<std::size_t>(b)] = 1;
     links.push_back(l);
   }
@@ -97,6 +101,8 @@ std::vector<MujocoLink> build_tree(const RobotDescription& robot) {
     l.body = jd.child;
     l.joint = static_cast<int>(j);
     l.rho = jd.reference_angle;
+    l.at_parent = jd.local_anchor_parent;
+    l.at_body = jd.local_anchor_child;
     const std::size_t from = links.size();
     links.push_back(l);
     grow(from);
@@ -249,12 +255,9 @@ std::string mujoco_xml(const RobotDescription& robot, const WorldSettings& setti
       pos = bd.position;
       angle = bd.angle;
     } else if (l.kind == MujocoLink::kHinge) {
-      const JointDesc& jd = robot.joints[static_cast<std::size_t>(l.joint)];
-      const bool reversed = l.sign < 0.0;
-      const Vec2 in_parent = reversed ? jd.local_anchor_child : jd.local_anchor_parent;
-      hinge_at = reversed ? jd.local_anchor_parent : jd.local_anchor_child;
-      // A fixed parent's or the ground's anchor: the parent frame is the fixed body's or world's.
-      pos = in_parent - rotate(hinge_at, l.rho);
+      // The parent frame is the parent body's, a fixed body's or the world's.
+      hinge_at = l.at_body;
+      pos = l.at_parent - rotate(hinge_at, l.rho);
       angle = l.rho;
     }
     x << "<body name=\"" << named("b", static_cast<std::size_t>(l.body)) << "\" pos=\""
@@ -489,8 +492,7 @@ void restore_stops(const MujocoLayout& layout, mjModel& m) {
 }
 
 double dampratio_for_restitution(double e) {
-  if (e <= 0.0) return 0.0;
-  if (e >= 1.0) return 0.0;
+  if (e <= 0.0 || e >= 1.0) return 0.0;
   // The contact in MuJoCo's units of its time constant: penetration r'' = -2 z r' - r (the
   // spring-damper solref asks for, natural frequency 1), entered at r' = 1; it lets go when its
   // force 2 z r' + r would pull, at the speed -r' that is the restitution. Semi-implicit Euler at

@@ -26,11 +26,14 @@ namespace gaitlab {
 struct MujocoLink {
   enum Kind { kFixed, kRoot, kHinge };
   Kind kind = kFixed;
-  int body = 0;           // description body
-  int parent = -1;        // description body it hangs from (kHinge), -1: the world
-  int joint = -1;         // description joint of a kHinge
-  double rho = 0.0;       // its frame's angle relative to the parent's at joint angle 0
-  double sign = 1.0;      // -1 when the description's child is MuJoCo's parent (the hinge flips)
+  int body = 0;       // description body
+  int parent = -1;    // description body it hangs from (kHinge), -1: the world
+  int joint = -1;     // description joint of a kHinge
+  double rho = 0.0;   // its frame's angle relative to the parent's at joint angle 0
+  double sign = 1.0;  // -1 when the description's child is MuJoCo's parent (the hinge flips)
+  // A kHinge's anchor in its parent's frame (the world's: a world point); a kFixed's position.
+  Vec2 at_parent;
+  Vec2 at_body;           // and in its own
   double angle = 0.0;     // a kFixed body's angle
   int qpos = 0, dof = 0;  // a kRoot's three (x, z, angle) or a kHinge's one
 };
@@ -95,9 +98,5 @@ void set_mujoco_pose(const RobotDescription& robot, const MujocoLayout& layout, 
 // loop alike.
 void engage_stops_early(const MujocoLayout& layout, mjModel& m, const mjData& d, double dt);
 void restore_stops(const MujocoLayout& layout, mjModel& m);
-
-// The damping ratio of MuJoCo's contact spring-damper that bounces at restitution e, for a
-// contact that lets go as soon as it would pull (solved once, numerically; see the .cc).
-double dampratio_for_restitution(double e);
 
 }  // namespace gaitlab

@@ -28,3 +28,9 @@ gtest_discover_tests(bullet_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 add_executable(box2d_test box2d_test.cc)
 target_link_libraries(box2d_test PRIVATE gaitlab_physics gaitlab_robots GTest::gtest_main)
 gtest_discover_tests(box2d_test)
+
+# MuJoCo-only tests (its kinematic tree, the restitution mapping, warnings as errors, anchors).
+add_executable(mujoco_test mujoco_test.cc)
+target_link_libraries(mujoco_test PRIVATE gaitlab_physics gaitlab_mujoco gaitlab_test_support
+                      GTest::gtest_main)
+gtest_discover_tests(mujoco_test)

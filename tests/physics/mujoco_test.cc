@@ -1,0 +1,111 @@
+// MuJoCo-only tests: what only the MuJoCo backend has (its kinematic tree, the restitution
+// mapping, MuJoCo's warnings as errors, anchors only on feet). The physics every backend must
+// get right is in conformance_test.cc, with MuJoCo's bounds in physics/mujoco/conformance.toml.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "physics/error.h"
+#include "physics/mujoco/mujoco_backend.h"
+#include "physics/registry.h"
+#include "tests/physics/scenes.h"
+#include "tests/support/expect_error.h"
+
+namespace gaitlab {
+namespace {
+
+// At damping ratio 1 the contact's penetration is r = v t exp(-t / T) (T its time constant): it
+// lets go when its force 2 r' / T + r / T^2 = 0, at t = 2 T, leaving at v exp(-2). So the
+// mapping must give 1 for e = exp(-2), and fall as e rises.
+TEST(MujocoRestitution, DampingRatioMatchesTheCriticallyDampedContact) {
+  EXPECT_NEAR(dampratio_for_restitution(std::exp(-2.0)), 1.0, 1e-3);
+  double previous = 1e9;
+  for (double e : {0.05, 0.2, 0.5, 0.8, 0.95}) {
+    const double z = dampratio_for_restitution(e);
+    EXPECT_GT(z, 0.0) << e;
+    EXPECT_LT(z, previous) << e;
+    previous = z;
+  }
+  EXPECT_EQ(dampratio_for_restitution(0.0), 0.0);
+}
+
+// Joints that close a loop cannot be MuJoCo joints (its joints build a tree): the error names
+// the joint and the robot.
+TEST(MujocoTree, ALoopOfJointsIsRefused) {
+  RobotDescription r;
+  r.name = "triangle";
+  scenes::add_body(r, "a", scenes::box(0.3, 0.05), 1.0, {0.0, 1.0});
+  scenes::add_body(r, "b", scenes::box(0.3, 0.05), 1.0, {0.3, 1.0});
+  scenes::add_body(r, "c", scenes::box(0.3, 0.05), 1.0, {0.15, 1.2});
+  scenes::add_joint(r, "ab", 0, 1, {0.15, 1.0});
+  scenes::add_joint(r, "bc", 1, 2, {0.3, 1.1});
+  scenes::add_joint(r, "ca", 2, 0, {0.0, 1.1});
+  auto backend = make_backend("mujoco");
+  EXPECT_THROW_MESSAGE(backend->reset(r, WorldSettings{}), SimulationError,
+                       "' of robot 'triangle' closes a loop; MuJoCo's joints build a tree");
+}
+
+// A body that is the child of two joints: MuJoCo's tree hangs one of its parents from it, with
+// the hinge turned round. Its joint angle and rate must still follow gaitlab's convention
+// (child - parent - reference, from the bodies' angles), and a positive torque must still turn
+// the child counter-clockwise relative to the parent.
+TEST(MujocoTree, AJointTurnedRoundKeepsTheConvention) {
+  RobotDescription r;
+  r.name = "vee";
+  scenes::add_body(r, "left", scenes::box(0.3, 0.05), 1.0, {-0.3, 1.0});
+  scenes::add_body(r, "middle", scenes::box(0.3, 0.05), 2.0, {0.0, 1.0});
+  scenes::add_body(r, "right", scenes::box(0.3, 0.05), 1.5, {0.3, 1.0}, 0.2);
+  scenes::add_joint(r, "left_middle", 0, 1, {-0.15, 1.0});
+  scenes::add_joint(r, "right_middle", 2, 1, {0.15, 1.0});
+  WorldSettings settings;
+  settings.gravity = {0.0, 0.0};
+  auto b = make_backend("mujoco");
+  b->reset(r, settings);
+  const double dt = settings.physics_dt();
+  const std::vector<double> torques = {0.0, 0.5};
+  std::vector<JointState> joints(2);
+  State s;
+  for (int i = 0; i < 120; ++i) b->step(torques, dt);
+  b->read_state(s);
+  b->read_joints(joints);
+  const JointDesc& j = r.joints[1];
+  const BodyState& child = s.bodies[static_cast<std::size_t>(j.child)];
+  const BodyState& parent = s.bodies[static_cast<std::size_t>(j.parent)];
+  EXPECT_NEAR(joints[1].angle, child.angle - parent.angle - j.reference_angle, 1e-12);
+  EXPECT_NEAR(joints[1].rate, child.omega - parent.omega, 1e-12);
+  EXPECT_GT(joints[1].angle, 0.01) << "a positive torque turns the child counter-clockwise";
+  EXPECT_GT(joints[1].rate, 0.0);
+}
+
+// MuJoCo's warnings end the episode as a SimulationError, as a non-finite value does on the
+// other engines: a torque so large that the acceleration overflows (MuJoCo warns "bad number in
+// qacc" and resets its data).
+TEST(MujocoWarnings, AnOverflowingAccelerationIsASimulationError) {
+  const RobotDescription r = scenes::pendulum_scene(0.5, 0.05, 1.0, {0.0, 1.0});
+  auto b = make_backend("mujoco");
+  const WorldSettings settings;
+  b->reset(r, settings);
+  const std::vector<double> torques = {1e308};
+  EXPECT_THROW_MESSAGE(b->step(torques, settings.physics_dt()), SimulationError,
+                       "backend mujoco: robot 'pendulum' at t = ");
+  b->reset(r, settings);
+  EXPECT_THROW_MESSAGE(b->step(torques, settings.physics_dt()), SimulationError,
+                       "MuJoCo warns: bad number in q");
+}
+
+// Anchors are MuJoCo tendons made for the feet only (a body of role left or right foot).
+TEST(MujocoAnchors, OnlyFeetCanBeAnchored) {
+  RobotDescription r = scenes::box_scene(0.25, 0.06, 1.0, 0.4);
+  auto b = make_backend("mujoco");
+  b->reset(r, WorldSettings{});
+  EXPECT_THROW_MESSAGE(b->add_anchor(0, {0.0, 0.0}), SimulationError,
+                       "body 'box' of robot 'box' is not a foot");
+  r.bodies[0].role = BodyRole::kLeftFoot;
+  b->reset(r, WorldSettings{});
+  b->add_anchor(0, {0.0, 0.0});
+  EXPECT_TRUE(b->has_anchor(0));
+}
+
+}  // namespace
+}  // namespace gaitlab
