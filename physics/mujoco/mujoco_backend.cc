@@ -253,49 +253,12 @@ void MujocoBackend::DoReadJoints(std::span<JointState> out) const {
 
 void MujocoBackend::DoReadState(State& out) const {
   const mjModel& m = *m_;
-  mjData& d = *d_;
-  // The bodies' poses and velocities follow from qpos and qvel along the tree, in the plane.
-  // Not MuJoCo's own (xpos, cvel): after mj_step those are of the state the step started from,
+  const mjData& d = *d_;
+  // Not MuJoCo's own xpos and cvel: after mj_step those are of the state the step started from,
   // and bringing them up to date (mj_kinematics, mj_comPos, mj_comVel) made gaitlab 5-13%
   // slower than the bare loop in the throughput scene. MuJoCo's joints hold every body in the
   // plane: z and tilt are 0 by construction.
-  for (const MujocoLink& l : layout_.links) {
-    const auto b = static_cast<std::size_t>(l.body);
-    switch (l.kind) {
-      case MujocoLink::kFixed:
-        angle_[b] = l.angle;
-        omega_[b] = 0.0;
-        position_[b] = l.at_parent;
-        velocity_[b] = {0.0, 0.0};
-        break;
-      case MujocoLink::kRoot:
-        angle_[b] = d.qpos[l.qpos + 2];
-        omega_[b] = d.qvel[l.dof + 2];
-        position_[b] = {d.qpos[l.qpos], d.qpos[l.qpos + 1]};
-        velocity_[b] = {d.qvel[l.dof], d.qvel[l.dof + 1]};  // the slides move the origin
-        break;
-      case MujocoLink::kHinge: {
-        // The anchor's position and velocity from the parent's (or the world's), then the
-        // origin's.
-        Vec2 anchor = l.at_parent, anchor_velocity{0.0, 0.0};
-        double parent_angle = 0.0, parent_omega = 0.0;
-        if (l.parent >= 0) {
-          const auto p = static_cast<std::size_t>(l.parent);
-          parent_angle = angle_[p];
-          parent_omega = omega_[p];
-          const Vec2 r = rotate(l.at_parent, parent_angle);
-          anchor = position_[p] + r;
-          anchor_velocity = velocity_[p] + Vec2{-parent_omega * r.y, parent_omega * r.x};
-        }
-        angle_[b] = parent_angle + l.rho + l.sign * d.qpos[l.qpos];
-        omega_[b] = parent_omega + l.sign * d.qvel[l.dof];
-        const Vec2 r = rotate(l.at_body, angle_[b]);  // from the origin to the anchor
-        position_[b] = anchor - r;
-        velocity_[b] = anchor_velocity + Vec2{omega_[b] * r.y, -omega_[b] * r.x};
-        break;
-      }
-    }
-  }
+  planar_state(layout_, d, angle_, omega_, position_, velocity_);
   const std::size_t n = layout_.body_id.size();
   out.bodies.resize(n);
   for (std::size_t b = 0; b < n; ++b) {

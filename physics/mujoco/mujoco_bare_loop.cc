@@ -2,12 +2,15 @@
 // MJCF from mujoco_model.h, compiled the same way, started from the same pose), stepped by
 // mj_step with the spring torques in qfrc_applied, evaluated at every step from qpos and qvel
 // (a hinge's qpos is the joint angle itself). What the backend adds per step and this loop
-// leaves out: the input checks, reading MuJoCo's warnings, the State read-out.
+// leaves out: the input checks, reading MuJoCo's warnings, the State read-out (done here once,
+// after the timing, as gaitlab does it, so that the final centres of mass compare bit for bit).
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
 #include <chrono>
+#include <vector>
 
+#include "physics/geometry.h"
 #include "physics/mujoco/mujoco_backend.h"
 #include "physics/mujoco/mujoco_model.h"
 #include "physics/mujoco/mujoco_options.h"
@@ -54,10 +57,18 @@ BareLoopRun mujoco_bare_loop(const RobotDescription& robot, const WorldSettings&
   out.cpu_s = thread_cpu_seconds() - cpu0;
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.timed_steps = static_cast<long>(control_steps - 1) * settings.substeps;
-  mj_kinematics(m, d);  // the centres of mass of the final qpos, not of the last step's start
-  for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
-    const mjtNum* p = d->xipos + 3 * layout.body_id[b];
-    out.com.push_back({p[0], p[2]});
+  // The centres of mass as gaitlab reads them (the final qpos along the tree), so that the two
+  // can be compared bit for bit.
+  const std::size_t n = robot.bodies.size();
+  std::vector<double> angle(n), omega(n);
+  std::vector<Vec2> position(n), velocity(n);
+  planar_state(layout, *d, angle, omega, position, velocity);
+  for (std::size_t b = 0; b < n; ++b) {
+    BodyState pose;
+    pose.x = position[b].x;
+    pose.y = position[b].y;
+    pose.angle = angle[b];
+    out.com.push_back(center_of_mass(robot.bodies[b], pose));
   }
   return out;
 }

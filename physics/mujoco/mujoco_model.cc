@@ -463,6 +463,47 @@ void set_mujoco_pose(const RobotDescription& robot, const MujocoLayout& layout, 
   }
 }
 
+void planar_state(const MujocoLayout& layout, const mjData& d, std::span<double> angle,
+                  std::span<double> omega, std::span<Vec2> position, std::span<Vec2> velocity) {
+  for (const MujocoLink& l : layout.links) {
+    const auto b = static_cast<std::size_t>(l.body);
+    switch (l.kind) {
+      case MujocoLink::kFixed:
+        angle[b] = l.angle;
+        omega[b] = 0.0;
+        position[b] = l.at_parent;
+        velocity[b] = {0.0, 0.0};
+        break;
+      case MujocoLink::kRoot:
+        angle[b] = d.qpos[l.qpos + 2];
+        omega[b] = d.qvel[l.dof + 2];
+        position[b] = {d.qpos[l.qpos], d.qpos[l.qpos + 1]};
+        velocity[b] = {d.qvel[l.dof], d.qvel[l.dof + 1]};  // the slides move the origin
+        break;
+      case MujocoLink::kHinge: {
+        // The anchor's position and velocity from the parent's (or the world's), then the
+        // origin's.
+        Vec2 anchor = l.at_parent, anchor_velocity{0.0, 0.0};
+        double parent_angle = 0.0, parent_omega = 0.0;
+        if (l.parent >= 0) {
+          const auto p = static_cast<std::size_t>(l.parent);
+          parent_angle = angle[p];
+          parent_omega = omega[p];
+          const Vec2 r = rotate(l.at_parent, parent_angle);
+          anchor = position[p] + r;
+          anchor_velocity = velocity[p] + Vec2{-parent_omega * r.y, parent_omega * r.x};
+        }
+        angle[b] = parent_angle + l.rho + l.sign * d.qpos[l.qpos];
+        omega[b] = parent_omega + l.sign * d.qvel[l.dof];
+        const Vec2 r = rotate(l.at_body, angle[b]);  // from the origin to the anchor
+        position[b] = anchor - r;
+        velocity[b] = anchor_velocity + Vec2{omega[b] * r.y, -omega[b] * r.x};
+        break;
+      }
+    }
+  }
+}
+
 // How far inside the current angle an early stop is put: MuJoCo's limit is active only when
 // the joint is strictly past it.
 constexpr double kEarlyStopInset = 1.0e-9;

@@ -90,6 +90,11 @@ MujocoLayout mujoco_layout(const RobotDescription& robot, const mjModel& m);
 void set_mujoco_pose(const RobotDescription& robot, const MujocoLayout& layout, const mjModel& m,
                      mjData& d, std::span<const BodyState> initial);
 
+// Every body's world angle, angular velocity, origin and origin velocity from qpos and qvel,
+// along the tree in the plane (the spans have one entry per description body).
+void planar_state(const MujocoLayout& layout, const mjData& d, std::span<double> angle,
+                  std::span<double> omega, std::span<Vec2> position, std::span<Vec2> velocity);
+
 // MuJoCo's joint limit, like ODE's and Bullet's stops, acts only once the joint is past it, so a
 // joint reaching it fast overshoots by up to rate dt. As those backends do (engine_rules.h,
 // stop_reached_within_step), a stop the joint would pass within this step of dt is put at the
