@@ -327,8 +327,9 @@ std::string to_markdown(const std::vector<RunResult>& rows, const std::string& c
     << "average " << std::fixed << std::setprecision(2) << load[0]
     << " when the report was written): absolute rates move with the load, so read the ratios "
     << "measured in the same run, not the steps per second.\n"
-    << "- Engines: Box2D 2.4.1, ODE 0.16 (dWorldStep), Bullet 3.24 (float64), as Debian ships "
-       "them; gaitlab built Release.\n"
+    << "- Engines: Box2D 2.4.1, ODE 0.16 (dWorldStep), Bullet 3.24 (float64), MuJoCo 2.2.2 "
+       "(Euler, Newton, elliptic cone, no-slip 10), as Debian ships them; gaitlab built "
+       "Release.\n"
     << "- Step: control step " << std::setprecision(4) << timestep * substeps << " s (1/60 s), "
     << substeps << " physics substeps of " << std::setprecision(6) << timestep
     << " s; the joint springs are evaluated at every substep. A \"step\" is a physics substep.\n"
