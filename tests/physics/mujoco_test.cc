@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "physics/error.h"
 #include "physics/mujoco/mujoco_backend.h"
 #include "physics/registry.h"
+#include "physics/world.h"
 #include "tests/physics/scenes.h"
 #include "tests/support/expect_error.h"
 
@@ -105,6 +107,55 @@ TEST(MujocoAnchors, OnlyFeetCanBeAnchored) {
   b->reset(r, WorldSettings{});
   b->add_anchor(0, {0.0, 0.0});
   EXPECT_TRUE(b->has_anchor(0));
+}
+
+// Every mujoco.KEY option reaches MuJoCo: a box dropped onto the ground and
+// pushed sideways, under each option set to something else than its default, ends somewhere
+// else than under the defaults (MuJoCo is deterministic, so any difference is the option's).
+TEST(MujocoOptions, EveryOptionChangesTheRun) {
+  RobotDescription r = scenes::box_scene(0.4, 0.2, 5.0, 0.5, 0.05);
+  auto run = [&](const WorldSettings& settings) {
+    auto b = make_backend("mujoco");
+    b->reset(r, settings);
+    b->set_external_force(0, {20.0, 0.0});
+    const std::vector<double> none;
+    for (int i = 0; i < 480; ++i) b->step(none, settings.physics_dt());
+    State s;
+    b->read_state(s);
+    return s.bodies[0];
+  };
+  const BodyState base = run(WorldSettings{});
+  const struct {
+    const char* key;
+    Value value;
+  } options[] = {{"mujoco.integrator", Value{std::string("rk4")}},
+                 {"mujoco.integrator", Value{std::string("implicit")}},
+                 {"mujoco.solver", Value{std::string("pgs")}},
+                 {"mujoco.solver", Value{std::string("cg")}},
+                 {"mujoco.iterations", Value{std::int64_t{2}}},
+                 {"mujoco.tolerance", Value{0.1}},
+                 {"mujoco.noslip_iterations", Value{std::int64_t{0}}},
+                 {"mujoco.cone", Value{std::string("pyramidal")}},
+                 {"mujoco.contact_timeconst", Value{0.03}},
+                 {"mujoco.contact_dampratio", Value{0.5}},
+                 {"mujoco.contact_dmin", Value{0.5}},
+                 {"mujoco.contact_dmax", Value{0.99}},
+                 {"mujoco.contact_width", Value{0.01}},
+                 {"mujoco.impratio", Value{5.0}}};
+  for (const auto& o : options) {
+    WorldSettings settings;
+    set_engine_option(settings, o.key, o.value);
+    const BodyState s = run(settings);
+    EXPECT_TRUE(s.x != base.x || s.y != base.y || s.angle != base.angle)
+        << o.key << " = " << to_toml_text(o.value) << " changed nothing";
+  }
+  // A bouncing contact's time constant: the same box with restitution, dropped from higher.
+  r = scenes::box_scene(0.4, 0.2, 5.0, 0.5, 0.5, 0.5);
+  const BodyState bouncing = run(WorldSettings{});
+  WorldSettings settings;
+  set_engine_option(settings, "mujoco.restitution_timeconst", Value{0.03});
+  const BodyState s = run(settings);
+  EXPECT_TRUE(s.x != bouncing.x || s.y != bouncing.y) << "restitution_timeconst changed nothing";
 }
 
 }  // namespace
