@@ -24,13 +24,19 @@
 // with impedance solimp; bodies rest slightly sunk (conformance.toml has the figures).
 //
 // Restitution, which MuJoCo has no coefficient for, is the contact's damping ratio: a contact
-// of restitution e (mix_restitution) gets solref (timeconst, z(e)), z the damping ratio at which
-// the spring-damper, entered at speed v and let go as soon as it would pull (MuJoCo's contact
-// force is never negative), leaves at e v (dampratio_for_restitution; e = 0.5 -> z = 0.27; the
-// linear oscillator's exp(-z pi / sqrt(1 - z^2)), which forgets the letting go, would give 0.22
-// and a rebound 10% too high). The threshold (WorldSettings::restitution_threshold): the
-// choice is made while the body is off the ground, from its centre of mass' downward speed
-// before the step; slower than the threshold, it gets the damping ratio without restitution.
+// of restitution e (mix_restitution) gets solref (mujoco.restitution_timeconst, z(e)) while it
+// bounces, z the damping ratio at which the spring-damper, entered at speed v and let go as soon
+// as it would pull (MuJoCo's contact force is never negative), leaves at e v
+// (dampratio_for_restitution; e = 0.5 -> z = 0.255; the linear oscillator's
+// exp(-z pi / sqrt(1 - z^2)), which forgets the letting go, would give 0.215, which bounces at
+// 0.55: a rebound 21% too high). Measured (conformance.toml): the ball of e = 0.5 dropped 1 m
+// rebounds 5.7% high; held out, up to 19.5% off (a flat box, four corner contacts). The
+// threshold (WorldSettings::restitution_threshold): the choice is made while the body is off
+// the ground, from its centre of mass' downward speed before the step; slower than the
+// threshold, it gets the restitution-free solref.
+//
+// Joint stops: MuJoCo's limits with its stiffest solref (2 dt), engaged one step early as on
+// ODE and Bullet (engage_stops_early, mujoco_model.h).
 //
 // Foot anchors: for each foot (role left or right foot) a spatial tendon from a site on the
 // foot to a site on the world kAnchorLever = 1000 m ahead at the same height; add_anchor puts

@@ -109,9 +109,9 @@ TEST(MujocoAnchors, OnlyFeetCanBeAnchored) {
   EXPECT_TRUE(b->has_anchor(0));
 }
 
-// Every mujoco.KEY option reaches MuJoCo: a box dropped onto the ground and
-// pushed sideways, under each option set to something else than its default, ends somewhere
-// else than under the defaults (MuJoCo is deterministic, so any difference is the option's).
+// Every mujoco.KEY option reaches MuJoCo: a box dropped onto the ground and pushed sideways,
+// under each option set to something else than its default, ends somewhere else than under the
+// defaults (MuJoCo is deterministic, so any difference is the option's).
 TEST(MujocoOptions, EveryOptionChangesTheRun) {
   RobotDescription r = scenes::box_scene(0.4, 0.2, 5.0, 0.5, 0.05);
   auto run = [&](const WorldSettings& settings) {
