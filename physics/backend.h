@@ -1,7 +1,7 @@
 // PhysicsBackend: what every engine must do, behind one interface. Each engine is one subclass
-// in its own folder (physics/box2d/, physics/ode/, physics/bullet/), registered by name in
-// physics/registry.cc. The public methods are non-virtual: they check their inputs once, here,
-// and call the private Do* overrides, so every backend gets the same checks for free.
+// in its own folder (physics/box2d/, physics/ode/, physics/bullet/, physics/mujoco/), registered
+// by name in physics/registry.cc. The public methods are non-virtual: they check their inputs
+// once, here, and call the private Do* overrides, so every backend gets the same checks for free.
 #pragma once
 
 #include <span>
@@ -28,7 +28,7 @@ class PhysicsBackend {
   PhysicsBackend(const PhysicsBackend&) = delete;
   PhysicsBackend& operator=(const PhysicsBackend&) = delete;
 
-  // The registry name: "box2d", "ode", "bullet".
+  // The registry name: "box2d", "ode", "bullet", "mujoco".
   std::string_view name() const { return DoName(); }
   Capabilities capabilities() const { return DoCapabilities(); }
 
