@@ -8,6 +8,7 @@ add_executable(evolution_test
   fitness_test.cc
   optimizer_test.cc
   score_test.cc
+  start_genome_test.cc
   stride_test.cc
 )
 target_link_libraries(evolution_test PRIVATE gaitlab_evolution gaitlab_physics GTest::gtest_main)
