@@ -85,9 +85,18 @@ const char* warning_name(int i) {
 }
 
 // MuJoCo prints each warning to stdout (mju_user_warning); gaitlab reads d->warning instead.
-void silence_mujoco_warnings() {
+// Its errors (mju_error: an arena or stack that is too small, an internal inconsistency) print
+// and exit the process by default; gaitlab's handler throws instead, so that the caller gets a
+// SimulationError like any other engine failure (MuJoCo documents that the handler must not
+// return; its C code is built with unwind tables, so the exception passes through it).
+void install_mujoco_handlers() {
   static std::once_flag once;
-  std::call_once(once, [] { mju_user_warning = [](const char*) {}; });
+  std::call_once(once, [] {
+    mju_user_warning = [](const char*) {};
+    mju_user_error = [](const char* message) {
+      throw SimulationError(std::string("backend mujoco: MuJoCo error: ") + message);
+    };
+  });
 }
 
 // A contact pair whose body bounces: its damping ratio with and without restitution.
@@ -100,7 +109,7 @@ struct Bounce {
 
 class MujocoBackend final : public PhysicsBackend {
  public:
-  MujocoBackend() { silence_mujoco_warnings(); }
+  MujocoBackend() { install_mujoco_handlers(); }
 
  private:
   std::string_view DoName() const override { return "mujoco"; }

@@ -31,6 +31,6 @@ gtest_discover_tests(box2d_test)
 
 # MuJoCo-only tests (its kinematic tree, the restitution mapping, warnings as errors, anchors).
 add_executable(mujoco_test mujoco_test.cc)
-target_link_libraries(mujoco_test PRIVATE gaitlab_physics gaitlab_mujoco gaitlab_test_support
-                      GTest::gtest_main)
+target_link_libraries(mujoco_test PRIVATE gaitlab_physics gaitlab_mujoco gaitlab_mujoco_engine
+                      gaitlab_test_support GTest::gtest_main)
 gtest_discover_tests(mujoco_test)

@@ -2,8 +2,12 @@
 // mapping, MuJoCo's warnings as errors, anchors only on feet). The physics every backend must
 // get right is in conformance_test.cc, with MuJoCo's bounds in physics/mujoco/conformance.toml.
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -97,6 +101,30 @@ TEST(MujocoWarnings, AnOverflowingAccelerationIsASimulationError) {
 }
 
 // Anchors are MuJoCo tendons made for the feet only (a body of role left or right foot).
+// MuJoCo's errors (mju_error) exit the process by default; with a MuJoCo backend made, one
+// raised deep inside MuJoCo (its stack allocator out of room) reaches the caller as a
+// SimulationError, and the process goes on.
+TEST(MujocoErrors, AnErrorInsideMujocoIsASimulationError) {
+  const auto backend = make_backend("mujoco");
+  const std::filesystem::path xml = std::filesystem::temp_directory_path() /
+                                    ("gaitlab_mujoco_" + std::to_string(::getpid()) + ".xml");
+  std::ofstream(xml) << "<mujoco><worldbody><body><freejoint/><geom size='0.1'/></body>"
+                        "</worldbody></mujoco>";
+  char error[256] = "";
+  mjModel* m = mj_loadXML(xml.c_str(), nullptr, error, sizeof error);
+  std::filesystem::remove(xml);
+  ASSERT_NE(m, nullptr) << error;
+  mjData* d = mj_makeData(m);
+  try {
+    mj_stackAlloc(d, 1 << 30);
+    ADD_FAILURE() << "no error";
+  } catch (const SimulationError& e) {
+    EXPECT_STREQ(e.what(), "backend mujoco: MuJoCo error: Stack overflow");
+  }
+  mj_deleteData(d);
+  mj_deleteModel(m);
+}
+
 TEST(MujocoAnchors, OnlyFeetCanBeAnchored) {
   RobotDescription r = scenes::box_scene(0.25, 0.06, 1.0, 0.4);
   auto b = make_backend("mujoco");
