@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <map>
 
 #include "physics/ode/ode_options.h"
 
@@ -346,6 +348,32 @@ TEST(Config, ShippedConfigsParse) {
   EXPECT_EQ(es.algorithm.name, Algorithm::kOpenAiEs);
   EXPECT_EQ(es.generations, 300);
   EXPECT_EQ(es.algorithm.openai_es.population % 2, 0);
+}
+
+// Every config of evolution/configs/ (each a campaign variant) reads without error, and the
+// walking recipes say what their comments say.
+TEST(Config, EveryShippedConfigParses) {
+  const std::filesystem::path dir = std::string(GAITLAB_SOURCE_DIR) + "/evolution/configs";
+  std::map<std::string, EvolutionConfig> configs;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".toml") continue;
+    SCOPED_TRACE(entry.path().string());
+    configs[entry.path().stem().string()] = load_config(entry.path());
+  }
+  for (const char* name : {"paper", "paper-anchored", "walk", "walk-anchoring", "walk-sep-cmaes",
+                           "walk-openai-es", "walk-box2d-bullet", "walk-oscillators"}) {
+    EXPECT_EQ(configs.count(name), 1u) << name << ": a default variant of scripts/campaign";
+  }
+  for (const char* name :
+       {"walk-oscillators", "walk-oscillators-anchoring", "walk-oscillators-engines"}) {
+    const EvolutionConfig& c = configs.at(name);
+    EXPECT_TRUE(c.network.mirrored) << name;
+    EXPECT_EQ(c.network.clock_period, 1.0) << name;
+    EXPECT_EQ(c.algorithm.clock_basis, 4.0) << name;
+    EXPECT_TRUE(c.fitness.end_on_fall) << name;
+  }
+  EXPECT_EQ(configs.at("walk-oscillators-engines").episode.backends,
+            (std::vector<std::string>{"box2d", "bullet"}));
 }
 
 }  // namespace
