@@ -255,6 +255,9 @@ Schema<FitnessConfig> make_fitness_schema() {
   s.flag("end_on_fall", &F::end_on_fall,
          "walk stage: the episode ends when the head first drops, every remaining control step "
          "counted with the head low (false: the paper's, a fallen robot may get up)");
+  s.real("slip_cost", &F::slip_cost, Range::at_least(0.0),
+         "walk stage: subtracted per metre the feet slid while loaded (evaluate's foot_slip_m, "
+         "physics/probes.h)");
   return s;
 }
 

@@ -91,6 +91,9 @@ struct FitnessConfig {
   // The walk stage ends an episode when the head first drops, every remaining control step
   // counted as one with the head low (evolution/fitness.h).
   bool end_on_fall = false;
+  // Walk stage: subtracted per metre the feet slid while loaded (the foot slip evaluate reports,
+  // physics/probes.h); 0 = off.
+  double slip_cost = 0.0;
 };
 
 // How a genome's several episodes make one fitness.

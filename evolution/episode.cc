@@ -4,9 +4,30 @@
 #include <stdexcept>
 
 #include "physics/error.h"
+#include "physics/probes.h"
 #include "physics/registry.h"
 
 namespace gaitlab {
+
+namespace {
+
+// The feet's slide while loaded, for [fitness] slip_cost: the probes evaluate's foot_slip_m
+// comes from, fed the same States.
+class SlipObserver final : public EpisodeObserver {
+ public:
+  SlipObserver(const RobotDescription& robot, const WorldSettings& world) : probes_(robot, world) {}
+  void begin(const State& initial, const StepTerms&) override { probes_.observe(initial); }
+  bool observe(const EpisodeStep& step) override {
+    probes_.observe(step.state);
+    return true;
+  }
+  double slip() const { return probes_.metrics().foot_slip_m.value_or(0.0); }
+
+ private:
+  ArtefactProbes probes_;
+};
+
+}  // namespace
 
 EpisodeRunner::EpisodeRunner(const RobotDescription& robot, std::string_view backend,
                              const EvolutionConfig& config)
@@ -40,13 +61,18 @@ EpisodeResult EpisodeRunner::run(std::span<const double> genome, Stage stage, st
   settings_.terrain = terrain;
   FitnessTracker fitness(robot_, config_.fitness, stage, settings_.control_dt,
                          episode_control_steps(config_.episode.seconds, settings_.control_dt));
+  const bool count_slip = stage == Stage::kWalk && config_.fitness.slip_cost > 0.0;
+  std::optional<SlipObserver> slip;
+  if (count_slip) slip.emplace(robot_, settings_);
   const EpisodeOutcome outcome =
-      episode_.run(&controller_, settings_, config_.episode, seed, {&fitness});
+      count_slip ? episode_.run(&controller_, settings_, config_.episode, seed, {&fitness, &*slip})
+                 : episode_.run(&controller_, settings_, config_.episode, seed, {&fitness});
   EpisodeResult result;
   result.steps = outcome.steps;
   result.failed = outcome.failed;
   result.error = outcome.error;
   result.fitness = outcome.failed ? -std::numeric_limits<double>::infinity() : fitness.fitness();
+  if (count_slip && !outcome.failed) result.fitness -= config_.fitness.slip_cost * slip->slip();
   return result;
 }
 

@@ -37,6 +37,10 @@
 // of an evolution's time goes into the full 40 s of genomes that fell early (their lying on the
 // ground is simulated to the end); a robot that fell and got up, or crawled on, is no walker.
 //
+// slip_cost (off by default) subtracts slip_cost * (metres the feet slid while loaded: the
+// foot slip evaluate reports, measured by physics/probes.h over the episode as far as it ran);
+// EpisodeRunner adds it, since it needs the world's ground (evolution/episode.cc).
+//
 // A physics blow-up (SimulationError: a non-finite State) ends the episode with -infinity, the
 // worst fitness, not the fitness so far: a genome that wins by breaking the engine (bodies
 // flung forward) must not be rewarded. The evaluator counts these as failures.

@@ -68,5 +68,39 @@ TEST(Score, AgreesWithTheEpisodesFitness) {
   EXPECT_GE(s.foot_changes, s.steps);
 }
 
+TEST(Score, SlipCostIsTheSlipEvaluateReports) {
+  // A random genome that slides its feet: the walk fitness with slip_cost c is the one without,
+  // less c times the foot slip score_episode (evaluate) measures in the same episode.
+  const RobotDescription robot = load_robot(kHumanoid);
+  EvolutionConfig config;
+  config.episode.seconds = 3.0;
+  resolve_physics(config, robot);
+  std::vector<double> genome;
+  {
+    EpisodeRunner sizing(robot, "box2d", config);
+    genome.resize(static_cast<std::size_t>(sizing.parameter_count()));
+  }
+  for (std::size_t i = 0; i < genome.size(); ++i)
+    genome[i] = 0.3 * std::sin(1.7 * static_cast<double>(i) + 0.4);
+  EpisodeRunner plain(robot, "box2d", config);
+  const EpisodeResult without = plain.run(genome, Stage::kWalk, 1);
+  config.fitness.slip_cost = 2.5;
+  EpisodeRunner costed(robot, "box2d", config);
+  const EpisodeResult with = costed.run(genome, Stage::kWalk, 1);
+  ASSERT_FALSE(with.failed) << with.error;
+
+  Controller controller(robot, config.network);
+  controller.set_parameters(genome);
+  Episode episode(robot, make_backend("box2d"), step_terms_config(config.fitness));
+  EpisodeSettings options;
+  options.seconds = 3.0;
+  const EpisodeScore s = score_episode(episode, controller, world_settings(config, robot), options);
+  ASSERT_GT(s.foot_slip_m, 0.01);  // it does slide: the test can see the cost
+  EXPECT_NEAR(with.fitness, without.fitness - 2.5 * s.foot_slip_m, 1e-9);
+  // The stand stage does not count it.
+  EXPECT_EQ(costed.run(genome, Stage::kStand, 1).fitness,
+            plain.run(genome, Stage::kStand, 1).fitness);
+}
+
 }  // namespace
 }  // namespace gaitlab
