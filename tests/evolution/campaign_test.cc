@@ -141,10 +141,38 @@ TEST_F(CampaignScript, ScoreOnlySkipsRunsNotStartedAndEvolvesNothing) {
   EXPECT_EQ(split(read(dir_ / "summary.csv"), '\n').size(), 1u);  // the header only
 }
 
+TEST_F(CampaignScript, AStagedVariantStartsItsSecondStageFromTheFirstsBest) {
+  const auto r = campaign({"--seeds", "1", "--generations", "1", "--variants", "paper+walk"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path variant = dir_ / "paper+walk";
+  const std::string config = read(variant / "seed-1.config.toml");
+  EXPECT_NE(config.find("\n[algorithm]\nstart_from = \"seed-1.stage1/best.controller.toml\""),
+            std::string::npos)
+      << config;
+  EXPECT_NE(config.find("progress = \"planted\""), std::string::npos) << config;  // walk.toml's
+  // Stage 2's pool holds stage 1's best unchanged (member 0), which stands as long again in the
+  // same world: its best is at least stage 1's.
+  const auto best = [](const std::string& log) {
+    return std::stod(split(split(log, '\n').back(), ',')[2]);
+  };
+  EXPECT_GE(best(read(variant / "seed-1" / "log.csv")),
+            best(read(variant / "seed-1.stage1" / "log.csv")));
+  EXPECT_TRUE(fs::exists(variant / "seed-1" / "score.json"));
+  const std::vector<std::string> lines = split(read(dir_ / "summary.csv"), '\n');
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[1].rfind("paper+walk,1,1,", 0), 0u) << lines[1];
+}
+
 TEST_F(CampaignScript, BadArgumentsAreOneLineAndExit2) {
   auto r = campaign({"--variants", "bogus"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "campaign: unknown variant 'bogus' (no evolution/configs/bogus.toml)\n");
+  r = campaign({"--variants", "paper+bogus"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "campaign: unknown variant 'bogus' (no evolution/configs/bogus.toml)\n");
+  r = campaign({"--variants", "paper+walk+walk"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "campaign: 'paper+walk+walk': at most two stages (FIRST+SECOND)\n");
   r = campaign({"--bogus"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "campaign: unknown argument '--bogus' (see --help)\n");
