@@ -364,8 +364,8 @@ TEST(Config, EveryShippedConfigParses) {
                            "walk-openai-es", "walk-box2d-bullet", "walk-oscillators"}) {
     EXPECT_EQ(configs.count(name), 1u) << name << ": a default variant of scripts/campaign";
   }
-  for (const char* name :
-       {"walk-oscillators", "walk-oscillators-anchoring", "walk-oscillators-engines"}) {
+  for (const char* name : {"walk-oscillators", "walk-oscillators-anchoring",
+                           "walk-oscillators-engines", "walk-oscillators-bullet"}) {
     const EvolutionConfig& c = configs.at(name);
     EXPECT_TRUE(c.network.mirrored) << name;
     EXPECT_EQ(c.network.clock_period, 1.0) << name;
