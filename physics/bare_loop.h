@@ -19,6 +19,7 @@
 // are supported (the humanoid is boxes).
 #pragma once
 
+#include <chrono>
 #include <ctime>
 #include <span>
 #include <stdexcept>
@@ -45,6 +46,22 @@ struct BareLoopRun {
   long timed_steps = 0;   // physics substeps in the timed part
   std::vector<Vec2> com;  // final centre of mass of every body, to compare with gaitlab's
 };
+
+// Runs control_step(0), untimed (the first contacts, the solver's warm start), then
+// control_step(1 .. control_steps - 1) timed by wall clock and thread CPU time: the timing every
+// bare loop shares. The caller fills in `com` from its engine.
+template <class ControlStep>
+BareLoopRun time_control_steps(int control_steps, int substeps, ControlStep&& control_step) {
+  control_step(0);
+  const auto start = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_seconds();
+  for (int i = 1; i < control_steps; ++i) control_step(i);
+  BareLoopRun out;
+  out.cpu_s = thread_cpu_seconds() - cpu0;
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.timed_steps = static_cast<long>(control_steps - 1) * substeps;
+  return out;
+}
 
 // schedule holds control_steps * joints springs: those of control step i start at
 // i * joints. World creation and the first control step are not timed.

@@ -113,14 +113,7 @@ BareLoopRun box2d_bare_loop(const RobotDescription& robot, const WorldSettings& 
     }
   };
 
-  control_step(0);
-  const auto start = std::chrono::steady_clock::now();
-  const double cpu0 = thread_cpu_seconds();
-  for (int i = 1; i < control_steps; ++i) control_step(i);
-  BareLoopRun out;
-  out.cpu_s = thread_cpu_seconds() - cpu0;
-  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  out.timed_steps = static_cast<long>(control_steps - 1) * settings.substeps;
+  BareLoopRun out = time_control_steps(control_steps, settings.substeps, control_step);
   for (const b2Body* b : bodies) out.com.push_back({b->GetWorldCenter().x, b->GetWorldCenter().y});
   return out;
 }

@@ -49,14 +49,7 @@ BareLoopRun mujoco_bare_loop(const RobotDescription& robot, const WorldSettings&
     }
   };
 
-  control_step(0);
-  const auto start = std::chrono::steady_clock::now();
-  const double cpu0 = thread_cpu_seconds();
-  for (int i = 1; i < control_steps; ++i) control_step(i);
-  BareLoopRun out;
-  out.cpu_s = thread_cpu_seconds() - cpu0;
-  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  out.timed_steps = static_cast<long>(control_steps - 1) * settings.substeps;
+  BareLoopRun out = time_control_steps(control_steps, settings.substeps, control_step);
   // The centres of mass as gaitlab reads them (the final qpos along the tree), so that the two
   // can be compared bit for bit.
   const std::size_t n = robot.bodies.size();
