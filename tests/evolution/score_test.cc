@@ -38,26 +38,45 @@ TEST(Score, AnUntrainedNetworkHoldsTheStartPose) {
   EXPECT_EQ(s.steps, 0);
 }
 
-TEST(Score, AgreesWithTheEpisodesFitness) {
-  // A random genome: the score's figures reproduce the walk and stand fitness of the episode.
-  const RobotDescription robot = load_robot(kHumanoid);
+// A 3 s episode of the paper's world, for the tests below.
+EvolutionConfig three_seconds(const RobotDescription& robot) {
   EvolutionConfig config;
   config.episode.seconds = 3.0;
   resolve_physics(config, robot);
-  EpisodeRunner runner(robot, "box2d", config);
-  std::vector<double> genome(runner.parameter_count());
+  return config;
+}
+
+// A genome of the config's network that moves the humanoid about (and slides its feet).
+std::vector<double> wavy_genome(const RobotDescription& robot, const EvolutionConfig& config) {
+  std::vector<double> genome(
+      static_cast<std::size_t>(Controller(robot, config.network).parameter_count()));
   for (std::size_t i = 0; i < genome.size(); ++i)
     genome[i] = 0.3 * std::sin(1.7 * static_cast<double>(i) + 0.4);
-  const EpisodeResult walk = runner.run(genome, Stage::kWalk, 1);
-  const EpisodeResult stand = runner.run(genome, Stage::kStand, 1);
-  ASSERT_FALSE(walk.failed) << walk.error;
+  return genome;
+}
 
+// score_episode of the genome in the config's world on Box2D: what evaluate prints.
+EpisodeScore score_of(const RobotDescription& robot, const EvolutionConfig& config,
+                      const std::vector<double>& genome) {
   Controller controller(robot, config.network);
   controller.set_parameters(genome);
   Episode episode(robot, make_backend("box2d"), step_terms_config(config.fitness));
   EpisodeSettings options;
-  options.seconds = 3.0;
-  const EpisodeScore s = score_episode(episode, controller, world_settings(config, robot), options);
+  options.seconds = config.episode.seconds;
+  return score_episode(episode, controller, world_settings(config, robot), options);
+}
+
+TEST(Score, AgreesWithTheEpisodesFitness) {
+  // A random genome: the score's figures reproduce the walk and stand fitness of the episode.
+  const RobotDescription robot = load_robot(kHumanoid);
+  const EvolutionConfig config = three_seconds(robot);
+  EpisodeRunner runner(robot, "box2d", config);
+  const std::vector<double> genome = wavy_genome(robot, config);
+  const EpisodeResult walk = runner.run(genome, Stage::kWalk, 1);
+  const EpisodeResult stand = runner.run(genome, Stage::kStand, 1);
+  ASSERT_FALSE(walk.failed) << walk.error;
+
+  const EpisodeScore s = score_of(robot, config, genome);
   ASSERT_FALSE(s.failed) << s.error;
   EXPECT_DOUBLE_EQ(s.upright_s, stand.fitness);
   const int low_steps = static_cast<int>(std::lround((s.seconds - s.head_high_s) * 60.0));
@@ -72,16 +91,8 @@ TEST(Score, SlipCostIsTheSlipEvaluateReports) {
   // A random genome that slides its feet: the walk fitness with slip_cost c is the one without,
   // less c times the foot slip score_episode (evaluate) measures in the same episode.
   const RobotDescription robot = load_robot(kHumanoid);
-  EvolutionConfig config;
-  config.episode.seconds = 3.0;
-  resolve_physics(config, robot);
-  std::vector<double> genome;
-  {
-    EpisodeRunner sizing(robot, "box2d", config);
-    genome.resize(static_cast<std::size_t>(sizing.parameter_count()));
-  }
-  for (std::size_t i = 0; i < genome.size(); ++i)
-    genome[i] = 0.3 * std::sin(1.7 * static_cast<double>(i) + 0.4);
+  EvolutionConfig config = three_seconds(robot);
+  const std::vector<double> genome = wavy_genome(robot, config);
   EpisodeRunner plain(robot, "box2d", config);
   const EpisodeResult without = plain.run(genome, Stage::kWalk, 1);
   config.fitness.slip_cost = 2.5;
@@ -89,12 +100,7 @@ TEST(Score, SlipCostIsTheSlipEvaluateReports) {
   const EpisodeResult with = costed.run(genome, Stage::kWalk, 1);
   ASSERT_FALSE(with.failed) << with.error;
 
-  Controller controller(robot, config.network);
-  controller.set_parameters(genome);
-  Episode episode(robot, make_backend("box2d"), step_terms_config(config.fitness));
-  EpisodeSettings options;
-  options.seconds = 3.0;
-  const EpisodeScore s = score_episode(episode, controller, world_settings(config, robot), options);
+  const EpisodeScore s = score_of(robot, config, genome);
   ASSERT_GT(s.foot_slip_m, 0.01);  // it does slide: the test can see the cost
   EXPECT_NEAR(with.fitness, without.fitness - 2.5 * s.foot_slip_m, 1e-9);
   // The stand stage does not count it.
