@@ -1,4 +1,4 @@
-# The walker check of issue 12, on one row of `evaluate --json` (one engine, one anchoring
+# The walker check, on one row of `evaluate --json` (one engine, one anchoring
 # setting, a 40 s episode): the feet change places at least 20 times, the centre of mass goes at
 # least 10 m, the head stays high at least 39 s, the feet slide (while loaded) less than 5% of
 # the distance walked, and the physics did not blow up. Used by scripts/campaign and
