@@ -65,10 +65,6 @@ class OpenAiEs final : public Optimizer {
   int generation() const override { return generation_; }
   const std::vector<Genome>& ask() const override { return population_; }
   void tell(std::span<const double> fitness) override;
-  bool has_report() const override { return report_.valid(); }
-  const Genome& best() const override { return report_.best(); }
-  double best_fitness() const override { return report_.best_fitness(); }
-  const Genome& median() const override { return report_.median(); }
   const Genome* mean() const override { return &theta_; }
   void save_state(ByteWriter& out) const override;
   void load_state(ByteReader& in) override;
@@ -90,7 +86,6 @@ class OpenAiEs final : public Optimizer {
   std::vector<Genome> eps_;    // one per pair
   std::vector<Genome> population_;
   std::vector<double> gradient_;  // scratch: the loss gradient G
-  GenerationReport report_;
 };
 
 }  // namespace gaitlab

@@ -85,10 +85,6 @@ class SepCmaes final : public Optimizer {
   int generation() const override { return generation_; }
   const std::vector<Genome>& ask() const override { return population_; }
   void tell(std::span<const double> fitness) override;
-  bool has_report() const override { return report_.valid(); }
-  const Genome& best() const override { return report_.best(); }
-  double best_fitness() const override { return report_.best_fitness(); }
-  const Genome& median() const override { return report_.median(); }
   const Genome* mean() const override { return &mean_; }
   void save_state(ByteWriter& out) const override;
   void load_state(ByteReader& in) override;
@@ -116,7 +112,6 @@ class SepCmaes final : public Optimizer {
   std::vector<Genome> population_;
   // Scratch of tell(), kept to allocate nothing per generation.
   std::vector<double> y_w_, z_w_, y2_w_;
-  GenerationReport report_;
 };
 
 }  // namespace gaitlab

@@ -58,10 +58,6 @@ class SimpleEvolution final : public Optimizer {
   int generation() const override { return generation_; }
   const std::vector<Genome>& ask() const override { return population_; }
   void tell(std::span<const double> fitness) override;
-  bool has_report() const override { return report_.valid(); }
-  const Genome& best() const override { return report_.best(); }
-  double best_fitness() const override { return report_.best_fitness(); }
-  const Genome& median() const override { return report_.median(); }
   void save_state(ByteWriter& out) const override;
   void load_state(ByteReader& in) override;
 
@@ -73,7 +69,6 @@ class SimpleEvolution final : public Optimizer {
   std::uint64_t seed_ = 0;
   int generation_ = 0;
   std::vector<Genome> population_;
-  GenerationReport report_;
 };
 
 }  // namespace gaitlab
