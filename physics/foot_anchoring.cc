@@ -27,6 +27,10 @@ FootAnchoring::FootAnchoring(const RobotDescription& robot, const AnchoringSetti
                           ") must be finite and larger than capture_distance (" +
                           std::to_string(s.capture_distance) + ")");
   }
+  if (!(s.release_time >= 0.0)) {
+    throw SimulationError("foot anchoring: release_time must be >= 0 (infinite: never), not " +
+                          std::to_string(s.release_time));
+  }
   if (!(s.max_force > 0.0)) {
     throw SimulationError("foot anchoring: max_force must be > 0 (infinite: no limit), not " +
                           std::to_string(s.max_force));
@@ -66,25 +70,45 @@ void FootAnchoring::anchor_at(std::size_t foot, const State& state, Vec2 lowest,
   a.active = true;
   a.ground_point = ground;
   a.pin = to_local(ground, {pose.x, pose.y}, pose.angle);
+  a.loaded_at = state.time;
   changes_.push_back({AnchorChange::Kind::kAdd, why, body, ground});
 }
 
+void FootAnchoring::release(std::size_t foot, AnchorChange::Reason why) {
+  anchors_[foot].active = false;
+  changes_.push_back({AnchorChange::Kind::kRemove, why, feet_[foot], {}});
+}
+
 std::span<const AnchorChange> FootAnchoring::update(const State& state) {
+  return decide(state, true);
+}
+
+std::span<const AnchorChange> FootAnchoring::start(const State& state) {
+  reset();
+  return decide(state, false);
+}
+
+std::span<const AnchorChange> FootAnchoring::decide(const State& state, bool contacts_known) {
   changes_.clear();
   for (std::size_t f = 0; f < feet_.size(); ++f) {
     const int body = feet_[f];
     const BodyState& pose = state.bodies[body];
     const Vec2 lowest = lowest_point(robot_.bodies[body], pose);
     const double h = lowest.y - ground_height_at_(lowest.x);
+    const bool loaded = !contacts_known || h <= 0.0 || state.normal_force(body) > 0.0;
+    const bool down = h <= settings_.capture_distance && loaded;
     Anchor& a = anchors_[f];
     if (!a.active) {
-      if (h <= settings_.capture_distance)
-        anchor_at(f, state, lowest, AnchorChange::Reason::kCaptured);
+      if (down) anchor_at(f, state, lowest, AnchorChange::Reason::kCaptured);
       continue;
     }
+    if (loaded) a.loaded_at = state.time;
     if (h > settings_.release_distance) {
-      a.active = false;
-      changes_.push_back({AnchorChange::Kind::kRemove, AnchorChange::Reason::kLifted, body, {}});
+      release(f, AnchorChange::Reason::kLifted);
+      continue;
+    }
+    if (state.time - a.loaded_at > settings_.release_time) {
+      release(f, AnchorChange::Reason::kUnloaded);
       continue;
     }
     const Vec2 pin = to_world(a.pin, {pose.x, pose.y}, pose.angle);
@@ -92,9 +116,8 @@ std::span<const AnchorChange> FootAnchoring::update(const State& state) {
     const bool slid = std::abs(pin.x - a.ground_point.x) > settings_.release_distance;
     if (!rolled && !slid) continue;
     const auto why = rolled ? AnchorChange::Reason::kRolled : AnchorChange::Reason::kSlid;
-    a.active = false;
-    changes_.push_back({AnchorChange::Kind::kRemove, why, body, {}});
-    if (h <= settings_.capture_distance) anchor_at(f, state, lowest, why);
+    release(f, why);
+    if (down) anchor_at(f, state, lowest, why);
   }
   return changes_;
 }

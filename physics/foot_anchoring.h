@@ -6,12 +6,21 @@
 // (PhysicsBackend::add_anchor / remove_anchor); Simulation runs this once per control step.
 //
 // The rule, per foot (a body with role left_foot or right_foot), with h the height of the
-// foot's lowest point (physics/geometry.h) above the ground at that x:
-// - free:     h <= capture_distance  -> anchor at the ground point below the lowest point.
-//   The anchor pins the foot's point that is at that ground point now (its "pin").
+// foot's lowest point (physics/geometry.h) above the ground at that x, and "loaded" when the
+// State's contacts give the foot a normal force > 0:
+// - free:     h <= capture_distance and loaded -> anchor at the ground point below the lowest
+//   point. The anchor pins the foot's point that is at that ground point now (its "pin").
+//   Only a foot that bears on the ground is caught: an anchor stands for infinite friction,
+//   and friction holds no foot that is not pressed on the ground. A swing foot that passes
+//   a few millimetres above the ground (most gaits' swing feet do) moves on freely.
 // - anchored: h > release_distance   -> release (the foot was lifted). release_distance is
 //   larger than capture_distance, so a foot resting at about capture height cannot be
 //   anchored and released on alternate steps.
+//   Unloaded for longer than release_time (the last loaded State is older than that) ->
+//   release: the foot was lifted off, or is being dragged forward with no weight on it.
+//   The grace time keeps the anchor through the instants of a bounce, when the foot loses
+//   contact briefly and comes down again where it was (the "infinite friction that holds
+//   even when the foot loses contact for an instant").
 //   Otherwise, if the pin has risen more than release_distance above its ground point while
 //   the foot is still down (the foot rolled heel to toe, or toe to heel, and now stands on
 //   another part of its sole), or has moved more than release_distance sideways (the anchor
@@ -43,9 +52,10 @@ namespace gaitlab {
 
 struct AnchorChange {
   enum class Kind { kAdd, kRemove };
-  // Why: a foot came down (add), was lifted (remove), rolled onto another part of its sole or
-  // slid away from its anchor (remove, then add at the new point when it is still down).
-  enum class Reason { kCaptured, kLifted, kRolled, kSlid };
+  // Why: a foot came down (add), was lifted or bore no load for release_time (remove), rolled
+  // onto another part of its sole or slid away from its anchor (remove, then add at the new
+  // point when it is still down).
+  enum class Reason { kCaptured, kLifted, kUnloaded, kRolled, kSlid };
   Kind kind = Kind::kAdd;
   Reason reason = Reason::kCaptured;
   int body = -1;
@@ -66,6 +76,10 @@ class FootAnchoring {
   // Decides from the State at the end of a control step; returns the changes to make, in
   // order (a move is a kRemove then a kAdd). Valid until the next call. Allocates nothing.
   std::span<const AnchorChange> update(const State& state);
+  // The first decision of an episode, from the initial State, before the engine has stepped
+  // and so before any contact is known: a foot within capture_distance counts as loaded (the
+  // robot is placed standing on it), so a standing start is held from its first step.
+  std::span<const AnchorChange> start(const State& state);
 
   // Forgets every anchor (a new episode).
   void reset();
@@ -77,9 +91,12 @@ class FootAnchoring {
   struct Anchor {
     bool active = false;
     Vec2 ground_point;
-    Vec2 pin;  // the pinned point, in the foot's frame
+    Vec2 pin;                // the pinned point, in the foot's frame
+    double loaded_at = 0.0;  // s, State::time when the foot last bore a load
   };
   void anchor_at(std::size_t foot, const State& state, Vec2 lowest, AnchorChange::Reason why);
+  void release(std::size_t foot, AnchorChange::Reason why);
+  std::span<const AnchorChange> decide(const State& state, bool contacts_known);
 
   const RobotDescription& robot_;
   AnchoringSettings settings_;

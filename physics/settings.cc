@@ -72,6 +72,13 @@ Schema<WorldSettings> make_world_schema() {
   s.field(
       release, [](const W& w) { return Value{w.anchoring.release_distance}; },
       [](W& w, const Value& v) { w.anchoring.release_distance = std::get<double>(v.v); });
+  FieldSpec release_time =
+      spec("anchor_release_time", FieldKind::kReal,
+           "s, an anchored foot that bears no load for longer than this is released (inf: never)");
+  release_time.range = Range::at_least(0.0).with_infinity();
+  s.field(
+      release_time, [](const W& w) { return Value{w.anchoring.release_time}; },
+      [](W& w, const Value& v) { w.anchoring.release_time = std::get<double>(v.v); });
   FieldSpec max_force = spec("anchor_max_force", FieldKind::kReal,
                              "N, the largest horizontal force an anchor holds (inf: no limit)");
   max_force.range = Range::positive().with_infinity();

@@ -22,13 +22,15 @@
 
 namespace gaitlab {
 
-// Foot anchoring (the seed paper's "future work"): while a foot's lowest point is within
-// capture_distance of the ground a joint blocks its horizontal motion; it is released when the
-// foot rises past release_distance (> capture_distance, so it cannot flicker).
+// Foot anchoring (the seed paper's "future work"): a foot that bears on the ground with its
+// lowest point within capture_distance of it is held horizontally by a joint; it is released
+// when the foot rises past release_distance (> capture_distance, so it cannot flicker) or has
+// borne no load for longer than release_time (physics/foot_anchoring.h).
 struct AnchoringSettings {
   bool enabled = false;
   double capture_distance = 0.005;                             // m
   double release_distance = 0.02;                              // m
+  double release_time = 0.05;                                  // s, unloaded
   double max_force = std::numeric_limits<double>::infinity();  // N, horizontal
 };
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "physics/error.h"
@@ -31,13 +32,26 @@ RobotDescription two_feet() {
   return r;
 }
 
-// The feet level with their soles `gap_l` and `gap_r` above y = 0.
+// A contact that presses `body` on the ground with `force` newtons, as an engine reports it.
+void bear(State& s, int body, double force = 100.0) {
+  s.contacts.push_back({body, {s.bodies[body].x, 0.0}, force});
+}
+
+// The feet level with their soles `gap_l` and `gap_r` above y = 0, at time 0; a foot within
+// 5 mm of the ground bears on it (as a foot resting on a soft or skinned contact does).
 State level(double gap_l, double gap_r = 1.0) {
   State s;
   s.bodies.resize(3);
   s.bodies[0] = BodyState{0.0, 0.5 * kThick + gap_l, 0.0};
   s.bodies[1] = BodyState{1.0, 0.5 * kThick + gap_r, 0.0};
   s.bodies[2] = BodyState{0.0, 0.3, 0.0};
+  if (gap_l <= 0.005) bear(s, 0);
+  if (gap_r <= 0.005) bear(s, 1);
+  return s;
+}
+
+State at_time(State s, double t) {
+  s.time = t;
   return s;
 }
 
@@ -95,6 +109,51 @@ TEST(FootAnchoring, ReleasesOnlyPastTheReleaseDistance) {
   for (double gap : {0.019, 0.01, 0.0051}) EXPECT_TRUE(a.update(level(gap)).empty()) << gap;
   ASSERT_EQ(a.update(level(0.005)).size(), 1u);
   EXPECT_TRUE(a.anchored(0));
+}
+
+TEST(FootAnchoring, OnlyAFootThatBearsOnTheGroundIsCaptured) {
+  const RobotDescription r = two_feet();
+  FootAnchoring a(r, defaults(), FootAnchoring::flat_ground(0.0));
+  State skimming = level(1.0);
+  skimming.bodies[0].y = 0.5 * kThick + 0.002;  // a swing foot 2 mm above the ground
+  EXPECT_TRUE(a.update(skimming).empty()) << "no load: friction would not hold it either";
+  State touching = skimming;
+  bear(touching, 0, 0.0);
+  EXPECT_TRUE(a.update(touching).empty()) << "a contact with no normal force bears nothing";
+  State pressed = skimming;
+  bear(pressed, 0, 1.0);
+  const auto c = a.update(pressed);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].reason, Reason::kCaptured);
+}
+
+TEST(FootAnchoring, AFootUnloadedForLongerThanTheReleaseTimeIsReleased) {
+  const RobotDescription r = two_feet();
+  FootAnchoring a(r, defaults(), FootAnchoring::flat_ground(0.0));
+  // Times exact in binary, so that the 50 ms of release_time are compared exactly.
+  ASSERT_EQ(a.update(at_time(level(0.0), 0.5)).size(), 1u);
+  // Unloaded but still within the release distance (a bounce, or weight shifted off).
+  EXPECT_TRUE(a.update(at_time(level(0.01), 0.53125)).empty());
+  EXPECT_TRUE(a.update(at_time(level(0.0), 0.5625)).empty()) << "loaded again: the clock restarts";
+  EXPECT_TRUE(a.update(at_time(level(0.01), 0.609375)).empty()) << "47 ms unloaded: still held";
+  const auto c = a.update(at_time(level(0.01), 0.625));
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].kind, Kind::kRemove);
+  EXPECT_EQ(c[0].reason, Reason::kUnloaded);
+  EXPECT_FALSE(a.anchored(0));
+  State unloaded = at_time(level(0.004), 0.75);
+  unloaded.contacts.clear();
+  EXPECT_TRUE(a.update(unloaded).empty()) << "not captured again unloaded";
+}
+
+TEST(FootAnchoring, AnInfiniteReleaseTimeReleasesOnlyByHeight) {
+  const RobotDescription r = two_feet();
+  AnchoringSettings s = defaults();
+  s.release_time = std::numeric_limits<double>::infinity();
+  FootAnchoring a(r, s, FootAnchoring::flat_ground(0.0));
+  ASSERT_EQ(a.update(at_time(level(0.0), 0.0)).size(), 1u);
+  EXPECT_TRUE(a.update(at_time(level(0.019), 100.0)).empty());
+  EXPECT_EQ(a.update(at_time(level(0.021), 100.0)).size(), 1u);
 }
 
 TEST(FootAnchoring, OscillatingAroundTheCaptureDistanceDoesNotFlicker) {
@@ -192,8 +251,9 @@ TEST(FootAnchoring, GroundHeightComesFromTheGroundFunction) {
   // A slope: 10 cm per metre.
   FootAnchoring a(r, defaults(), [](double x) { return 0.1 * x; });
   State s = level(1.0, 1.0);
-  // The right foot (x = 1) with its sole 3 mm above the slope there.
+  // The right foot (x = 1) with its sole 3 mm above the slope there, bearing on it.
   s.bodies[1].y = 0.1 + 0.003 + 0.5 * kThick;
+  bear(s, 1);
   const auto c = a.update(s);
   ASSERT_EQ(c.size(), 1u);
   EXPECT_EQ(c[0].body, 1);
@@ -234,6 +294,11 @@ TEST(FootAnchoring, NonsenseSettingsAreAnError) {
   EXPECT_THROW_MESSAGE(
       FootAnchoring(r, s, FootAnchoring::flat_ground(0.0)), SimulationError,
       "foot anchoring: capture_distance must be a finite distance >= 0, not -0.001000");
+  s = defaults();
+  s.release_time = -1.0;
+  EXPECT_THROW_MESSAGE(
+      FootAnchoring(r, s, FootAnchoring::flat_ground(0.0)), SimulationError,
+      "foot anchoring: release_time must be >= 0 (infinite: never), not -1.000000");
   s = defaults();
   s.max_force = 0.0;
   EXPECT_THROW_MESSAGE(FootAnchoring(r, s, FootAnchoring::flat_ground(0.0)), SimulationError,
