@@ -324,6 +324,38 @@ Schema<EpisodeConfig> make_episode_schema() {
                                                           {"mean", Aggregate::kMean}},
            "how the fitness on each engine (and anchoring) makes one: the worst (least) or the "
            "mean");
+  FieldSpec schedule =
+      spec("anchor_force_schedule", FieldKind::kIndexedReals,
+           "(generation, N) pairs, generations rising: from that generation on the anchors hold "
+           "at most that horizontal force (inf: no limit; before the first, [physics] "
+           "anchor_max_force)");
+  schedule.min_integer = 0;
+  schedule.max_integer = std::numeric_limits<int>::max();
+  schedule.range = Range::positive().with_infinity();
+  s.field(
+      schedule,
+      [](const E& e) {
+        ValueList l;
+        for (const auto& [g, f] : e.anchor_force_schedule) {
+          l.push_back({ValueList{{static_cast<std::int64_t>(g)}, {f}}});
+        }
+        return Value{l};
+      },
+      [](E& e, const Value& v) {
+        e.anchor_force_schedule.clear();
+        for (const Value& p : std::get<ValueList>(v.v)) {
+          const auto& pair = std::get<ValueList>(p.v);
+          e.anchor_force_schedule.emplace_back(static_cast<int>(std::get<std::int64_t>(pair[0].v)),
+                                               std::get<double>(pair[1].v));
+        }
+      });
+  s.rule({"anchor_force_schedule"}, [](const E& e) {
+    const auto& t = e.anchor_force_schedule;
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      if (t[i].first <= t[i - 1].first) return std::string("generations must rise");
+    }
+    return std::string();
+  });
   return s;
 }
 
@@ -576,6 +608,15 @@ double terrain_amplitude(const TerrainConfig& t, int generation) {
       break;
   }
   return t.amplitude;
+}
+
+double anchor_max_force(const EpisodeConfig& episode, int generation, double world) {
+  double force = world;
+  for (const auto& [from, f] : episode.anchor_force_schedule) {
+    if (generation < from) break;
+    force = f;
+  }
+  return force;
 }
 
 TerrainParams episode_terrain_params(const EvolutionConfig& config, int generation, int k) {

@@ -110,12 +110,18 @@ enum class Aggregate { kMean, kWorst };
 // worst (the least) or the mean of those (backend_aggregate). Empty: the run's --backend alone.
 // With `anchoring` ("off", "on"), every episode runs with foot anchoring so set, on each engine
 // (overriding [physics] anchoring), and those fitnesses are aggregated with the engines'.
+// With `anchor_force_schedule` ((generation, newtons) pairs, generations rising), the anchors of
+// the anchored episodes hold at most that horizontal force from that generation on (inf: no
+// limit; before the first pair, the world's [physics] anchor_max_force): a continuation that
+// hardens the anchors step by step under a gait evolved with free feet, which firm anchors
+// fell at once (evolution/README.md).
 struct EpisodeConfig : EpisodeSettings {
   int episodes = 1;  // per genome and generation
   Aggregate aggregate = Aggregate::kMean;
   std::vector<std::string> backends;
   std::vector<bool> anchoring;
   Aggregate backend_aggregate = Aggregate::kWorst;
+  std::vector<std::pair<int, double>> anchor_force_schedule;
 };
 
 // How the terrain amplitude grows with the generations (TerrainConfig).
@@ -166,6 +172,9 @@ struct EvolutionConfig {
 
 // The curriculum: generation g's terrain amplitude (see TerrainConfig).
 double terrain_amplitude(const TerrainConfig& terrain, int generation);
+// The anchors' force bound in generation g's episodes ([episode] anchor_force_schedule), or
+// `world` (the world's anchor_max_force) before the schedule's first generation or without one.
+double anchor_max_force(const EpisodeConfig& episode, int generation, double world);
 // The parameters of terrain k of generation g (amplitude terrain_amplitude(g)).
 TerrainParams episode_terrain_params(const EvolutionConfig& config, int generation, int k);
 

@@ -38,6 +38,7 @@ EpisodeRunner::EpisodeRunner(const RobotDescription& robot, std::unique_ptr<Phys
     : robot_(robot),
       config_(config),
       settings_(world_settings(config, robot)),
+      world_anchor_max_force_(settings_.anchoring.max_force),
       episode_(robot, std::move(backend), step_terms_config(config.fitness)),
       controller_(robot, config.network) {
   if (anchoring) settings_.anchoring.enabled = *anchoring;
@@ -56,9 +57,11 @@ EpisodeRunner::EpisodeRunner(const RobotDescription& robot, std::unique_ptr<Phys
 }
 
 EpisodeResult EpisodeRunner::run(std::span<const double> genome, Stage stage, std::uint64_t seed,
-                                 const Terrain& terrain) {
+                                 const Terrain& terrain, int generation) {
   controller_.set_parameters(genome);
   settings_.terrain = terrain;
+  settings_.anchoring.max_force =
+      anchor_max_force(config_.episode, generation, world_anchor_max_force_);
   FitnessTracker fitness(robot_, config_.fitness, stage, settings_.control_dt,
                          episode_control_steps(config_.episode.seconds, settings_.control_dt));
   const bool count_slip = stage == Stage::kWalk && config_.fitness.slip_cost > 0.0;

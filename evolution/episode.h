@@ -41,16 +41,17 @@ class EpisodeRunner {
   Controller& controller() { return controller_; }
 
   // Runs one episode of config.episode.seconds (rounded to whole control steps) with the
-  // genome, scoring it for `stage`, on `terrain` (flat by default). `seed` feeds every
-  // randomness of the episode. Ends early when the fitness can no longer change (stand
-  // stage: the head dropped).
+  // genome, scoring it for `stage`, on `terrain` (flat by default), with the anchors of
+  // `generation` ([episode] anchor_force_schedule). `seed` feeds every randomness of the
+  // episode. Ends early when the fitness can no longer change (stand stage: the head dropped).
   EpisodeResult run(std::span<const double> genome, Stage stage, std::uint64_t seed,
-                    const Terrain& terrain = {});
+                    const Terrain& terrain = {}, int generation = 0);
 
  private:
   const RobotDescription& robot_;
   EvolutionConfig config_;
   WorldSettings settings_;
+  double world_anchor_max_force_;  // the world's, before any schedule
   Episode episode_;
   Controller controller_;
 };

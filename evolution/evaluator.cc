@@ -50,7 +50,7 @@ EpisodeResult PopulationEvaluator::evaluate_on(EpisodeRunner& runner,
     const std::uint64_t episode =
         index * static_cast<std::uint64_t>(episodes) + static_cast<std::uint64_t>(k);
     const std::uint64_t seed = derive_seed(seed_, SeedStream::kEpisode, generation, episode);
-    const EpisodeResult r = runner.run(genome, stage, seed, grounds[k]);
+    const EpisodeResult r = runner.run(genome, stage, seed, grounds[k], generation);
     total.steps += r.steps;
     if (r.failed && !total.failed) {
       total.failed = true;

@@ -63,6 +63,8 @@ class EvolutionRun {
   int nothing_to_do();
   int stopped(int generation);
   int done();
+  // What generation g's episodes run on, for the progress line.
+  ProgressLine::Conditions conditions(int g) const;
 
   const RunOptions& options_;
   const Clock::time_point session_start_;
@@ -120,6 +122,15 @@ void EvolutionRun::restore(const Checkpoint& checkpoint) {
   wall_before_ = checkpoint.wall_s;
 }
 
+ProgressLine::Conditions EvolutionRun::conditions(int g) const {
+  ProgressLine::Conditions c{terrain_amplitude(in_.config.terrain, g), std::nullopt};
+  if (!in_.config.episode.anchor_force_schedule.empty()) {
+    const double world = world_settings(in_.config, in_.robot).anchoring.max_force;
+    c.anchor_force = anchor_max_force(in_.config.episode, g, world);
+  }
+  return c;
+}
+
 int EvolutionRun::run() {
   in_.folder.set_up(first_, in_.checkpoint.has_value(), to_toml(in_.config), in_.robot_copy);
   if (first_ >= total_) return nothing_to_do();
@@ -128,8 +139,7 @@ int EvolutionRun::run() {
     const auto start = Clock::now();
     Generation generation = evolve(g);
     write(generation);
-    progress_.show(generation.record, seconds_since(start), pool_ + 1,
-                   terrain_amplitude(in_.config.terrain, g));
+    progress_.show(generation.record, seconds_since(start), pool_ + 1, conditions(g));
     notify(g, std::nullopt);
     if (options_.stop.stop_requested() && g + 1 < total_) return stopped(g);
   }

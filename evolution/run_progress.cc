@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <ostream>
 #include <sstream>
 
@@ -31,14 +32,24 @@ std::string short_number(double v) {
 }
 
 void ProgressLine::show(const GenerationRecord& r, double seconds, int genomes,
-                        double terrain_amplitude) {
+                        Conditions conditions) {
   const double left = seconds_left(r, seconds);
   std::ostringstream line;
   line << "gen " << r.generation + 1 << "/" << total_ << " " << stage_name(r.stage) << " | best "
        << short_number(r.stats.best) << " median " << short_number(r.stats.median) << " | "
        << std::lround(genomes / std::max(seconds, 1e-9)) << " eval/s";
   if (r.failed > 0) line << " | " << r.failed << " blew up";
-  if (terrain_amplitude > 0.0) line << " | terrain " << short_number(terrain_amplitude) << " m";
+  if (conditions.terrain_amplitude > 0.0) {
+    line << " | terrain " << short_number(conditions.terrain_amplitude) << " m";
+  }
+  if (conditions.anchor_force) {
+    line << " | anchors ";
+    if (std::isinf(*conditions.anchor_force)) {
+      line << "firm";
+    } else {
+      line << std::defaultfloat << std::setprecision(4) << *conditions.anchor_force << " N";
+    }
+  }
   line << " | left " << duration(left);
   if (live_) {
     out_ << '\r' << line.str() << "\033[K" << std::flush;

@@ -18,9 +18,16 @@ class ProgressLine {
  public:
   ProgressLine(std::ostream& out, bool live, int total) : out_(out), live_(live), total_(total) {}
 
+  // What the generation's episodes ran on, when it changes with the generations: ground of
+  // `terrain_amplitude` metres (0: flat), anchors that hold at most `anchor_force` newtons
+  // (shown only with an anchor_force_schedule).
+  struct Conditions {
+    double terrain_amplitude = 0.0;
+    std::optional<double> anchor_force;
+  };
   // Generation `record` is done: it took `seconds` to score `genomes` genomes (the pool and its
-  // median genome) on ground of `terrain_amplitude` metres (0: flat).
-  void show(const GenerationRecord& record, double seconds, int genomes, double terrain_amplitude);
+  // median genome) in `conditions`.
+  void show(const GenerationRecord& record, double seconds, int genomes, Conditions conditions);
 
   // Ends a live line, so that what is printed next starts on a line of its own.
   void break_line();

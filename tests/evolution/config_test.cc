@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -142,9 +144,33 @@ TEST(Config, WrongTypesAndValuesNameTheKey) {
   EXPECT_EQ(error_of("[physics]\nanchor_release_distance = 0.001\n"),
             "run.toml:2:27: physics: anchor_release_distance: must be greater than "
             "anchor_capture_distance, so that an anchor cannot flicker on and off");
+  EXPECT_EQ(error_of("[episode]\nanchor_force_schedule = [[0, 30.0], [0, 50.0]]\n"),
+            "run.toml:2:25: episode: anchor_force_schedule: generations must rise");
+  EXPECT_EQ(error_of("[episode]\nanchor_force_schedule = [[0, 0.0]]\n"),
+            "run.toml:2:25: episode: anchor_force_schedule: expected an array of [integer from 0 "
+            "to 2147483647, number > 0 (inf allowed)] pairs, got an array as element 1");
   EXPECT_EQ(error_of("algorithm = 3\n"),
             "run.toml:1:13: algorithm: expected a table [algorithm], got an integer");
   EXPECT_NE(error_of("[algorithm\n").find("run.toml:1:"), std::string::npos);
+}
+
+// The anchors' force bound of each generation: the world's before the schedule, then each
+// pair's from its generation on; the schedule reads and writes back, inf included.
+TEST(Config, AnchorForceScheduleGivesEachGenerationsBound) {
+  const EvolutionConfig c = parse_config(
+      "[episode]\nanchor_force_schedule = [[10, 30.0], [20, 80.0], [30, inf]]\n", "run.toml");
+  const std::vector<std::pair<int, double>> expected = {
+      {10, 30.0}, {20, 80.0}, {30, std::numeric_limits<double>::infinity()}};
+  EXPECT_EQ(c.episode.anchor_force_schedule, expected);
+  EXPECT_EQ(anchor_max_force(c.episode, 0, 500.0), 500.0);
+  EXPECT_EQ(anchor_max_force(c.episode, 9, 500.0), 500.0);
+  EXPECT_EQ(anchor_max_force(c.episode, 10, 500.0), 30.0);
+  EXPECT_EQ(anchor_max_force(c.episode, 19, 500.0), 30.0);
+  EXPECT_EQ(anchor_max_force(c.episode, 20, 500.0), 80.0);
+  EXPECT_TRUE(std::isinf(anchor_max_force(c.episode, 30, 500.0)));
+  EXPECT_TRUE(std::isinf(anchor_max_force(c.episode, 1000, 500.0)));
+  EXPECT_EQ(anchor_max_force(EvolutionConfig{}.episode, 7, 500.0), 500.0);
+  EXPECT_EQ(parse_config(to_toml(c), "again.toml").episode.anchor_force_schedule, expected);
 }
 
 // The hash is of the values, not of the text: spelling out a default, reordering keys or

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "evolution/config.h"
@@ -106,6 +107,36 @@ TEST(Score, SlipCostIsTheSlipEvaluateReports) {
   // The stand stage does not count it.
   EXPECT_EQ(costed.run(genome, Stage::kStand, 1).fitness,
             plain.run(genome, Stage::kStand, 1).fitness);
+}
+
+}  // namespace
+}  // namespace gaitlab
+
+namespace gaitlab {
+namespace {
+
+// [episode] anchor_force_schedule: the runner's anchored episode of generation g holds the feet
+// with that generation's bound, the same episode as a world whose anchor_max_force is it.
+TEST(EpisodeRunner, AnchorForceScheduleSetsEachGenerationsAnchors) {
+  const RobotDescription robot = load_robot(kHumanoid);
+  EvolutionConfig config = three_seconds(robot);
+  const std::vector<double> genome = wavy_genome(robot, config);
+  EvolutionConfig weak = config;  // a world whose anchors hold 20 N
+  for (Setting& s : weak.physics) {
+    if (s.key == "anchor_max_force") s.value = Value{20.0};
+  }
+  config.episode.anchor_force_schedule = {{3, 20.0}, {6, std::numeric_limits<double>::infinity()}};
+  EpisodeRunner scheduled(robot, make_backend("box2d"), config, true);
+  EpisodeRunner firm(robot, make_backend("box2d"), EvolutionConfig(three_seconds(robot)), true);
+  EpisodeRunner held_weakly(robot, make_backend("box2d"), weak, true);
+  const double at_2 = scheduled.run(genome, Stage::kWalk, 1, {}, 2).fitness;
+  const double at_4 = scheduled.run(genome, Stage::kWalk, 1, {}, 4).fitness;
+  const double at_9 = scheduled.run(genome, Stage::kWalk, 1, {}, 9).fitness;
+  const double firm_fitness = firm.run(genome, Stage::kWalk, 1).fitness;
+  EXPECT_EQ(at_2, firm_fitness) << "before the schedule: the world's anchors (no limit)";
+  EXPECT_EQ(at_4, held_weakly.run(genome, Stage::kWalk, 1).fitness);
+  EXPECT_EQ(at_9, firm_fitness);
+  EXPECT_NE(at_4, firm_fitness) << "20 N anchors must let this genome's feet slide";
 }
 
 }  // namespace
