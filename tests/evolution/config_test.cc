@@ -3,10 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include <limits>
-
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 
 #include "physics/ode/ode_options.h"
