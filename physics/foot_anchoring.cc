@@ -80,22 +80,13 @@ void FootAnchoring::release(std::size_t foot, AnchorChange::Reason why) {
 }
 
 std::span<const AnchorChange> FootAnchoring::update(const State& state) {
-  return decide(state, true);
-}
-
-std::span<const AnchorChange> FootAnchoring::start(const State& state) {
-  reset();
-  return decide(state, false);
-}
-
-std::span<const AnchorChange> FootAnchoring::decide(const State& state, bool contacts_known) {
   changes_.clear();
   for (std::size_t f = 0; f < feet_.size(); ++f) {
     const int body = feet_[f];
     const BodyState& pose = state.bodies[body];
     const Vec2 lowest = lowest_point(robot_.bodies[body], pose);
     const double h = lowest.y - ground_height_at_(lowest.x);
-    const bool loaded = !contacts_known || h <= 0.0 || state.normal_force(body) > 0.0;
+    const bool loaded = state.normal_force(body) > 0.0;
     const bool down = h <= settings_.capture_distance && loaded;
     Anchor& a = anchors_[f];
     if (!a.active) {

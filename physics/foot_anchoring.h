@@ -76,10 +76,6 @@ class FootAnchoring {
   // Decides from the State at the end of a control step; returns the changes to make, in
   // order (a move is a kRemove then a kAdd). Valid until the next call. Allocates nothing.
   std::span<const AnchorChange> update(const State& state);
-  // The first decision of an episode, from the initial State, before the engine has stepped
-  // and so before any contact is known: a foot within capture_distance counts as loaded (the
-  // robot is placed standing on it), so a standing start is held from its first step.
-  std::span<const AnchorChange> start(const State& state);
 
   // Forgets every anchor (a new episode).
   void reset();
@@ -96,7 +92,6 @@ class FootAnchoring {
   };
   void anchor_at(std::size_t foot, const State& state, Vec2 lowest, AnchorChange::Reason why);
   void release(std::size_t foot, AnchorChange::Reason why);
-  std::span<const AnchorChange> decide(const State& state, bool contacts_known);
 
   const RobotDescription& robot_;
   AnchoringSettings settings_;

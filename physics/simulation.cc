@@ -39,14 +39,12 @@ void Simulation::reset(const RobotDescription& robot, const WorldSettings& setti
   torques_.assign(joints, 0.0);
   energy_ = 0.0;
   backend_->read_state(state_);
-  if (anchoring_) apply_anchor_changes(anchoring_->start(state_));
+  update_anchors();
 }
 
 void Simulation::update_anchors() {
-  if (anchoring_) apply_anchor_changes(anchoring_->update(state_));
-}
-
-void Simulation::apply_anchor_changes(std::span<const AnchorChange> changes) {
+  if (!anchoring_) return;
+  const std::span<const AnchorChange> changes = anchoring_->update(state_);
   if (changes.empty()) return;
   for (const AnchorChange& c : changes) {
     if (c.kind == AnchorChange::Kind::kAdd) {

@@ -39,9 +39,9 @@ class Simulation {
   // With settings.anchoring.enabled, FootAnchoring then decides from that State which feet to
   // anchor or release, the backend makes and removes its joints (between steps, never inside
   // one), and State::anchors lists the anchors in force for the next control step. reset()
-  // does the same after reading the initial State (FootAnchoring::start: no contacts are known
-  // before the first step, so a foot resting within the capture distance counts as loaded), so
-  // a robot that starts standing starts anchored.
+  // does the same after reading the initial State; as no engine has reported a contact before
+  // its first step, a robot that starts standing has its feet anchored after the first
+  // control step, the first State whose contacts press them.
   void step();
 
   const State& state() const { return state_; }
@@ -58,7 +58,6 @@ class Simulation {
   void substep(double dt);
   void check_finite() const;
   void update_anchors();
-  void apply_anchor_changes(std::span<const AnchorChange> changes);
 
   std::unique_ptr<PhysicsBackend> backend_;
   const RobotDescription* robot_ = nullptr;

@@ -517,7 +517,9 @@ TEST(OdeBackend, AnchorIsNotAGroundContact) {
   }
   EXPECT_EQ(count[0], count[1]);
   EXPECT_GT(load[0], 0.0);
-  EXPECT_EQ(load[1], load[0]);  // measured: the same bits
+  // Measured: 1.8e-15 N apart (the anchor is made after the first step, which the solver's
+  // warm start of the next steps sees); the same bits when it was made before the first.
+  EXPECT_NEAR(load[1], load[0], 1e-12);
   EXPECT_NEAR(load[1], 9.81, 1e-12);
 }
 

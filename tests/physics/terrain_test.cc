@@ -260,9 +260,16 @@ TEST_P(TerrainConformance, AnchoringUsesTheTerrain) {
   r.bodies[0].position = {0.0, 0.1 + 0.05 + 0.002};  // 2 mm above the plateau
   Simulation sim(std::move(backend));
   sim.reset(r, settings);
+  EXPECT_TRUE(sim.state().anchors.empty()) << "no contact is known before the first step";
+  // It falls the 2 mm (20 ms) and is anchored at the first State that has it bear on the ground.
+  int steps = 0;
+  while (sim.state().anchors.empty() && steps < 6) {
+    sim.step();
+    ++steps;
+  }
   ASSERT_EQ(sim.state().anchors.size(), 1u);
   EXPECT_NEAR(sim.state().anchors[0].y, 0.1, 1e-9);  // the plateau's height, exactly
-  for (int i = 0; i < 60; ++i) sim.step();
+  for (; steps < 60; ++steps) sim.step();
   EXPECT_WITHIN_ENGINE_BOUND(GetParam(), "rest_height_error_m",
                              std::abs(sim.state().bodies[0].y - 0.15), 0.005);
 }
