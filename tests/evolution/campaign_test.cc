@@ -141,26 +141,34 @@ TEST_F(CampaignScript, ScoreOnlySkipsRunsNotStartedAndEvolvesNothing) {
   EXPECT_EQ(split(read(dir_ / "summary.csv"), '\n').size(), 1u);  // the header only
 }
 
-TEST_F(CampaignScript, AStagedVariantStartsItsSecondStageFromTheFirstsBest) {
-  const auto r = campaign({"--seeds", "1", "--generations", "1", "--variants", "paper+walk"});
+TEST_F(CampaignScript, AStagedVariantStartsEachStageFromTheBestOfTheOneBefore) {
+  const auto r =
+      campaign({"--seeds", "1", "--generations", "1", "--variants", "paper+paper+walk"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const fs::path variant = dir_ / "paper+walk";
+  const fs::path variant = dir_ / "paper+paper+walk";
+  const std::string second = read(variant / "seed-1.stage2.config.toml");
+  EXPECT_NE(second.find("\n[algorithm]\nstart_from = \"seed-1.stage1/best.controller.toml\""),
+            std::string::npos)
+      << second;
   const std::string config = read(variant / "seed-1.config.toml");
-  EXPECT_NE(config.find("\n[algorithm]\nstart_from = \"seed-1.stage1/best.controller.toml\""),
+  EXPECT_NE(config.find("\n[algorithm]\nstart_from = \"seed-1.stage2/best.controller.toml\""),
             std::string::npos)
       << config;
   EXPECT_NE(config.find("progress = \"planted\""), std::string::npos) << config;  // walk.toml's
-  // Stage 2's pool holds stage 1's best unchanged (member 0), which stands as long again in the
-  // same world: its best is at least stage 1's.
+  // Each stage's pool holds the stage before's best unchanged (member 0), which stands as long
+  // again in the same world (the stand stage of paper.toml and walk.toml): its best is at least
+  // the one before's.
   const auto best = [](const std::string& log) {
     return std::stod(split(split(log, '\n').back(), ',')[2]);
   };
-  EXPECT_GE(best(read(variant / "seed-1" / "log.csv")),
+  EXPECT_GE(best(read(variant / "seed-1.stage2" / "log.csv")),
             best(read(variant / "seed-1.stage1" / "log.csv")));
+  EXPECT_GE(best(read(variant / "seed-1" / "log.csv")),
+            best(read(variant / "seed-1.stage2" / "log.csv")));
   EXPECT_TRUE(fs::exists(variant / "seed-1" / "score.json"));
   const std::vector<std::string> lines = split(read(dir_ / "summary.csv"), '\n');
   ASSERT_EQ(lines.size(), 2u);
-  EXPECT_EQ(lines[1].rfind("paper+walk,1,1,", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[1].rfind("paper+paper+walk,1,1,", 0), 0u) << lines[1];
 }
 
 TEST_F(CampaignScript, BadArgumentsAreOneLineAndExit2) {
@@ -170,12 +178,69 @@ TEST_F(CampaignScript, BadArgumentsAreOneLineAndExit2) {
   r = campaign({"--variants", "paper+bogus"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "campaign: unknown variant 'bogus' (no evolution/configs/bogus.toml)\n");
-  r = campaign({"--variants", "paper+walk+walk"});
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "campaign: 'paper+walk+walk': at most two stages (FIRST+SECOND)\n");
   r = campaign({"--bogus"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "campaign: unknown argument '--bogus' (see --help)\n");
+}
+
+// scripts/harden-anchors: a walk evolved on against anchors that harden stage by stage.
+class HardenAnchorsScript : public CampaignScript {
+ protected:
+  testing::ProgramResult harden(std::vector<std::string> extra) const {
+    std::vector<std::string> argv = {"/bin/bash", kHarden, "--build", kBuild};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return run_program(argv);
+  }
+  static inline const std::string kHarden =
+      std::string(GAITLAB_SOURCE_DIR) + "/scripts/harden-anchors";
+};
+
+TEST_F(HardenAnchorsScript, EachStageStartsFromTheLastBestWithItsAnchorsAndIsScored) {
+  const std::string start =
+      std::string(GAITLAB_SOURCE_DIR) + "/evolution/pilots/box2d-bullet-walker.controller.toml";
+  const std::vector<std::string> args = {"--start", start, "--out", dir_.string(), "--forces",
+                                         "30 inf", "--generations", "1"};
+  const auto r = harden(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string first = read(dir_ / "30.config.toml");
+  EXPECT_NE(first.find("\n[algorithm]\nstart_from = \"start.controller.toml\""), std::string::npos)
+      << first;
+  EXPECT_NE(first.find("\n[physics]\nanchor_max_force = 30.0"), std::string::npos) << first;
+  const std::string second = read(dir_ / "inf.config.toml");
+  EXPECT_NE(second.find("start_from = \"30/best.controller.toml\""), std::string::npos) << second;
+  EXPECT_NE(second.find("anchor_max_force = inf"), std::string::npos) << second;
+  // The resolved config of the run says the stage's anchors.
+  EXPECT_NE(read(dir_ / "30" / "config.toml").find("anchor_max_force = 30.0"), std::string::npos);
+  std::vector<std::string> rows = split(read(dir_ / "stages.csv"), '\n');
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0], "force_n,generations,best_fitness,anchored_at_force,anchored_firm");
+  EXPECT_EQ(rows[1].rfind("30,1,", 0), 0u) << rows[1];
+  EXPECT_EQ(rows[2].rfind("inf,1,", 0), 0u) << rows[2];
+  EXPECT_NE(r.out.find("harden-anchors: done; the last stage's best: " + dir_.string() +
+                       "/inf/best.controller.toml"),
+            std::string::npos)
+      << r.out;
+  // Again: every stage is done, nothing is evolved or scored twice.
+  const std::string log = read(dir_ / "inf" / "log.csv");
+  const auto again = harden(args);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(read(dir_ / "inf" / "log.csv"), log);
+  EXPECT_EQ(split(read(dir_ / "stages.csv"), '\n').size(), 3u);
+}
+
+TEST_F(HardenAnchorsScript, BadArgumentsAreOneLineAndExit2) {
+  auto r = harden({"--out", dir_.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "harden-anchors: --start FILE and --out DIR are required (see --help)\n");
+  r = harden({"--start", "/nonexistent.toml", "--out", dir_.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "harden-anchors: --start: no such file '/nonexistent.toml'\n");
+  const std::string start =
+      std::string(GAITLAB_SOURCE_DIR) + "/evolution/pilots/box2d-bullet-walker.controller.toml";
+  r = harden({"--start", start, "--out", dir_.string(), "--forces", "30 lots"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "harden-anchors: --forces: 'lots' is not a number of newtons or inf\n");
+  EXPECT_FALSE(fs::exists(dir_ / "stages.csv"));
 }
 
 }  // namespace
