@@ -324,38 +324,11 @@ Schema<EpisodeConfig> make_episode_schema() {
                                                           {"mean", Aggregate::kMean}},
            "how the fitness on each engine (and anchoring) makes one: the worst (least) or the "
            "mean");
-  FieldSpec schedule =
-      spec("anchor_force_schedule", FieldKind::kIndexedReals,
-           "(generation, N) pairs, generations rising: from that generation on the anchors hold "
-           "at most that horizontal force (inf: no limit; before the first, [physics] "
-           "anchor_max_force)");
-  schedule.min_integer = 0;
-  schedule.max_integer = std::numeric_limits<int>::max();
-  schedule.range = Range::positive().with_infinity();
-  s.field(
-      schedule,
-      [](const E& e) {
-        ValueList l;
-        for (const auto& [g, f] : e.anchor_force_schedule) {
-          l.push_back({ValueList{{static_cast<std::int64_t>(g)}, {f}}});
-        }
-        return Value{l};
-      },
-      [](E& e, const Value& v) {
-        e.anchor_force_schedule.clear();
-        for (const Value& p : std::get<ValueList>(v.v)) {
-          const auto& pair = std::get<ValueList>(p.v);
-          e.anchor_force_schedule.emplace_back(static_cast<int>(std::get<std::int64_t>(pair[0].v)),
-                                               std::get<double>(pair[1].v));
-        }
-      });
-  s.rule({"anchor_force_schedule"}, [](const E& e) {
-    const auto& t = e.anchor_force_schedule;
-    for (std::size_t i = 1; i < t.size(); ++i) {
-      if (t[i].first <= t[i - 1].first) return std::string("generations must rise");
-    }
-    return std::string();
-  });
+  s.generation_table(
+      "anchor_force_schedule", [](E & e) -> auto& { return e.anchor_force_schedule; },
+      Range::positive().with_infinity(),
+      "(generation, N) pairs, generations rising: from that generation on the anchors hold at "
+      "most that horizontal force (inf: no limit; before the first, [physics] anchor_max_force)");
   return s;
 }
 
@@ -386,29 +359,9 @@ Schema<TerrainConfig> make_terrain_schema() {
   s.real("tau", &T::tau, Range::positive(), "generations, the exponential schedule's time scale");
   s.integer("from_generation", &T::from_generation, 0, std::numeric_limits<int>::max(),
             "flat ground before this generation");
-  FieldSpec table =
-      spec("table", FieldKind::kIndexedReals,
-           "(generation, amplitude) points of the table schedule, generations rising");
-  table.min_integer = 0;
-  table.max_integer = std::numeric_limits<int>::max();
-  table.range = Range::between(0.0, 10.0);
-  s.field(
-      table,
-      [](const T& t) {
-        ValueList l;
-        for (const auto& [g, a] : t.table) {
-          l.push_back({ValueList{{static_cast<std::int64_t>(g)}, {a}}});
-        }
-        return Value{l};
-      },
-      [](T& t, const Value& v) {
-        t.table.clear();
-        for (const Value& p : std::get<ValueList>(v.v)) {
-          const auto& pair = std::get<ValueList>(p.v);
-          t.table.emplace_back(static_cast<int>(std::get<std::int64_t>(pair[0].v)),
-                               std::get<double>(pair[1].v));
-        }
-      });
+  s.generation_table(
+      "table", [](T & t) -> auto& { return t.table; }, Range::between(0.0, 10.0),
+      "(generation, amplitude) points of the table schedule, generations rising");
   s.real("length", &T::length, {0.0, 10000.0, true, false}, "m of fractal profile");
   s.real("resolution", &T::resolution, Range::at_least(0.01),
          "m, the largest spacing between samples");
@@ -416,12 +369,6 @@ Schema<TerrainConfig> make_terrain_schema() {
          "displacement factor per level: larger is rougher");
   s.real("start", &T::start, Range::between(-10000.0, 10000.0),
          "m, x where the profile begins (flat before it)");
-  s.rule({"table"}, [](const T& t) {
-    for (std::size_t i = 1; i < t.table.size(); ++i) {
-      if (t.table[i].first <= t.table[i - 1].first) return std::string("generations must rise");
-    }
-    return std::string();
-  });
   s.rule({"table", "schedule"}, [](const T& t) {
     return t.schedule != TerrainSchedule::kTable || !t.table.empty()
                ? std::string()

@@ -178,6 +178,40 @@ class Schema : public SchemaBase {
         [at](const T& t) { return Value{static_cast<bool>(at(mut(t)))}; },
         [at](T& t, const Value& v) { at(t) = std::get<bool>(v.v); });
   }
+  // A table by generation: [generation, number] pairs, generations (integers >= 0) rising,
+  // each number within `range`; `at(t)` is a std::vector<std::pair<int, double>>&.
+  template <class At>
+  Schema& generation_table(std::string key, At at, Range range, std::string doc) {
+    FieldSpec s = spec(key, FieldKind::kIndexedReals, std::move(doc));
+    s.min_integer = 0;
+    s.max_integer = std::numeric_limits<int>::max();
+    s.range = range;
+    field(
+        std::move(s),
+        [at](const T& t) {
+          ValueList l;
+          for (const auto& [g, x] : at(mut(t))) {
+            l.push_back({ValueList{{static_cast<std::int64_t>(g)}, {x}}});
+          }
+          return Value{l};
+        },
+        [at](T& t, const Value& v) {
+          auto& table = at(t);
+          table.clear();
+          for (const Value& p : std::get<ValueList>(v.v)) {
+            const auto& pair = std::get<ValueList>(p.v);
+            table.emplace_back(static_cast<int>(std::get<std::int64_t>(pair[0].v)),
+                               std::get<double>(pair[1].v));
+          }
+        });
+    return rule({key}, [at](const T& t) {
+      const auto& table = at(mut(t));
+      for (std::size_t i = 1; i < table.size(); ++i) {
+        if (table[i].first <= table[i - 1].first) return std::string("generations must rise");
+      }
+      return std::string();
+    });
+  }
   // An enum named by strings: names[i].first stands for names[i].second.
   template <class At, class E>
   Schema& choice(std::string key, At at, std::vector<std::pair<std::string, E>> names,
