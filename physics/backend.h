@@ -68,7 +68,8 @@ class PhysicsBackend {
   void add_anchor(int body, Vec2 ground_point);
   void remove_anchor(int body);
   bool has_anchor(int body) const;
-  // Writes State::anchors and State::anchor_bodies (read_state does this too).
+  // Writes State::anchors, State::anchor_bodies and State::anchor_forces (read_state does this
+  // too).
   void read_anchors(State& out) const;
 
   int body_count() const { return body_count_; }
@@ -92,6 +93,9 @@ class PhysicsBackend {
   // during DoStep. DoReset must forget all anchors with the old world.
   virtual void DoAddAnchor(int body, Vec2 ground_point);
   virtual void DoRemoveAnchor(int body);
+  // The horizontal force (N, +x) the anchor of `body` put on it in the last step; called only
+  // for an anchor that has been through a step since it was made.
+  virtual double DoAnchorForce(int body) const;
 
   void require_world(const char* what) const;
   void require_body(int body, const char* what) const;
@@ -103,6 +107,8 @@ class PhysicsBackend {
   bool built_ = false;
   std::vector<int> anchor_bodies_;   // bodies with an anchor, in the order they got it
   std::vector<Vec2> anchor_points_;  // their ground points
+  std::vector<char>
+      anchor_stepped_;  // whether a step ran since each was made (else its force is 0)
 };
 
 }  // namespace gaitlab

@@ -34,6 +34,9 @@ struct State {
   std::vector<ContactPoint> contacts;
   std::vector<Vec2> anchors;       // ground points of the foot anchors in force now
   std::vector<int> anchor_bodies;  // the body of each anchor, in the same order
+  // N, the horizontal force each anchor put on its foot in the last physics step (+x forward;
+  // 0 for an anchor made since), in the same order: what holding the foot took.
+  std::vector<double> anchor_forces;
 
   // Sum of the normal forces on one body.
   double normal_force(int body) const;

@@ -234,9 +234,14 @@ class Reader {
     if (!cells[c].empty()) {
       for (std::string_view item : split(cells[c], ';')) {
         const std::vector<std::string_view> parts = split(item, ':');
-        if (parts.size() != 2) fail_at(n, "anchor '" + std::string(item) + "' is not x:y");
+        if (parts.size() != 2 && parts.size() != 3) {
+          fail_at(n, "anchor '" + std::string(item) + "' is not x:y:force");
+        }
         s.anchors.push_back(
             {parse_double(parts[0], n, "anchor x"), parse_double(parts[1], n, "anchor y")});
+        // Files written before anchors had a force: x:y.
+        s.anchor_forces.push_back(parts.size() == 3 ? parse_double(parts[2], n, "anchor force")
+                                                    : 0.0);
       }
     }
     return s;
@@ -283,7 +288,8 @@ void write_trajectory_row(std::ostream& out, const RobotDescription& robot, cons
   }
   out << ',';
   for (std::size_t i = 0; i < state.anchors.size(); ++i) {
-    out << (i ? ";" : "") << number(state.anchors[i].x) << ':' << number(state.anchors[i].y);
+    out << (i ? ";" : "") << number(state.anchors[i].x) << ':' << number(state.anchors[i].y)
+        << ':' << number(i < state.anchor_forces.size() ? state.anchor_forces[i] : 0.0);
   }
   out << '\n';
 }

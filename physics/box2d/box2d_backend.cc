@@ -100,6 +100,7 @@ class Box2dBackend final : public PhysicsBackend, private b2ContactListener {
   void DoSetExternalForce(int body, Vec2 force) override { forces_[body] = to_b2(force); }
   void DoAddAnchor(int body, Vec2 ground_point) override;
   void DoRemoveAnchor(int body) override;
+  double DoAnchorForce(int body) const override;
 
   // b2ContactListener: a contact between a robot body and the ground begins.
   void BeginContact(b2Contact* contact) override;
@@ -403,6 +404,14 @@ void Box2dBackend::DoAddAnchor(int body, Vec2 ground_point) {
     wheel.localAnchorA = p;  // ground frame = world frame
   }
   a.wheel = world_->CreateJoint(&wheel);
+}
+
+// The wheel joint's reaction on the foot (its body B) is the whole anchor force: with the axis
+// vertical and no spring or motor, only the perpendicular (horizontal) row acts.
+double Box2dBackend::DoAnchorForce(int body) const {
+  const b2Joint* wheel = anchors_[static_cast<std::size_t>(body)].wheel;
+  if (wheel == nullptr || last_dt_ <= 0.0) return 0.0;
+  return wheel->GetReactionForce(static_cast<float>(1.0 / last_dt_)).x;
 }
 
 void Box2dBackend::DoRemoveAnchor(int body) {

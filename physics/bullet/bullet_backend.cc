@@ -313,7 +313,7 @@ class AnchorConstraint final : public btGeneric6DofSpring2Constraint {
     setUserConstraintId(-1);  // not a hinge (PlanarSolver's joint warm starting skips it)
     // Bullet fills it after each step with the force the rows applied (the x row's is its only
     // x component); getAppliedImpulse() would give only the last row's impulse.
-    if (limited()) setJointFeedback(&feedback_);
+    setJointFeedback(&feedback_);
   }
   AnchorConstraint(const AnchorConstraint&) = delete;
   AnchorConstraint& operator=(const AnchorConstraint&) = delete;
@@ -334,8 +334,10 @@ class AnchorConstraint final : public btGeneric6DofSpring2Constraint {
     info->m_upperLimit[x] = std::min<double>(info->m_upperLimit[x], cap);
   }
 
+  // N, the x force the rows put on the foot (body B) in the last step.
+  double force() const { return feedback_.m_appliedForceBodyB.x(); }
   // Whether a limited anchor's x row was at its bound in the last step.
-  bool at_bound() const { return anchor_gave_way(feedback_.m_appliedForceBodyB.x(), max_force_); }
+  bool at_bound() const { return anchor_gave_way(force(), max_force_); }
 
   // Puts the ground frame (its x) where the foot's pinned point is now.
   void follow_pin() {
@@ -446,6 +448,7 @@ class BulletBackend final : public PhysicsBackend {
   }
   void DoAddAnchor(int body, Vec2 ground_point) override;
   void DoRemoveAnchor(int body) override;
+  double DoAnchorForce(int body) const override;
 
   btCollisionShape* make_shape(const BodyDesc& body, const WorldSettings& settings);
   void update_angles();
@@ -753,6 +756,10 @@ void BulletBackend::DoRemoveAnchor(int body) {
   const auto b = static_cast<std::size_t>(body);
   world.world->removeConstraint(world.anchors[b].get());
   world.anchored[b] = 0;
+}
+
+double BulletBackend::DoAnchorForce(int body) const {
+  return w_->anchors[static_cast<std::size_t>(body)]->force();
 }
 
 // A force-limited anchor whose row reached its bound in the step just taken gave way: its

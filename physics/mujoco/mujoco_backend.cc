@@ -132,6 +132,7 @@ class MujocoBackend final : public PhysicsBackend {
   }
   void DoAddAnchor(int body, Vec2 ground_point) override;
   void DoRemoveAnchor(int body) override;
+  double DoAnchorForce(int body) const override;
 
   void choose_bounces();
   void check_warnings() const;
@@ -332,6 +333,22 @@ void MujocoBackend::DoAddAnchor(int body, Vec2 p) {
     m.eq_data[mjNEQDATA * a.equality] = length - m.tendon_length0[a.tendon];
     m.eq_active[a.equality] = 1;
   }
+}
+
+// The anchor's rows in the last step: the tendon's equality (firm) or its frictionloss row (a
+// bounded anchor). Each pushes the tendon's length with efc_force; the tendon runs from the foot
+// to a site kAnchorLever ahead, so its length falls as the foot moves forward (d length / dx =
+// -1) and the force on the foot along x is -efc_force.
+double MujocoBackend::DoAnchorForce(int body) const {
+  const MujocoAnchor& a = layout_.anchors[static_cast<std::size_t>(body)];
+  const mjData& d = *d_;
+  double force = 0.0;
+  for (int i = 0; i < d.nefc; ++i) {
+    const bool firm = d.efc_type[i] == mjCNSTR_EQUALITY && d.efc_id[i] == a.equality;
+    const bool bounded = d.efc_type[i] == mjCNSTR_FRICTION_TENDON && d.efc_id[i] == a.tendon;
+    if (firm || bounded) force -= d.efc_force[i];
+  }
+  return force;
 }
 
 void MujocoBackend::DoRemoveAnchor(int body) {

@@ -269,6 +269,10 @@ class OdeBackend final : public PhysicsBackend {
   void DoRemoveAnchor(int body) override {
     anchors_[static_cast<std::size_t>(body)].active = false;
   }
+  // The anchor row's force on the foot (body 1 of its contact joint) in the last step.
+  double DoAnchorForce(int body) const override {
+    return anchors_[static_cast<std::size_t>(body)].feedback.f1[0];
+  }
 
   void build_body(const BodyDesc& desc, BodyRec& rec, int index, double depth);
   void build_joint(const JointDesc& desc, JointRec& rec);

@@ -1141,6 +1141,47 @@ TEST_P(Conformance, AnchorForceIsLimited) {
   EXPECT_BOUND("held_travel_m", holds.travel, 1e-3);
 }
 
+// State::anchor_forces: on a frictionless ground only the anchor holds a foot pushed sideways,
+// so the force it reports is the push, opposed; a bounded anchor that gives way under a larger
+// push reports its bound. The median over the second half second of the push: a bounded
+// anchor is moved each time the foot slid past the release distance, and a State right after
+// a move lists the new anchor with force 0 (no step has run with it).
+double median_anchor_force(std::string_view backend, double max_force, double push) {
+  RobotDescription r = scenes::box_scene(kFootLength, kFootThick, kFootMass, 0.0);
+  r.bodies[0].role = BodyRole::kLeftFoot;
+  WorldSettings settings;
+  settings.ground_friction = 0.0;
+  settings.anchoring.enabled = true;
+  settings.anchoring.max_force = max_force;
+  Simulation sim(make_backend(backend));
+  sim.reset(r, settings);
+  for (int i = 0; i < 30; ++i) sim.step();
+  sim.backend().set_external_force(0, {push, 0.0});
+  std::vector<double> forces;
+  for (int i = 0; i < 60; ++i) {
+    sim.step();
+    if (i < 30) continue;
+    const State& s = sim.state();
+    EXPECT_EQ(s.anchor_forces.size(), s.anchors.size());
+    forces.push_back(s.anchor_forces.empty() ? 0.0 : s.anchor_forces[0]);
+  }
+  std::nth_element(forces.begin(), forces.begin() + 15, forces.end());
+  return forces[15];
+}
+
+TEST_P(Conformance, AnchorForceIsWhatHoldsTheFoot) {
+  REQUIRE_FOOT_ANCHORING();
+  const double weight = kFootMass * kG;
+  const double held =
+      median_anchor_force(backend_name(), std::numeric_limits<double>::infinity(), 0.3 * weight);
+  const double bounded = median_anchor_force(backend_name(), 0.1 * weight, 0.12 * weight);
+  measured("firm anchor force N", held);
+  measured("bounded anchor force N", bounded);
+  EXPECT_BOUND("firm_force_relative_error", std::abs(held + 0.3 * weight) / (0.3 * weight), 0.05);
+  EXPECT_BOUND("bounded_force_relative_error", std::abs(bounded + 0.1 * weight) / (0.1 * weight),
+               0.05);
+}
+
 // A foot pushed up by `lift` times its weight: its sole height at every control step while the
 // anchor is on and off, and whether each State listed an anchor.
 struct LiftTrace {

@@ -438,6 +438,7 @@ TEST_F(RenderTest, TrajectoryRowsReadBackBitForBit) {
   s.bodies = {{0.1 + 1e-17, -2.5e-5, 3.0, -0.7, 1.0 / 7.0, 9.0}};
   s.contacts = {{0, {-0.1, 1e-12}, 4.905}, {0, {0.1, 0.0}, 4.9050000001}};
   s.anchors = {{-0.1, 0.0}, {0.25, -1e-3}};
+  s.anchor_forces = {-12.5 + 1e-13, 0.0};
   TrajectoryInfo info;
   info.robot = kBox;
   info.robot_hash = box.hash;
@@ -470,6 +471,35 @@ TEST_F(RenderTest, TrajectoryRowsReadBackBitForBit) {
   EXPECT_EQ(r.contacts[1].normal_force, s.contacts[1].normal_force);
   ASSERT_EQ(r.anchors.size(), 2u);
   EXPECT_EQ(r.anchors[1], s.anchors[1]);
+  EXPECT_EQ(r.anchor_forces, s.anchor_forces);
+}
+
+// A trajectory written before anchors had a force (x:y) reads with force 0.
+TEST_F(RenderTest, OldTrajectoryAnchorsReadWithForceZero) {
+  const RobotDescription box = load_robot(kBox);
+  TrajectoryInfo info;
+  info.robot = kBox;
+  info.robot_hash = box.hash;
+  info.backend = "ode";
+  State s = initial_state(box);
+  s.anchors = {{-0.1, 0.0}};
+  s.anchor_forces = {3.0};
+  {
+    std::ofstream out(file("t.csv"));
+    write_trajectory_header(out, info, box);
+    write_trajectory_row(out, box, s);
+  }
+  std::stringstream whole;
+  whole << std::ifstream(file("t.csv")).rdbuf();
+  std::string text = whole.str();
+  const std::size_t at = text.rfind(":3\n");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, 3, "\n");
+  std::ofstream(file("old.csv")) << text;
+  const Trajectory t = read_trajectory(file("old.csv"));
+  ASSERT_EQ(t.states.size(), 1u);
+  ASSERT_EQ(t.states[0].anchors.size(), 1u);
+  EXPECT_EQ(t.states[0].anchor_forces, std::vector<double>{0.0});
 }
 
 TEST_F(RenderTest, TerrainParametersSurviveTheHeader) {
