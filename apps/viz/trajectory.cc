@@ -288,8 +288,8 @@ void write_trajectory_row(std::ostream& out, const RobotDescription& robot, cons
   }
   out << ',';
   for (std::size_t i = 0; i < state.anchors.size(); ++i) {
-    out << (i ? ";" : "") << number(state.anchors[i].x) << ':' << number(state.anchors[i].y)
-        << ':' << number(i < state.anchor_forces.size() ? state.anchor_forces[i] : 0.0);
+    out << (i ? ";" : "") << number(state.anchors[i].x) << ':' << number(state.anchors[i].y) << ':'
+        << number(i < state.anchor_forces.size() ? state.anchor_forces[i] : 0.0);
   }
   out << '\n';
 }

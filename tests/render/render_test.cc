@@ -431,6 +431,15 @@ TEST_F(RenderTest, SeveralTrajectoriesAreDrawnSideBySide) {
   EXPECT_EQ(v.frames, 19);  // as long as the longer one; the shorter holds its last frame
 }
 
+// The header of a trajectory of the box scene on `backend`.
+TrajectoryInfo box_info(const RobotDescription& box, std::string backend) {
+  TrajectoryInfo info;
+  info.robot = kBox;
+  info.robot_hash = box.hash;
+  info.backend = std::move(backend);
+  return info;
+}
+
 TEST_F(RenderTest, TrajectoryRowsReadBackBitForBit) {
   const RobotDescription box = load_robot(kBox);
   State s;
@@ -439,10 +448,7 @@ TEST_F(RenderTest, TrajectoryRowsReadBackBitForBit) {
   s.contacts = {{0, {-0.1, 1e-12}, 4.905}, {0, {0.1, 0.0}, 4.9050000001}};
   s.anchors = {{-0.1, 0.0}, {0.25, -1e-3}};
   s.anchor_forces = {-12.5 + 1e-13, 0.0};
-  TrajectoryInfo info;
-  info.robot = kBox;
-  info.robot_hash = box.hash;
-  info.backend = "ode";
+  TrajectoryInfo info = box_info(box, "ode");
   info.control_dt = 0.01;
   info.anchoring = true;
   {
@@ -477,10 +483,7 @@ TEST_F(RenderTest, TrajectoryRowsReadBackBitForBit) {
 // A trajectory written before anchors had a force (x:y) reads with force 0.
 TEST_F(RenderTest, OldTrajectoryAnchorsReadWithForceZero) {
   const RobotDescription box = load_robot(kBox);
-  TrajectoryInfo info;
-  info.robot = kBox;
-  info.robot_hash = box.hash;
-  info.backend = "ode";
+  const TrajectoryInfo info = box_info(box, "ode");
   State s = initial_state(box);
   s.anchors = {{-0.1, 0.0}};
   s.anchor_forces = {3.0};
@@ -504,10 +507,7 @@ TEST_F(RenderTest, OldTrajectoryAnchorsReadWithForceZero) {
 
 TEST_F(RenderTest, TerrainParametersSurviveTheHeader) {
   const RobotDescription box = load_robot(kBox);
-  TrajectoryInfo info;
-  info.robot = kBox;
-  info.robot_hash = box.hash;
-  info.backend = "box2d";
+  TrajectoryInfo info = box_info(box, "box2d");
   info.terrain.seed = 12345678901234567ull;
   info.terrain.amplitude = 0.05;
   info.terrain.roughness = 0.55;
