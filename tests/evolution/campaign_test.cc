@@ -142,8 +142,7 @@ TEST_F(CampaignScript, ScoreOnlySkipsRunsNotStartedAndEvolvesNothing) {
 }
 
 TEST_F(CampaignScript, AStagedVariantStartsEachStageFromTheBestOfTheOneBefore) {
-  const auto r =
-      campaign({"--seeds", "1", "--generations", "1", "--variants", "paper+paper+walk"});
+  const auto r = campaign({"--seeds", "1", "--generations", "1", "--variants", "paper+paper+walk"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const fs::path variant = dir_ / "paper+paper+walk";
   const std::string second = read(variant / "seed-1.stage2.config.toml");
@@ -198,8 +197,8 @@ class HardenAnchorsScript : public CampaignScript {
 TEST_F(HardenAnchorsScript, EachStageStartsFromTheLastBestWithItsAnchorsAndIsScored) {
   const std::string start =
       std::string(GAITLAB_SOURCE_DIR) + "/evolution/pilots/box2d-bullet-walker.controller.toml";
-  const std::vector<std::string> args = {"--start", start, "--out", dir_.string(), "--forces",
-                                         "30 inf", "--generations", "1"};
+  const std::vector<std::string> args = {"--start",  start,    "--out",         dir_.string(),
+                                         "--forces", "30 inf", "--generations", "1"};
   const auto r = harden(args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string first = read(dir_ / "30.config.toml");
