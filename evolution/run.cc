@@ -80,6 +80,7 @@ class EvolutionRun {
   const int total_;
   int pool_ = 0;
   ProgressLine progress_;
+  const double world_anchor_max_force_;  // the run's world's, before any schedule
 };
 
 EvolutionRun::EvolutionRun(RunInputs inputs, const RunOptions& options,
@@ -93,7 +94,8 @@ EvolutionRun::EvolutionRun(RunInputs inputs, const RunOptions& options,
       optimizer_(make_optimizer(in_.config.algorithm, evaluator_.parameter_count(), in_.config.seed,
                                 start_genome(in_, options))),
       total_(in_.config.generations),
-      progress_(out, options.live, total_) {
+      progress_(out, options.live, total_),
+      world_anchor_max_force_(world_settings(in_.config, in_.robot).anchoring.max_force) {
   in_.config.threads = evaluator_.threads();
   if (in_.checkpoint) restore(*in_.checkpoint);
   first_ = optimizer_->generation();
@@ -125,8 +127,7 @@ void EvolutionRun::restore(const Checkpoint& checkpoint) {
 ProgressLine::Conditions EvolutionRun::conditions(int g) const {
   ProgressLine::Conditions c{terrain_amplitude(in_.config.terrain, g), std::nullopt};
   if (!in_.config.episode.anchor_force_schedule.empty()) {
-    const double world = world_settings(in_.config, in_.robot).anchoring.max_force;
-    c.anchor_force = anchor_max_force(in_.config.episode, g, world);
+    c.anchor_force = anchor_max_force(in_.config.episode, g, world_anchor_max_force_);
   }
   return c;
 }

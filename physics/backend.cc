@@ -49,11 +49,11 @@ void PhysicsBackend::reset(const RobotDescription& robot, const WorldSettings& s
   robot_ = &robot;
   anchor_bodies_.clear();
   anchor_points_.clear();
-  anchor_stepped_.clear();
+  anchor_made_at_.clear();
   // Two feet; reserved so that anchoring a foot while stepping does not allocate.
   anchor_bodies_.reserve(std::max<std::size_t>(2, robot.bodies.size()));
   anchor_points_.reserve(std::max<std::size_t>(2, robot.bodies.size()));
-  anchor_stepped_.reserve(std::max<std::size_t>(2, robot.bodies.size()));
+  anchor_made_at_.reserve(std::max<std::size_t>(2, robot.bodies.size()));
   body_count_ = static_cast<int>(robot.bodies.size());
   joint_count_ = static_cast<int>(robot.joints.size());
   time_ = 0.0;
@@ -86,7 +86,6 @@ void PhysicsBackend::step(std::span<const double> torques, double dt) {
   }
   DoStep(torques, dt);
   time_ += dt;
-  std::fill(anchor_stepped_.begin(), anchor_stepped_.end(), 1);
 }
 
 void PhysicsBackend::read_state(State& out) const {
@@ -101,7 +100,7 @@ void PhysicsBackend::read_anchors(State& out) const {
   out.anchor_bodies.assign(anchor_bodies_.begin(), anchor_bodies_.end());
   out.anchor_forces.resize(anchor_bodies_.size());
   for (std::size_t i = 0; i < anchor_bodies_.size(); ++i) {
-    out.anchor_forces[i] = anchor_stepped_[i] ? DoAnchorForce(anchor_bodies_[i]) : 0.0;
+    out.anchor_forces[i] = time_ > anchor_made_at_[i] ? DoAnchorForce(anchor_bodies_[i]) : 0.0;
   }
 }
 
@@ -131,7 +130,7 @@ void PhysicsBackend::add_anchor(int body, Vec2 ground_point) {
   DoAddAnchor(body, ground_point);
   anchor_bodies_.push_back(body);
   anchor_points_.push_back(ground_point);
-  anchor_stepped_.push_back(0);
+  anchor_made_at_.push_back(time_);
 }
 
 void PhysicsBackend::remove_anchor(int body) {
@@ -145,7 +144,7 @@ void PhysicsBackend::remove_anchor(int body) {
   const auto i = it - anchor_bodies_.begin();
   anchor_bodies_.erase(it);
   anchor_points_.erase(anchor_points_.begin() + i);
-  anchor_stepped_.erase(anchor_stepped_.begin() + i);
+  anchor_made_at_.erase(anchor_made_at_.begin() + i);
 }
 
 bool PhysicsBackend::has_anchor(int body) const {

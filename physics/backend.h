@@ -105,10 +105,9 @@ class PhysicsBackend {
   int joint_count_ = 0;
   double time_ = 0.0;
   bool built_ = false;
-  std::vector<int> anchor_bodies_;   // bodies with an anchor, in the order they got it
-  std::vector<Vec2> anchor_points_;  // their ground points
-  std::vector<char>
-      anchor_stepped_;  // whether a step ran since each was made (else its force is 0)
+  std::vector<int> anchor_bodies_;      // bodies with an anchor, in the order they got it
+  std::vector<Vec2> anchor_points_;     // their ground points
+  std::vector<double> anchor_made_at_;  // time_ when each was made: no force before a step
 };
 
 }  // namespace gaitlab

@@ -410,7 +410,6 @@ void Box2dBackend::DoAddAnchor(int body, Vec2 ground_point) {
 // vertical and no spring or motor, only the perpendicular (horizontal) row acts.
 double Box2dBackend::DoAnchorForce(int body) const {
   const b2Joint* wheel = anchors_[static_cast<std::size_t>(body)].wheel;
-  if (wheel == nullptr || last_dt_ <= 0.0) return 0.0;
   return wheel->GetReactionForce(static_cast<float>(1.0 / last_dt_)).x;
 }
 

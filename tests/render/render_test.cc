@@ -117,7 +117,10 @@ int Image::count(Rgb colour, int x0, int x1, double tolerance) const {
 }
 
 std::string text(Rgb c) {
-  return "(" + std::to_string(c.r) + ", " + std::to_string(c.g) + ", " + std::to_string(c.b) + ")";
+  // Appended, not "(" + ...: GCC 12 warns falsely (-Wrestrict) on literal + temporary here.
+  std::string out = "(";
+  out += std::to_string(c.r) + ", " + std::to_string(c.g) + ", " + std::to_string(c.b) + ")";
+  return out;
 }
 
 int lines(const std::string& s) {
@@ -494,11 +497,11 @@ TEST_F(RenderTest, OldTrajectoryAnchorsReadWithForceZero) {
   }
   std::stringstream whole;
   whole << std::ifstream(file("t.csv")).rdbuf();
-  std::string text = whole.str();
-  const std::size_t at = text.rfind(":3\n");
-  ASSERT_NE(at, std::string::npos) << text;
-  text.replace(at, 3, "\n");
-  std::ofstream(file("old.csv")) << text;
+  std::string csv = whole.str();
+  const std::size_t at = csv.rfind(":3\n");
+  ASSERT_NE(at, std::string::npos) << csv;
+  csv.erase(at, 2);  // ":3" off the anchor
+  std::ofstream(file("old.csv")) << csv;
   const Trajectory t = read_trajectory(file("old.csv"));
   ASSERT_EQ(t.states.size(), 1u);
   ASSERT_EQ(t.states[0].anchors.size(), 1u);
