@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
       "bench-physics"};
   add_backend_option(app, o.backend, true);
   std::vector<std::string> scenario_names{"all"};
-  std::string scenario_help = "Scenario: all (default: the standard seven), or one of:";
+  std::string scenario_help = "Scenario: all (default: every standard one), or one of:";
   for (const auto* list : {&scenarios(), &variant_scenarios()}) {
     for (const ScenarioInfo& s : *list) {
       scenario_names.push_back(s.name);

@@ -48,6 +48,11 @@ constexpr double kFootOrderHysteresis = 0.05;  // m, as the walk fitness
 constexpr double kSlideTiltDeg = 40.0;
 constexpr double kSlideBoxFriction = 0.8;
 constexpr double kSlideGroundFriction = 0.3125;  // mix_friction(0.8, 0.3125) = 0.5
+// bounce: a ball dropped from rest, its lowest point kBounceHeight above the ground, once per
+// restitution of kBounceRestitutions (the ground's is 0, so the contact's is the ball's).
+constexpr double kBounceHeight = 1.0;   // m: lands at 4.4 m/s, well above the 1 m/s threshold
+constexpr double kBounceSeconds = 1.5;  // s: the fall (0.45 s), a rebound of e = 1 and settling
+constexpr double kBounceRestitutions[] = {0.0, 0.25, 0.5, 0.75, 1.0};
 
 std::string fmt(double v, int precision = 3) {
   std::ostringstream s;
@@ -77,6 +82,16 @@ void put_probes(RunResult& r, const ArtefactMetrics& m) {
   put(r, "energy_drift", m.energy_drift);
   put(r, "max_stance_gap_m", m.max_stance_gap_m);
   put(r, "out_of_plane_tilt_rad", m.out_of_plane_tilt);
+}
+
+// The potential energy, in ArtefactProbes::energy's terms, of a mass m whose centre hangs at
+// `distance` straight below (along gravity) `pivot`: a pendulum at rest, the least energy it
+// can have.
+double hanging_energy(double m, Vec2 pivot, double distance, const WorldSettings& settings) {
+  const Vec2 g = settings.gravity;
+  const double norm = std::hypot(g.x, g.y);
+  const Vec2 c = pivot + (distance / norm) * g;
+  return -m * (g.x * c.x + g.y * (c.y - settings.ground_height));
 }
 
 int control_steps(double seconds, const WorldSettings& settings) {
@@ -433,15 +448,90 @@ void slide(RunResult& r, const WorldSettings& base, const ScenarioOptions& o) {
               fmt(100.0 * err, 2) + "%)" + blown(e);
 }
 
+// One drop of the bounce ball with restitution e: the apex of the first rebound above the
+// ground (of the ball's lowest point), and how deep the ball's lowest point is below the ground
+// at the end. An impact lasts less than a control step, so State's contacts, sampled once per
+// control step, may never show it; a contact shows instead as a control step in which the
+// ball's vertical velocity did not fall as in free fall (by g dt, half of that is the
+// threshold). The rebound runs from the first such step until the next one after the ball has
+// flown; the apex is taken from each of its samples as y + vy^2 / 2g (exact for a ballistic
+// flight, so the sampling adds nothing), the largest.
+struct Drop {
+  double rebound_m = 0.0;
+  double rest_depth_m = 0.0;
+  Episode episode;
+};
+
+Drop drop_ball(std::string_view backend, const WorldSettings& settings, double e,
+               const ScenarioOptions& o) {
+  const RobotDescription ball = bounce_ball(e);
+  const double radius = ball.bodies[0].shape.radius;
+  const double g = std::hypot(settings.gravity.x, settings.gravity.y);
+  enum class Phase { kFalling, kRebound, kDone } phase = Phase::kFalling;
+  double rebound = 0.0, bottom = 0.0, last_vy = 0.0, last_t = 0.0;
+  bool flown = false;
+  Episode episode = run_episode(
+      backend, ball, settings, {}, duration(o, kBounceSeconds), {}, [](Simulation&, int) {},
+      [&](const State& s) {
+        const BodyState& b = s.bodies[0];
+        bottom = b.y - radius - settings.ground_at(b.x);
+        const bool contact = b.vy > last_vy - 0.5 * g * (s.time - last_t);
+        last_vy = b.vy;
+        last_t = s.time;
+        if (phase == Phase::kFalling && contact) phase = Phase::kRebound;
+        if (phase != Phase::kRebound) return;
+        if (contact && flown) {
+          phase = Phase::kDone;
+          return;
+        }
+        flown = flown || !contact;
+        if (b.vy > 0.0) rebound = std::max(rebound, bottom + b.vy * b.vy / (2.0 * g));
+      });
+  return Drop{rebound, -bottom, std::move(episode)};
+}
+
+// Ten thousandths of e, for the metric names: 0.25 -> "2500".
+std::string restitution_tag(double e) {
+  return std::to_string(static_cast<int>(std::lround(e * 10000.0)));
+}
+
+void bounce(RunResult& r, const WorldSettings& settings, const ScenarioOptions& o) {
+  std::string words;
+  double wall = 0.0;
+  long steps = 0;
+  for (double e : kBounceRestitutions) {
+    const Drop d = drop_ball(r.backend, settings, e, o);
+    wall += d.episode.wall_s;
+    steps += d.episode.steps;
+    const std::string tag = restitution_tag(e);
+    const double expected = e * e * kBounceHeight;
+    put(r, "rebound_m_e" + tag, d.rebound_m);
+    if (e > 0.0) {
+      put(r, "rebound_error_e" + tag, (d.rebound_m - expected) / expected);
+    } else {
+      fill_common(r, d.episode);  // the probes of the e = 0 drop: its penetration
+      put(r, "rest_depth_m", d.rest_depth_m);
+    }
+    words += (words.empty() ? "" : ", ") + fmt(e, 2) + ": " + fmt(1000.0 * d.rebound_m, 1) +
+             (e > 0.0 ? " mm (e^2 h " + fmt(1000.0 * expected, 1) + ")" : " mm");
+  }
+  r.wall_s = wall;
+  r.steps = steps;
+  r.steps_per_s = wall > 0.0 ? static_cast<double>(steps) / wall : 0.0;
+  r.summary =
+      "rebounds " + words + "; rests " + fmt(1000.0 * *r.metric("rest_depth_m"), 2) + " mm deep";
+}
+
 void pendulum(RunResult& r, const WorldSettings& settings, const ScenarioOptions& o) {
   const RobotDescription rod = pendulum_rod();
-  ProbeOptions probe;
-  probe.passive = true;
   // Crossings of the hanging angle, going down (angle decreasing), interpolated linearly.
   const JointDesc& joint = rod.joints[0];
   const BodyDesc& body = rod.bodies[0];
   const Vec2 arm = to_world(body.mass.center, body.position, body.angle) - joint.anchor;
   const double g = std::hypot(settings.gravity.x, settings.gravity.y);
+  ProbeOptions probe;
+  probe.rest_energy =
+      hanging_energy(body.mass.mass, joint.anchor, std::hypot(arm.x, arm.y), settings);
   const double down = std::atan2(settings.gravity.y, settings.gravity.x);
   const double start = std::atan2(arm.y, arm.x);
   const double hanging = std::remainder(down - start, 2.0 * std::numbers::pi);  // joint angle
@@ -659,6 +749,9 @@ const std::vector<ScenarioInfo>& scenarios() {
        "peak over 3 s, 7 s"},
       {"slide", "box under 40-degree tilted gravity, mu 0.5, 2 s"},
       {"pendulum", "rod released horizontal, 10 s"},
+      {"bounce",
+       "ball dropped 1 m, restitution 0, 0.25, 0.5, 0.75 and 1: rebound against e^2 h, rest "
+       "depth, 1.5 s each"},
       {"gait", "open-loop walking pattern (or --controller), 10 s"},
       {"throughput", "random springs, 40 s: gaitlab vs bare engine loop"},
   };
@@ -699,7 +792,7 @@ RunResult run_scenario(std::string_view scenario, std::string_view backend, bool
   r.anchoring = anchoring;
   for (const std::string& k : standard_metric_keys()) r.metrics.emplace_back(k, std::nullopt);
 
-  const bool humanoid = scenario != "slide" && scenario != "pendulum";
+  const bool humanoid = scenario != "slide" && scenario != "pendulum" && scenario != "bounce";
   const RobotDescription robot = humanoid ? load_robot(options.robot) : RobotDescription{};
   WorldSettings settings = world_for(robot);
   settings.anchoring.enabled = anchoring;
@@ -727,6 +820,7 @@ RunResult run_scenario(std::string_view scenario, std::string_view backend, bool
   }
   if (scenario == "slide") slide(r, settings, options);
   if (scenario == "pendulum") pendulum(r, settings, options);
+  if (scenario == "bounce") bounce(r, settings, options);
   if (scenario == "gait") gait(r, robot, settings, options);
   if (scenario == "throughput") throughput(r, robot, settings, options);
   return r;
@@ -785,6 +879,21 @@ RobotDescription slide_box() {
   b.mass = compute_mass_properties(b.shape, 1.0);
   b.position = {0.0, 0.1};
   b.friction = kSlideBoxFriction;
+  r.bodies.push_back(b);
+  return r;
+}
+
+RobotDescription bounce_ball(double restitution) {
+  RobotDescription r;
+  r.name = "ball";
+  r.source = "bench::bounce_ball";
+  BodyDesc b;
+  b.name = "ball";
+  b.shape.kind = ShapeKind::kCircle;
+  b.shape.radius = 0.1;
+  b.mass = compute_mass_properties(b.shape, 1.0 / (std::numbers::pi * 0.01));  // 1 kg
+  b.position = {0.0, kBounceHeight + b.shape.radius};
+  b.restitution = restitution;
   r.bodies.push_back(b);
   return r;
 }

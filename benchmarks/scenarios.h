@@ -13,7 +13,14 @@
 //   slide       a 1 kg box under gravity tilted by 40 degrees, mu = 0.5, 2 s: distance against
 //               the analytic g (sin a - mu cos a) t^2 / 2
 //   pendulum    a 1 m rod released horizontal from a ground pivot, 10 s: period against the
-//               exact large-amplitude period, energy drift
+//               exact large-amplitude period, energy drift over the energy that can move (the
+//               rod's start energy less its energy hanging still)
+//   bounce      a 1 kg ball (radius 0.1 m) dropped from rest 1 m above the ground, once per
+//               restitution 0, 0.25, 0.5, 0.75 and 1 (ground restitution 0, so the contact's is
+//               the ball's; it lands at 4.4 m/s, above the restitution threshold), 1.5 s each:
+//               the first rebound's apex against e^2 h (rebound_m_eN, rebound_error_eN, N = e in
+//               ten thousandths), and how deep the e = 0 ball rests (rest_depth_m, positive
+//               below the ground); the row's probes are those of the e = 0 drop
 //   gait        the open-loop walking pattern of gait_pattern(), or a controller file, 10 s:
 //               distance, time upright, falls, slip per step
 //   throughput  random springs every control step (fixed seed), 40 s: physics steps per second
@@ -103,7 +110,7 @@ struct ScenarioInfo {
   std::string name;
   std::string what;
 };
-// Every standard scenario (the contract's seven), in the order bench-physics runs them.
+// Every standard scenario, in the order bench-physics runs them.
 const std::vector<ScenarioInfo>& scenarios();
 // Documented variants, run only when asked for by name (or bench-physics --variants):
 //   push-hard   docs/engines.md's push: 150 N on the upper torso as a 1 s step from t = 1 s, ground
@@ -153,5 +160,7 @@ void gait_pattern(const RobotDescription& robot, double t, std::span<SpringComma
 // The scenes, as RobotDescription values (the same as tests/data/box.toml, pendulum.toml).
 RobotDescription slide_box();
 RobotDescription pendulum_rod();
+// bounce's ball: a 1 kg disc of radius 0.1 m at rest, its lowest point 1 m above the ground.
+RobotDescription bounce_ball(double restitution);
 
 }  // namespace gaitlab::bench

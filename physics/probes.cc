@@ -96,7 +96,7 @@ void ArtefactProbes::observe(const State& state) {
     m_.joint_separation_m = std::max(m_.joint_separation_m, std::hypot(d.x, d.y));
   }
   for (Foot& foot : feet_) observe_foot(foot, state);
-  if (options_.passive) last_energy_ = energy(state);
+  if (options_.rest_energy) last_energy_ = energy(state);
   if (first_) {
     start_time_ = state.time;
     start_energy_ = last_energy_;
@@ -122,8 +122,8 @@ ArtefactMetrics ArtefactProbes::metrics() const {
     out.max_stance_gap_m = gap;
     out.contact_events_per_s = duration > 0.0 ? events / duration : 0.0;
   }
-  if (options_.passive && std::abs(start_energy_) > 0.0) {
-    out.energy_drift = (last_energy_ - start_energy_) / std::abs(start_energy_);
+  if (options_.rest_energy && start_energy_ > *options_.rest_energy) {
+    out.energy_drift = (last_energy_ - start_energy_) / (start_energy_ - *options_.rest_energy);
   }
   return out;
 }

@@ -25,12 +25,18 @@ struct ArtefactMetrics {
   double max_penetration_m = 0.0;              // deepest point of any body below the ground surface
   double out_of_plane_m = 0.0;                 // largest |z| of any body (3D engines)
   double out_of_plane_tilt = 0.0;              // largest tilt of any body, radians
-  double joint_separation_m = 0.0;     // largest distance between a joint's two anchor copies
-  std::optional<double> energy_drift;  // (E_end - E_start) / |E_start|, passive scenes only
+  double joint_separation_m = 0.0;  // largest distance between a joint's two anchor copies
+  // Passive scenes only: (E_end - E_start) / (E_start - E_rest), the change of the mechanical
+  // energy over the energy that can move (ProbeOptions::rest_energy): a pendulum that stops
+  // has lost 100%, whatever height its pivot is at above the ground.
+  std::optional<double> energy_drift;
 };
 
 struct ProbeOptions {
-  bool passive = false;  // no actuation: mechanical energy should be conserved
+  // A passive scene (no actuation: its mechanical energy should be conserved) gives the least
+  // energy it can have, in energy()'s terms: e.g. a pendulum hanging still. Empty: a driven
+  // scene, no energy_drift.
+  std::optional<double> rest_energy;
   // A foot is "loaded" when its normal force exceeds this fraction of the robot's weight.
   double load_fraction = 0.05;
   // A contact break shorter than this counts as a bounce within a stance.

@@ -45,6 +45,25 @@ TEST_P(ScenarioOnBackend, PendulumPeriodAndEnergy) {
   EXPECT_FALSE(r.metric("foot_slip_m"));  // no feet: does not apply
 }
 
+// A ball dropped 1 m rebounds to e^2 h (a hand calculation: 0.25 m at e = 0.5), a ball with
+// restitution 0 does not rebound, and it rests on the ground, not in it; every figure of the
+// sweep is finite on every engine.
+TEST_P(ScenarioOnBackend, BounceAgainstTheRestitution) {
+  const RunResult r = run_scenario("bounce", GetParam(), false, ScenarioOptions{});
+  for (const char* e : {"2500", "5000", "7500", "10000"}) {
+    ASSERT_TRUE(r.metric(std::string("rebound_error_e") + e)) << e << ": " << r.summary;
+    EXPECT_TRUE(std::isfinite(*r.metric(std::string("rebound_error_e") + e))) << r.summary;
+  }
+  const double at_half = *r.metric("rebound_m_e5000");
+  EXPECT_NEAR(*r.metric("rebound_error_e5000"), (at_half - 0.25) / 0.25, 1e-12);
+  EXPECT_WITHIN_ENGINE_BOUND(GetParam(), "rebound_relative_error_at_half",
+                             std::abs(*r.metric("rebound_error_e5000")), 0.1);
+  EXPECT_WITHIN_ENGINE_BOUND(GetParam(), "zero_restitution_rebound_m", *r.metric("rebound_m_e0"),
+                             0.001);
+  EXPECT_WITHIN_ENGINE_BOUND(GetParam(), "rest_depth_m", std::abs(*r.metric("rest_depth_m")),
+                             0.001);
+}
+
 // The anchoring slip criterion (benchmarks/RESULTS.md): in stand and push, foot slip with anchoring
 // on is at most a tenth of the figure with it off wherever that is above 1 mm; and push is what it
 // is meant to be, a load that slides the feet (off) of a robot that stays standing (off and on).
@@ -105,9 +124,11 @@ TEST(Scenarios, UnknownScenarioNamesTheKnownOnes) {
   }
 }
 
-// The variant keeps docs/engines.md's push; the standard list stays the contract's seven.
-TEST(Scenarios, PushHardIsAVariantOutsideTheStandardSeven) {
-  EXPECT_EQ(scenarios().size(), 7u);
+// The variant keeps docs/engines.md's push, outside the standard list (the contract's seven
+// and bounce).
+TEST(Scenarios, PushHardIsAVariantOutsideTheStandardList) {
+  EXPECT_EQ(scenarios().size(), 8u);
+  for (const ScenarioInfo& s : scenarios()) EXPECT_NE(s.name, "push-hard");
   EXPECT_TRUE(is_scenario("push-hard"));
   ScenarioOptions o;
   o.seconds = 0.5;

@@ -123,7 +123,7 @@ TEST(ArtefactProbes, JointSeparationIsTheGapBetweenTheAnchorCopies) {
 // Exact free fall conserves energy; the drift is only reported for passive scenes.
 TEST(ArtefactProbes, EnergyDriftOfAPassiveScene) {
   const RobotDescription r = foot_scene();
-  ArtefactProbes passive(r, WorldSettings{}, ProbeOptions{.passive = true});
+  ArtefactProbes passive(r, WorldSettings{}, ProbeOptions{.rest_energy = 0.0});
   ArtefactProbes driven(r, WorldSettings{});
   for (int k = 0; k <= 30; ++k) {
     const double t = k * kDt;
@@ -135,6 +135,17 @@ TEST(ArtefactProbes, EnergyDriftOfAPassiveScene) {
   ASSERT_TRUE(passive.metrics().energy_drift.has_value());
   EXPECT_NEAR(*passive.metrics().energy_drift, 0.0, 1e-12);
   EXPECT_FALSE(driven.metrics().energy_drift.has_value());
+}
+
+// The drift is over the energy that can move: the 1 kg box (its centre of mass at its origin)
+// lowered, at rest, from 2 m to 1.5 m where the lowest it can get is 1 m (rest energy 1 kg g
+// 1 m) has lost half of it: (1.5 - 2) / (2 - 1) = -0.5.
+TEST(ArtefactProbes, EnergyDriftIsOverTheEnergyThatCanMove) {
+  ArtefactProbes probes(foot_scene(), WorldSettings{}, ProbeOptions{.rest_energy = kG * 1.0});
+  probes.observe(pose(0.0, 0.0, 2.0, 0.0));
+  probes.observe(pose(kDt, 0.0, 1.5, 0.0));
+  ASSERT_TRUE(probes.metrics().energy_drift.has_value());
+  EXPECT_NEAR(*probes.metrics().energy_drift, -0.5, 1e-12);
 }
 
 TEST(ArtefactProbes, SceneWithoutFeetHasNoFootMetrics) {
