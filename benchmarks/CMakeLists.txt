@@ -21,7 +21,7 @@ target_compile_definitions(optimizer_bench PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=
 
 # bench-physics: the artefact study. The scenarios are a library shared with tests/bench; the
 # bare engine loops of the throughput scenario come from the registry (physics/bare_loop.h).
-add_library(gaitlab_scenarios scenarios.cc report.cc)
+add_library(gaitlab_scenarios scenarios.cc reference.cc report.cc)
 target_link_libraries(gaitlab_scenarios PUBLIC gaitlab_control gaitlab_physics PRIVATE gaitlab_util
                       nlohmann_json::nlohmann_json
                       gaitlab_report_html)

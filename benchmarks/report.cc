@@ -53,15 +53,16 @@ std::string anchoring_word(bool on) {
 
 void print_table(std::ostream& out, const std::vector<RunResult>& rows) {
   out << std::left << std::setw(7) << "backend"
-      << "  " << std::setw(10) << "scenario"
-      << " " << std::setw(4) << "anch" << std::right << std::setw(10) << "steps/s" << std::setw(10)
-      << "slip mm" << std::setw(10) << "bounce" << std::setw(9) << "events/s" << std::setw(9)
-      << "pen mm" << std::setw(9) << "plane mm" << std::setw(9) << "sep mm"
+      << "  " << std::setw(15) << "scenario"
+      << " " << std::setw(4) << "anch" << std::right << std::setw(4) << "sub" << std::setw(10)
+      << "steps/s" << std::setw(10) << "slip mm" << std::setw(10) << "bounce" << std::setw(9)
+      << "events/s" << std::setw(9) << "pen mm" << std::setw(9) << "plane mm" << std::setw(9)
+      << "sep mm"
       << "  "
       << "result\n";
   for (const RunResult& r : rows) {
-    out << std::left << std::setw(7) << r.backend << "  " << std::setw(10) << r.scenario << " "
-        << std::setw(4) << anchoring_word(r.anchoring) << std::right;
+    out << std::left << std::setw(7) << r.backend << "  " << std::setw(15) << r.scenario << " "
+        << std::setw(4) << anchoring_word(r.anchoring) << std::right << std::setw(4) << r.substeps;
     if (!r.skipped.empty()) {
       out << std::setw(10) << "-" << std::setw(10) << "-" << std::setw(10) << "-" << std::setw(9)
           << "-" << std::setw(9) << "-" << std::setw(9) << "-" << std::setw(9) << "-"

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "benchmarks/reference.h"
 #include "control/controller.h"
 #include "control/controller_file.h"
 #include "physics/error.h"
@@ -53,6 +54,12 @@ constexpr double kSlideGroundFriction = 0.3125;  // mix_friction(0.8, 0.3125) = 
 constexpr double kBounceHeight = 1.0;   // m: lands at 4.4 m/s, well above the 1 m/s threshold
 constexpr double kBounceSeconds = 1.5;  // s: the fall (0.45 s), a rebound of e = 1 and settling
 constexpr double kBounceRestitutions[] = {0.0, 0.25, 0.5, 0.75, 1.0};
+// pendulum-large: the rod starts 80 degrees above horizontal, 10 degrees short of upright.
+constexpr double kLargeSwingStart = 80.0 * std::numbers::pi / 180.0;
+// double-pendulum: the reference's Runge-Kutta step (its convergence is tested), and how far the
+// far end of the second rod may be from the reference's before the engine has left it.
+constexpr double kReferenceDt = 1e-5;         // s
+constexpr double kDivergenceDistance = 0.05;  // m
 
 std::string fmt(double v, int precision = 3) {
   std::ostringstream s;
@@ -522,8 +529,68 @@ void bounce(RunResult& r, const WorldSettings& settings, const ScenarioOptions& 
       "rebounds " + words + "; rests " + fmt(1000.0 * *r.metric("rest_depth_m"), 2) + " mm deep";
 }
 
-void pendulum(RunResult& r, const WorldSettings& settings, const ScenarioOptions& o) {
-  const RobotDescription rod = pendulum_rod();
+// The reference of the double pendulum scene: the exact equations of its two rods.
+DoublePendulum double_pendulum_reference(const RobotDescription& scene,
+                                         const WorldSettings& settings) {
+  const BodyDesc& a = scene.bodies[0];
+  const BodyDesc& b = scene.bodies[1];
+  DoublePendulum p;
+  p.pivot = scene.joints[0].anchor;
+  p.gravity = settings.gravity;
+  p.m1 = a.mass.mass;
+  p.i1 = a.mass.inertia;
+  p.c1 = std::hypot(a.position.x - p.pivot.x, a.position.y - p.pivot.y);
+  p.joint = std::hypot(scene.joints[1].anchor.x - p.pivot.x, scene.joints[1].anchor.y - p.pivot.y);
+  p.m2 = b.mass.mass;
+  p.i2 = b.mass.inertia;
+  p.c2 =
+      std::hypot(b.position.x - scene.joints[1].anchor.x, b.position.y - scene.joints[1].anchor.y);
+  return p;
+}
+
+void double_pendulum(RunResult& r, const WorldSettings& settings, const ScenarioOptions& o) {
+  const RobotDescription scene = double_pendulum_rods();
+  const DoublePendulum p = double_pendulum_reference(scene, settings);
+  const double length2 = 2.0 * p.c2;  // the rods are uniform: the far end is twice the centre
+  const double seconds = duration(o, 10.0);
+  const std::vector<DoublePendulumState> reference =
+      integrate_double_pendulum(p, {}, seconds, settings.control_dt, kReferenceDt);
+  const double g = std::hypot(settings.gravity.x, settings.gravity.y);
+  // Both rods hanging still: the least energy the scene can have.
+  ProbeOptions probe;
+  probe.rest_energy = hanging_energy(p.m1, p.pivot, p.c1, settings) +
+                      hanging_energy(p.m2, p.pivot, p.joint + p.c2, settings);
+  std::optional<double> divergence;
+  double largest_gap = 0.0;
+  std::size_t k = 0;
+  const Episode e = run_episode(
+      r.backend, scene, settings, {}, seconds, probe, [](Simulation&, int) {},
+      [&](const State& s) {
+        if (++k >= reference.size()) return;
+        const DoublePendulumState engine{s.bodies[0].angle, s.bodies[1].angle, s.bodies[0].omega,
+                                         s.bodies[1].omega};
+        const Vec2 d =
+            double_pendulum_tip(p, engine, length2) - double_pendulum_tip(p, reference[k], length2);
+        const double gap = std::hypot(d.x, d.y);
+        largest_gap = std::max(largest_gap, gap);
+        if (!divergence && gap > kDivergenceDistance) divergence = s.time;
+      });
+  fill_common(r, e);
+  const double reference_drift =
+      (double_pendulum_energy(p, reference.back()) - double_pendulum_energy(p, reference.front())) /
+      (p.m1 * g * p.c1 + p.m2 * g * (p.joint + p.c2));
+  put(r, "divergence_time_s", divergence);
+  put(r, "largest_tip_gap_m", largest_gap);
+  put(r, "reference_energy_drift", reference_drift);
+  const Metric drift = r.metric("energy_drift");
+  r.summary = (divergence ? "leaves the reference at " + fmt(*divergence, 2) + " s"
+                          : "follows the reference the " + fmt(e.seconds, 1) + " s") +
+              (drift ? ", energy drift " + fmt(100.0 * *drift, 3) + "%" : "") + blown(e);
+}
+
+void pendulum(RunResult& r, const WorldSettings& settings, const ScenarioOptions& o,
+              double start_angle) {
+  const RobotDescription rod = pendulum_rod(start_angle);
   // Crossings of the hanging angle, going down (angle decreasing), interpolated linearly.
   const JointDesc& joint = rod.joints[0];
   const BodyDesc& body = rod.bodies[0];
@@ -749,6 +816,10 @@ const std::vector<ScenarioInfo>& scenarios() {
        "peak over 3 s, 7 s"},
       {"slide", "box under 40-degree tilted gravity, mu 0.5, 2 s"},
       {"pendulum", "rod released horizontal, 10 s"},
+      {"pendulum-large", "rod released 10 degrees from upright (amplitude 170 degrees), 10 s"},
+      {"double-pendulum",
+       "two 1 m rods released horizontal, 10 s: energy drift, when the engine leaves the exact "
+       "equations' trajectory"},
       {"bounce",
        "ball dropped 1 m, restitution 0, 0.25, 0.5, 0.75 and 1: rebound against e^2 h, rest "
        "depth, 1.5 s each"},
@@ -792,9 +863,12 @@ RunResult run_scenario(std::string_view scenario, std::string_view backend, bool
   r.anchoring = anchoring;
   for (const std::string& k : standard_metric_keys()) r.metrics.emplace_back(k, std::nullopt);
 
-  const bool humanoid = scenario != "slide" && scenario != "pendulum" && scenario != "bounce";
+  const bool humanoid = scenario != "slide" && scenario != "pendulum" &&
+                        scenario != "pendulum-large" && scenario != "double-pendulum" &&
+                        scenario != "bounce";
   const RobotDescription robot = humanoid ? load_robot(options.robot) : RobotDescription{};
   WorldSettings settings = world_for(robot);
+  if (options.substeps > 0) settings.substeps = options.substeps;
   settings.anchoring.enabled = anchoring;
   settings.terrain = generate_terrain(options.terrain);
   r.timestep = settings.physics_dt();
@@ -819,7 +893,9 @@ RunResult run_scenario(std::string_view scenario, std::string_view backend, bool
          {"upper_torso", kPushHardForce, 1.0, 1.0, false, 6.0, settings.ground_friction});
   }
   if (scenario == "slide") slide(r, settings, options);
-  if (scenario == "pendulum") pendulum(r, settings, options);
+  if (scenario == "pendulum") pendulum(r, settings, options, 0.0);
+  if (scenario == "pendulum-large") pendulum(r, settings, options, kLargeSwingStart);
+  if (scenario == "double-pendulum") double_pendulum(r, settings, options);
   if (scenario == "bounce") bounce(r, settings, options);
   if (scenario == "gait") gait(r, robot, settings, options);
   if (scenario == "throughput") throughput(r, robot, settings, options);
@@ -898,7 +974,30 @@ RobotDescription bounce_ball(double restitution) {
   return r;
 }
 
-RobotDescription pendulum_rod() {
+RobotDescription double_pendulum_rods() {
+  RobotDescription r;
+  r.name = "double-pendulum";
+  r.source = "bench::double_pendulum_rods";
+  for (int i = 0; i < 2; ++i) {
+    BodyDesc b;
+    b.name = i == 0 ? "rod1" : "rod2";
+    b.shape = box_shape(1.0, 0.04);
+    b.mass = compute_mass_properties(b.shape, 25.0);  // 1 kg
+    b.position = {0.5 + i, 3.0};
+    r.bodies.push_back(b);
+    JointDesc j;
+    j.name = i == 0 ? "pivot" : "elbow";
+    j.parent = i == 0 ? kGround : 0;
+    j.child = i;
+    j.anchor = {static_cast<double>(i), 3.0};
+    j.local_anchor_parent = i == 0 ? j.anchor : to_local(j.anchor, r.bodies[0].position, 0.0);
+    j.local_anchor_child = to_local(j.anchor, b.position, b.angle);
+    r.joints.push_back(j);
+  }
+  return r;
+}
+
+RobotDescription pendulum_rod(double start_angle) {
   RobotDescription r;
   r.name = "pendulum";
   r.source = "bench::pendulum_rod";
@@ -906,7 +1005,8 @@ RobotDescription pendulum_rod() {
   b.name = "rod";
   b.shape = box_shape(1.0, 0.04);
   b.mass = compute_mass_properties(b.shape, 1.0);
-  b.position = {0.5, 2.0};
+  b.angle = start_angle;
+  b.position = {0.5 * std::cos(start_angle), 2.0 + 0.5 * std::sin(start_angle)};
   r.bodies.push_back(b);
   JointDesc j;
   j.name = "pivot";

@@ -15,6 +15,16 @@
 //   pendulum    a 1 m rod released horizontal from a ground pivot, 10 s: period against the
 //               exact large-amplitude period, energy drift over the energy that can move (the
 //               rod's start energy less its energy hanging still)
+//   pendulum-large  the same rod released 80 degrees above horizontal (10 short of upright, an
+//               amplitude of 170 degrees), 10 s: the same figures, where the period is 2.4 times
+//               the small-angle one
+//   double-pendulum
+//               two 1 m, 1 kg rods, the first on a ground pivot 3 m up, the second on the
+//               first's far end, released horizontal, 10 s: energy drift over the energy that
+//               can move, and the time the second rod's far end first strays more than 5 cm
+//               from the trajectory of the exact equations (benchmarks/reference.h, Runge-Kutta
+//               at 1e-5 s; divergence_time_s, null if it never does; largest_tip_gap_m;
+//               reference_energy_drift, the reference's own, over the same energy)
 //   bounce      a 1 kg ball (radius 0.1 m) dropped from rest 1 m above the ground, once per
 //               restitution 0, 0.25, 0.5, 0.75 and 1 (ground restitution 0, so the contact's is
 //               the ball's; it lands at 4.4 m/s, above the restitution threshold), 1.5 s each:
@@ -77,6 +87,7 @@ struct TracePoint {
 
 struct ScenarioOptions {
   double seconds = 0.0;  // > 0: replaces every scenario's own duration (tests use it)
+  int substeps = 0;      // > 0: physics substeps per control step, replacing the world's
   int repeats = 3;       // throughput: timed runs of each loop; the minimum time is kept
   std::filesystem::path robot = default_robot_path();  // the humanoid
   std::filesystem::path controller;  // gait: replay this controller instead of the pattern
@@ -159,7 +170,11 @@ void gait_pattern(const RobotDescription& robot, double t, std::span<SpringComma
 
 // The scenes, as RobotDescription values (the same as tests/data/box.toml, pendulum.toml).
 RobotDescription slide_box();
-RobotDescription pendulum_rod();
+// The pendulum's rod, its axis at start_angle from +x (0: horizontal, pendulum; pendulum-large:
+// 80 degrees up).
+RobotDescription pendulum_rod(double start_angle = 0.0);
+// double-pendulum's two rods (1 x 0.04 m boxes, 1 kg), both horizontal.
+RobotDescription double_pendulum_rods();
 // bounce's ball: a 1 kg disc of radius 0.1 m at rest, its lowest point 1 m above the ground.
 RobotDescription bounce_ball(double restitution);
 

@@ -104,6 +104,23 @@ TEST(BenchPhysics, OneBackendPrintsTheTableForItAlone) {
   }
 }
 
+// --substeps runs every scenario at each count: one row per count, its physics step the control
+// step over it, and more substeps lose less of the pendulum's energy on Box2D (its joint's loss
+// shrinks with the step).
+TEST(BenchPhysics, SubstepsRunEachCount) {
+  const auto r = run_program({kBench, "--backend", "box2d", "--scenario", "pendulum", "--anchoring",
+                              "off", "--seconds", "4", "--substeps", "4", "16", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json rows = nlohmann::json::parse(r.out);
+  ASSERT_EQ(rows.size(), 2u) << r.out;
+  EXPECT_EQ(rows[0]["substeps"], 4);
+  EXPECT_EQ(rows[1]["substeps"], 16);
+  EXPECT_NEAR(rows[0]["timestep"].get<double>(), 1.0 / 240.0, 1e-9);
+  EXPECT_NEAR(rows[1]["timestep"].get<double>(), 1.0 / 960.0, 1e-9);
+  EXPECT_LT(std::abs(rows[1]["metrics"]["energy_drift"].get<double>()),
+            std::abs(rows[0]["metrics"]["energy_drift"].get<double>()));
+}
+
 TEST(BenchPhysics, BadFlagIsOneLineOnStderrAndNonZeroExit) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{kBench, "--backend", "box2d", "--no-such-flag"},

@@ -45,6 +45,33 @@ TEST_P(ScenarioOnBackend, PendulumPeriodAndEnergy) {
   EXPECT_FALSE(r.metric("foot_slip_m"));  // no feet: does not apply
 }
 
+// The rod released 10 degrees from upright: the exact period is 2 pi sqrt(I / (m g d)) 2/pi
+// K(sin 85 degrees) = 3.99634 s (hand calculation: I = 1 kg (1.0016 / 12 + 0.25) m^2, d = 0.5 m);
+// near the top an engine's loss of energy shortens the period most.
+TEST_P(ScenarioOnBackend, LargeSwingPeriodAndEnergy) {
+  ScenarioOptions o;
+  o.seconds = 8.5;  // two full periods
+  const RunResult r = run_scenario("pendulum-large", GetParam(), false, o);
+  ASSERT_TRUE(r.metric("period_s")) << r.summary;
+  EXPECT_NEAR(*r.metric("analytic_period_s"), 3.99634, 1e-5);
+  EXPECT_WITHIN_ENGINE_BOUND(GetParam(), "period_relative_error",
+                             std::abs(*r.metric("period_error")), 0.03);
+  EXPECT_WITHIN_ENGINE_BOUND(GetParam(), "energy_drift", std::abs(*r.metric("energy_drift")), 0.05);
+}
+
+// Two rods released horizontal: the engine keeps the energy that can move and follows the
+// exact equations' trajectory for the first 3 s (the far end within 5 cm, where the engine's
+// bound allows), and the reference itself keeps its energy.
+TEST_P(ScenarioOnBackend, DoublePendulumAgainstTheExactEquations) {
+  ScenarioOptions o;
+  o.seconds = 3.0;
+  const RunResult r = run_scenario("double-pendulum", GetParam(), false, o);
+  ASSERT_TRUE(r.metric("energy_drift")) << r.summary;
+  EXPECT_LT(std::abs(*r.metric("reference_energy_drift")), 1e-10);
+  EXPECT_WITHIN_ENGINE_BOUND(GetParam(), "energy_drift", std::abs(*r.metric("energy_drift")), 0.05);
+  EXPECT_WITHIN_ENGINE_BOUND(GetParam(), "largest_tip_gap_m", *r.metric("largest_tip_gap_m"), 0.05);
+}
+
 // A ball dropped 1 m rebounds to e^2 h (a hand calculation: 0.25 m at e = 0.5), a ball with
 // restitution 0 does not rebound, and it rests on the ground, not in it; every figure of the
 // sweep is finite on every engine.
@@ -124,10 +151,10 @@ TEST(Scenarios, UnknownScenarioNamesTheKnownOnes) {
   }
 }
 
-// The variant keeps docs/engines.md's push, outside the standard list (the contract's seven
-// and bounce).
+// The variant keeps docs/engines.md's push, outside the standard list (the contract's seven,
+// pendulum-large, double-pendulum and bounce).
 TEST(Scenarios, PushHardIsAVariantOutsideTheStandardList) {
-  EXPECT_EQ(scenarios().size(), 8u);
+  EXPECT_EQ(scenarios().size(), 10u);
   for (const ScenarioInfo& s : scenarios()) EXPECT_NE(s.name, "push-hard");
   EXPECT_TRUE(is_scenario("push-hard"));
   ScenarioOptions o;
