@@ -869,6 +869,7 @@ RunResult run_scenario(std::string_view scenario, std::string_view backend, bool
   const RobotDescription robot = humanoid ? load_robot(options.robot) : RobotDescription{};
   WorldSettings settings = world_for(robot);
   if (options.substeps > 0) settings.substeps = options.substeps;
+  apply_world_settings(settings, options.engine_options, "");
   settings.anchoring.enabled = anchoring;
   settings.terrain = generate_terrain(options.terrain);
   r.timestep = settings.physics_dt();

@@ -66,6 +66,7 @@
 
 #include "physics/simulation.h"
 #include "robots/description.h"
+#include "util/value.h"
 
 namespace gaitlab::bench {
 
@@ -88,7 +89,10 @@ struct TracePoint {
 struct ScenarioOptions {
   double seconds = 0.0;  // > 0: replaces every scenario's own duration (tests use it)
   int substeps = 0;      // > 0: physics substeps per control step, replacing the world's
-  int repeats = 3;       // throughput: timed runs of each loop; the minimum time is kept
+  // Engines' own options (ENGINE.KEY, physics/README.md) applied to every scenario's world
+  // (bench-physics --engine-option): how a setting changes an artefact.
+  std::vector<Setting> engine_options;
+  int repeats = 3;  // throughput: timed runs of each loop; the minimum time is kept
   std::filesystem::path robot = default_robot_path();  // the humanoid
   std::filesystem::path controller;  // gait: replay this controller instead of the pattern
   std::uint64_t seed = 1;            // throughput: the random springs

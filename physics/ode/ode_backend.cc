@@ -324,6 +324,7 @@ void OdeBackend::DoReset(const RobotDescription& robot, const WorldSettings& set
   dWorldSetGravity(w->world, settings.gravity.x, settings.gravity.y, 0);
   const OdeOptions options = engine_options(ode_option_schema(), settings);
   dWorldSetContactSurfaceLayer(w->world, options.surface_layer);
+  dWorldSetContactMaxCorrectingVel(w->world, options.max_correcting_velocity);
   dWorldSetQuickStepNumIterations(w->world, options.quickstep_iterations);
   dWorldSetAutoDisableFlag(w->world, 0);
   world_ = std::move(w);

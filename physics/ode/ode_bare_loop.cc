@@ -84,6 +84,7 @@ BareLoopRun ode_bare_loop(const RobotDescription& robot, const WorldSettings& se
   dWorldSetGravity(s.world, settings.gravity.x, settings.gravity.y, 0);
   const OdeOptions options = engine_options(ode_option_schema(), settings);
   dWorldSetContactSurfaceLayer(s.world, options.surface_layer);
+  dWorldSetContactMaxCorrectingVel(s.world, options.max_correcting_velocity);
   dWorldSetAutoDisableFlag(s.world, 0);
 
   const double depth = settings.slab_depth;

@@ -17,6 +17,9 @@ const Schema<OdeOptions>& ode_option_schema() {
            "constraint force mixing of contacts (softness)");
     s.real("surface_layer", &O::surface_layer, Range::at_least(0.0),
            "m, penetration left before contacts push out");
+    s.real("max_correcting_velocity", &O::max_correcting_velocity,
+           Range::at_least(0.0).with_infinity(),
+           "m/s, the fastest a contact pushes a penetrating body out (inf: no limit)");
     return s;
   }();
   return schema;

@@ -2,6 +2,8 @@
 // an evolution config, --engine-option ode.KEY=VALUE). No ODE types.
 #pragma once
 
+#include <limits>
+
 #include "util/schema.h"
 
 namespace gaitlab {
@@ -18,6 +20,11 @@ struct OdeOptions {
   double contact_erp = 0.2;
   double contact_cfm = 1e-5;
   double surface_layer = 1e-4;  // m, penetration ODE leaves before pushing out (no jitter)
+  // m/s, the fastest a contact pushes a penetrating body out (dWorldSetContactMaxCorrectingVel;
+  // ODE's default, no limit). The push-out is what bounces a ball with restitution 0 (11 mm
+  // from a 1 m drop at 8 substeps; bench-physics bounce): 0.1 m/s takes it away, and lets the
+  // landing sink 7 mm instead of 0.6.
+  double max_correcting_velocity = std::numeric_limits<double>::infinity();
 };
 
 const Schema<OdeOptions>& ode_option_schema();
