@@ -1,7 +1,9 @@
 #include "physics/engine_rules.h"
 
 #include <cmath>
+#include <map>
 #include <numbers>
+#include <numeric>
 
 namespace gaitlab {
 
@@ -70,6 +72,66 @@ std::string mass_problem(const BodyDesc& body) {
     return "";
   }
   return "body '" + body.name + "' needs a positive, finite mass and moment of inertia";
+}
+
+namespace {
+
+// The articulation of each body: the lowest body index it is joined to through joints.
+std::vector<int> articulations(const RobotDescription& robot) {
+  std::vector<int> root(robot.bodies.size());
+  std::iota(root.begin(), root.end(), 0);
+  const auto find = [&](int b) {
+    while (root[static_cast<std::size_t>(b)] != b) b = root[static_cast<std::size_t>(b)];
+    return b;
+  };
+  for (const JointDesc& j : robot.joints) {
+    if (j.parent == kGround) continue;
+    const int a = find(j.parent), c = find(j.child);
+    root[static_cast<std::size_t>(std::max(a, c))] = std::min(a, c);
+  }
+  for (std::size_t b = 0; b < root.size(); ++b) root[b] = find(static_cast<int>(b));
+  return root;
+}
+
+}  // namespace
+
+BodyCollisions::BodyCollisions(const RobotDescription& robot)
+    : bodies_(robot.bodies.size()), groups_(robot.bodies.size(), -1) {
+  const std::vector<int> articulation = articulations(robot);
+  std::vector<int> default_group(bodies_, -1);  // per articulation root
+  for (std::size_t b = 0; b < bodies_; ++b) {
+    if (!robot.bodies[b].collision_group.empty()) continue;
+    int& g = default_group[static_cast<std::size_t>(articulation[b])];
+    if (g < 0) g = group_count_++;
+    groups_[b] = g;
+  }
+  std::map<std::string, int, std::less<>> named;
+  for (std::size_t b = 0; b < bodies_; ++b) {
+    const std::string& name = robot.bodies[b].collision_group;
+    if (name.empty()) continue;
+    const auto [it, added] = named.try_emplace(name, group_count_);
+    if (added) ++group_count_;
+    groups_[b] = it->second;
+  }
+  collide_.assign(bodies_ * bodies_, 0);
+  for (std::size_t a = 0; a < bodies_; ++a) {
+    for (std::size_t b = a + 1; b < bodies_; ++b) {
+      if (groups_[a] == groups_[b]) continue;
+      if (robot.bodies[a].fixed && robot.bodies[b].fixed) continue;
+      collide_[a * bodies_ + b] = collide_[b * bodies_ + a] = 1;
+    }
+  }
+  for (const JointDesc& j : robot.joints) {  // joined directly
+    if (j.parent == kGround) continue;
+    const auto p = static_cast<std::size_t>(j.parent), c = static_cast<std::size_t>(j.child);
+    collide_[p * bodies_ + c] = collide_[c * bodies_ + p] = 0;
+  }
+  for (std::size_t a = 0; a < bodies_; ++a) {
+    for (std::size_t b = a + 1; b < bodies_; ++b) {
+      if (collide_[a * bodies_ + b] != 0)
+        pairs_.emplace_back(static_cast<int>(a), static_cast<int>(b));
+    }
+  }
 }
 
 }  // namespace gaitlab

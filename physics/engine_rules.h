@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "robots/description.h"
@@ -50,5 +51,35 @@ std::optional<InsetPolygon> largest_valid_inset(const std::vector<Vec2>& vertice
 // Every moving body must have a positive mass and moment of inertia: a zero mass would make
 // Bullet's body static without a word, and Box2D and ODE assert on it. "" or why not.
 std::string mass_problem(const BodyDesc& body);
+
+// Which bodies collide with each other (every body collides with the ground). Two bodies
+// collide unless (a) they are in the same collision group, (b) a joint joins them directly
+// (parent and child: Box2D's and MuJoCo's own default, since a hinge's two parts overlap at
+// the hinge), or (c) both are fixed (nothing could move them apart). A body's group is the one
+// its `collision_group` names (shared by every body that names it), or else the default group
+// of its articulation: the bodies joined by joints (a joint to the ground joins nothing) share
+// one, so a robot's own parts never collide with each other (the seed paper's humanoid),
+// while separate free bodies of a scene (a stack of boxes) do. Computed once per world.
+class BodyCollisions {
+ public:
+  explicit BodyCollisions(const RobotDescription& robot);
+
+  // Per body: its group, 0, 1, ... (default groups, numbered by their lowest body, before the
+  // named ones, numbered in the order they first appear).
+  int group(int body) const { return groups_[static_cast<std::size_t>(body)]; }
+  int group_count() const { return group_count_; }
+  bool collide(int a, int b) const {
+    return collide_[static_cast<std::size_t>(a) * bodies_ + static_cast<std::size_t>(b)] != 0;
+  }
+  // Every pair (a, b), a < b, that collides, ordered by a, then b.
+  const std::vector<std::pair<int, int>>& pairs() const { return pairs_; }
+
+ private:
+  std::size_t bodies_ = 0;
+  int group_count_ = 0;
+  std::vector<int> groups_;
+  std::vector<char> collide_;  // bodies_ x bodies_, symmetric
+  std::vector<std::pair<int, int>> pairs_;
+};
 
 }  // namespace gaitlab

@@ -17,4 +17,14 @@ bool State::in_contact(int body) const {
   return false;
 }
 
+double State::normal_force_between(int a, int b) const {
+  double sum = 0.0;
+  for (const BodyContact& c : body_contacts) {
+    if ((c.body_a == a && c.body_b == b) || (c.body_a == b && c.body_b == a)) {
+      sum += c.normal_force;
+    }
+  }
+  return sum;
+}
+
 }  // namespace gaitlab

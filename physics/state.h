@@ -27,11 +27,20 @@ struct ContactPoint {
   double normal_force = 0.0;  // N, the ground's push on the body (>= 0)
 };
 
+// A contact between two bodies (each body's contacts with the ground are ContactPoints).
+struct BodyContact {
+  int body_a = 0, body_b = 0;  // the two bodies, body_a < body_b
+  Vec2 point;                  // world position
+  double normal_force = 0.0;   // N (>= 0), the push between them at this point
+};
+
 struct State {
   double time = 0.0;
   std::vector<BodyState> bodies;
   std::vector<JointState> joints;
-  std::vector<ContactPoint> contacts;
+  std::vector<ContactPoint> contacts;  // with the ground only
+  // Between bodies that collide (physics/engine_rules.h, BodyCollisions), in the last step.
+  std::vector<BodyContact> body_contacts;
   std::vector<Vec2> anchors;       // ground points of the foot anchors in force now
   std::vector<int> anchor_bodies;  // the body of each anchor, in the same order
   // N, the horizontal force each anchor put on its foot in the last physics step (+x forward;
@@ -41,6 +50,8 @@ struct State {
   // Sum of the normal forces on one body.
   double normal_force(int body) const;
   bool in_contact(int body) const;
+  // Sum of the normal forces between bodies a and b (either order).
+  double normal_force_between(int a, int b) const;
 };
 
 }  // namespace gaitlab

@@ -71,6 +71,9 @@ struct BodyDesc {
   double restitution = 0.0;  // 0 = no bounce
   BodyRole role = BodyRole::kNone;
   bool fixed = false;  // a static body (a pendulum's pivot, a wall): infinite mass
+  // The body's collision group ("" = the default group of its articulation): bodies of one
+  // group never collide with each other (physics/engine_rules.h, BodyCollisions).
+  std::string collision_group;
 };
 
 // Revolute now; a sprung prismatic joint (the seed paper's leg shock absorbers) comes later.

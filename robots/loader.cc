@@ -196,6 +196,11 @@ std::uint64_t canonical_hash(const RobotDescription& r) {
     h.real(b.restitution);
     h.i64(static_cast<int>(b.role));
     h.u64(b.fixed ? 1 : 0);
+    // Only when given, so that the hash of every file without the key stays what it was.
+    if (!b.collision_group.empty()) {
+      h.str("collision_group");
+      h.str(b.collision_group);
+    }
   }
   h.u64(r.joints.size());
   for (const JointDesc& j : r.joints) {
@@ -401,7 +406,7 @@ void Loader::read_body(Table t) {
   t.use_name_in_context("body");
   t.check_keys({"name", "shape", "size", "vertices", "radius", "length", "position", "angle",
                 "angle_deg", "mass", "segment", "density", "friction", "restitution", "role",
-                "fixed"});
+                "fixed", "collision_group"});
   BodyDesc body;
   const toml::node& name_node = t.required("name", "name = \"...\" (a unique body name)");
   body.name = t.name(name_node, "name");
@@ -418,6 +423,9 @@ void Loader::read_body(Table t) {
   }
 
   if (const toml::node* f = t.get("fixed")) body.fixed = t.boolean(*f, "fixed");
+  if (const toml::node* g = t.get("collision_group")) {
+    body.collision_group = t.name(*g, "collision_group");
+  }
   read_shape(t, body);
   body.position = t.vec2(t.required("position", "position = [x, y] (m)"), "position", "[x, y] (m)");
   bool degrees = false;

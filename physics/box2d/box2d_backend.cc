@@ -17,8 +17,13 @@
 //   inf * 0 = NaN on a contact that carries no load yet.
 // - Restitution threshold: WorldSettings::restitution_threshold (1 m/s by default, Box2D's
 //   own default): an impact slower than this does not bounce, whatever the restitution.
-// - Bodies of the robot never collide with each other: all their fixtures share the
-//   negative collision group -1 (the seed paper's choice). They collide only with the ground.
+// - Collisions between bodies follow BodyCollisions (physics/engine_rules.h) with Box2D's own
+//   filters, which give exactly its rule: every fixture of a body in group g gets the negative
+//   groupIndex -(g + 1) (same group: never), every joint keeps collideConnected false (joined:
+//   never), and Box2D never collides two static bodies. A robot is one default group, -1, as
+//   it always was (the seed paper's choice): its parts collide only with the ground. Friction
+//   and restitution of a contact between two bodies are mixed from both bodies by the same
+//   rules as with the ground, and their contacts are read into State::body_contacts.
 // - Sleeping is off: a sleeping body would hide drift and make results depend on its timer.
 // - Continuous collision (Box2D's time of impact) is off by default (box2d.continuous): at 8
 // substeps of 1/60 s a body
@@ -50,6 +55,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -102,13 +108,13 @@ class Box2dBackend final : public PhysicsBackend, private b2ContactListener {
   void DoRemoveAnchor(int body) override;
   double DoAnchorForce(int body) const override;
 
-  // b2ContactListener: a contact between a robot body and the ground begins.
+  // b2ContactListener: a contact between a body and the ground, or two bodies, begins.
   void BeginContact(b2Contact* contact) override;
 
   void build_ground();
   void build_terrain_ground();
-  void build_body(int index, const BodyDesc& desc, const BodyState* start);
-  void add_fixtures(b2Body* body, const BodyDesc& desc);
+  void build_body(int index, const BodyDesc& desc, const BodyState* start, int group);
+  void add_fixtures(b2Body* body, const BodyDesc& desc, int group);
   void build_joint(const JointDesc& desc);
   int robot_index(const b2Body* body) const;
 
@@ -148,8 +154,16 @@ void Box2dBackend::DoReset(const RobotDescription& robot, const WorldSettings& s
   bodies_.assign(n, nullptr);
   forces_.assign(n, b2Vec2(0.0f, 0.0f));
   anchors_.assign(n, AnchorJoints{});  // the old world took its joints with it
+  const BodyCollisions collisions(robot);
+  if (collisions.group_count() > -std::numeric_limits<int16>::min()) {
+    throw SimulationError("backend box2d: robot '" + robot.name + "' has " +
+                          std::to_string(collisions.group_count()) +
+                          " collision groups; Box2D's filter holds at most 32768");
+  }
   for (std::size_t i = 0; i < n; ++i) {
-    build_body(static_cast<int>(i), robot.bodies[i], initial.empty() ? nullptr : &initial[i]);
+    const int index = static_cast<int>(i);
+    build_body(index, robot.bodies[i], initial.empty() ? nullptr : &initial[i],
+               collisions.group(index));
   }
   joints_.clear();
   joint_parent_.clear();
@@ -230,7 +244,7 @@ void Box2dBackend::build_terrain_ground() {
   ground_->CreateFixture(&fd);
 }
 
-void Box2dBackend::build_body(int index, const BodyDesc& desc, const BodyState* start) {
+void Box2dBackend::build_body(int index, const BodyDesc& desc, const BodyState* start, int group) {
   b2BodyDef def;
   def.type = desc.fixed ? b2_staticBody : b2_dynamicBody;
   def.userData.pointer = static_cast<std::uintptr_t>(index) + 1;
@@ -243,7 +257,7 @@ void Box2dBackend::build_body(int index, const BodyDesc& desc, const BodyState* 
   }
   b2Body* body = world_->CreateBody(&def);
   bodies_[index] = body;
-  add_fixtures(body, desc);
+  add_fixtures(body, desc, group);
   if (desc.fixed) return;
 
   b2MassData md;
@@ -264,7 +278,7 @@ void Box2dBackend::build_body(int index, const BodyDesc& desc, const BodyState* 
   }
 }
 
-void Box2dBackend::add_fixtures(b2Body* body, const BodyDesc& desc) {
+void Box2dBackend::add_fixtures(b2Body* body, const BodyDesc& desc, int group) {
   const Shape& shape = desc.shape;
   b2FixtureDef fd;
   fd.density = 0.0f;  // mass data is set explicitly
@@ -273,7 +287,8 @@ void Box2dBackend::add_fixtures(b2Body* body, const BodyDesc& desc) {
   fd.friction = 0.0f;
   fd.restitution = 0.0f;
   fd.restitutionThreshold = static_cast<float>(settings_.restitution_threshold);
-  fd.filter.groupIndex = -1;  // never collide with another body of the robot
+  // Never collide with another body of the same collision group (-1 for a robot's parts).
+  fd.filter.groupIndex = static_cast<int16>(-(group + 1));
 
   const auto add_box = [&](double hx, double hy, b2Vec2 center) {
     const double r = std::min(static_cast<double>(b2_polygonRadius), 0.5 * std::min(hx, hy));
@@ -428,15 +443,22 @@ int Box2dBackend::robot_index(const b2Body* body) const {
 }
 
 void Box2dBackend::BeginContact(b2Contact* contact) {
-  const b2Body* a = contact->GetFixtureA()->GetBody();
-  const b2Body* b = contact->GetFixtureB()->GetBody();
-  const int ia = robot_index(a), ib = robot_index(b);
-  const int index = ia >= 0 ? ia : ib;
-  if (index < 0 || (ia >= 0 && ib >= 0)) return;  // not robot-ground (cannot happen)
-  const BodyDesc& desc = robot_->bodies[index];
-  contact->SetFriction(finite_friction(mix_friction(desc.friction, settings_.ground_friction)));
-  contact->SetRestitution(
-      static_cast<float>(mix_restitution(desc.restitution, settings_.ground_restitution)));
+  const int ia = robot_index(contact->GetFixtureA()->GetBody());
+  const int ib = robot_index(contact->GetFixtureB()->GetBody());
+  if (ia < 0 && ib < 0) return;  // ground and an anchor's slider (cannot happen)
+  double friction = 0.0, restitution = 0.0;
+  if (ia >= 0 && ib >= 0) {
+    const BodyDesc& a = robot_->bodies[static_cast<std::size_t>(ia)];
+    const BodyDesc& b = robot_->bodies[static_cast<std::size_t>(ib)];
+    friction = mix_friction(a.friction, b.friction);
+    restitution = mix_restitution(a.restitution, b.restitution);
+  } else {
+    const BodyDesc& desc = robot_->bodies[static_cast<std::size_t>(ia >= 0 ? ia : ib)];
+    friction = mix_friction(desc.friction, settings_.ground_friction);
+    restitution = mix_restitution(desc.restitution, settings_.ground_restitution);
+  }
+  contact->SetFriction(finite_friction(friction));
+  contact->SetRestitution(static_cast<float>(restitution));
   contact->SetRestitutionThreshold(static_cast<float>(settings_.restitution_threshold));
 }
 
@@ -484,24 +506,26 @@ void Box2dBackend::DoReadState(State& out) const {
   DoReadJoints(out.joints);
 
   out.contacts.clear();
+  out.body_contacts.clear();
   out.anchors.clear();
   for (const b2Contact* c = world_->GetContactList(); c != nullptr; c = c->GetNext()) {
     if (!c->IsTouching()) continue;
     const b2Body* a = c->GetFixtureA()->GetBody();
     const b2Body* b = c->GetFixtureB()->GetBody();
     const int ia = robot_index(a), ib = robot_index(b);
-    if ((ia >= 0) == (ib >= 0)) continue;  // only robot-ground contacts
-    const int index = ia >= 0 ? ia : ib;
+    if (ia < 0 && ib < 0) continue;
     const b2Manifold* m = c->GetManifold();
     b2WorldManifold wm;
     wm.Initialize(m, a->GetTransform(), c->GetFixtureA()->GetShape()->m_radius, b->GetTransform(),
                   c->GetFixtureB()->GetShape()->m_radius);
     for (int k = 0; k < m->pointCount; ++k) {
-      ContactPoint cp;
-      cp.body = index;
-      cp.point = {wm.points[k].x, wm.points[k].y};
-      cp.normal_force = last_dt_ > 0.0 ? m->points[k].normalImpulse / last_dt_ : 0.0;
-      out.contacts.push_back(cp);
+      const Vec2 point{wm.points[k].x, wm.points[k].y};
+      const double force = last_dt_ > 0.0 ? m->points[k].normalImpulse / last_dt_ : 0.0;
+      if (ia >= 0 && ib >= 0) {
+        out.body_contacts.push_back({std::min(ia, ib), std::max(ia, ib), point, force});
+      } else {
+        out.contacts.push_back({ia >= 0 ? ia : ib, point, force});
+      }
     }
   }
 }

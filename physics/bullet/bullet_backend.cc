@@ -33,7 +33,14 @@
 //
 // Terrain: a btBvhTriangleMeshShape through the terrain's samples replaces the ground box
 // (terrain_shape); the rest treats it as "the ground" unchanged.
-// Contacts: only robot vs ground (collision groups). The ground is a thick static box: the
+// Contacts: every body with the ground (collision groups: the ground's and the bodies'), and
+// bodies with each other as BodyCollisions (physics/engine_rules.h) says: only when the robot
+// has a pair that collides (a robot's parts never do, and then its world is what it always
+// was) do the bodies' masks take in the bodies' group, with an overlap filter on the
+// broadphase's pair cache (BodyPairFilter) that keeps a pair of bodies only if they collide;
+// a fixed body is a static btRigidBody that moving bodies meet like any other. Friction and
+// restitution between two bodies are mixed from both (PlanarSolver); their contacts are read
+// into State::body_contacts. The ground is a thick static box: the
 // box-box detector and the polyhedral clipping of convex hulls give a full contact manifold in
 // one step. Against a btStaticPlaneShape Bullet's convex-plane algorithm adds only ONE point per
 // step (the support vertex; perturbation is off by default), so a flat foot stands on a single
@@ -110,9 +117,30 @@ namespace {
 // value far above the largest ratio of tangential to normal force in the scene is "infinite".
 constexpr double kLargeFriction = 1.0e4;
 
-// Collision groups: the robot's bodies collide with the ground only, never with each other.
+// Collision groups: the robot's bodies collide with the ground, and with each other only
+// where BodyPairFilter lets them.
 constexpr int kGroundGroup = 1 << 0;
 constexpr int kRobotGroup = 1 << 1;
+
+// Keeps a broadphase pair when Bullet's group and mask test does and, for two bodies of the
+// description, when BodyCollisions says they collide.
+class BodyPairFilter final : public btOverlapFilterCallback {
+ public:
+  explicit BodyPairFilter(const BodyCollisions& collisions) : collisions_(collisions) {}
+
+  bool needBroadphaseCollision(btBroadphaseProxy* p0, btBroadphaseProxy* p1) const override {
+    if ((p0->m_collisionFilterGroup & p1->m_collisionFilterMask) == 0 ||
+        (p1->m_collisionFilterGroup & p0->m_collisionFilterMask) == 0) {
+      return false;
+    }
+    const int a = static_cast<const btCollisionObject*>(p0->m_clientObject)->getUserIndex();
+    const int b = static_cast<const btCollisionObject*>(p1->m_clientObject)->getUserIndex();
+    return a < 0 || b < 0 || collisions_.collide(a, b);
+  }
+
+ private:
+  const BodyCollisions& collisions_;
+};
 
 // Half thickness of the ground box and its half length along x (m).
 constexpr double kGroundHalfThickness = 1.0;
@@ -161,8 +189,10 @@ template <class Base>
 class PlanarSolver final : public Base {
  public:
   template <class... Args>
-  explicit PlanarSolver(int hinges, double joint_warmstart, Args&&... args)
+  explicit PlanarSolver(const RobotDescription& robot, int hinges, double joint_warmstart,
+                        Args&&... args)
       : Base(std::forward<Args>(args)...),
+        robot_(robot),
         joint_warmstart_(joint_warmstart),
         impulses_(static_cast<std::size_t>(hinges) * kHingeRows, 0.0) {}
 
@@ -171,12 +201,23 @@ class PlanarSolver final : public Base {
                        const btContactSolverInfo& info) override {
     for (int i = 0; i < count; ++i) {
       btPersistentManifold* m = manifolds[i];
-      const btCollisionObject* robot =
-          m->getBody0()->getUserIndex() >= 0 ? m->getBody0() : m->getBody1();
+      const int a = m->getBody0()->getUserIndex(), b = m->getBody1()->getUserIndex();
+      double friction = 0.0, restitution = 0.0;
+      if (a >= 0 && b >= 0) {  // two bodies
+        const BodyDesc& da = robot_.bodies[static_cast<std::size_t>(a)];
+        const BodyDesc& db = robot_.bodies[static_cast<std::size_t>(b)];
+        friction = mix_friction(da.friction, db.friction);
+        if (std::isinf(friction)) friction = kLargeFriction;
+        restitution = mix_restitution(da.restitution, db.restitution);
+      } else {  // a body and the ground: mixed when the body was made
+        const btCollisionObject* robot = a >= 0 ? m->getBody0() : m->getBody1();
+        friction = robot->getFriction();
+        restitution = robot->getRestitution();
+      }
       for (int p = 0; p < m->getNumContacts(); ++p) {
         btManifoldPoint& point = m->getContactPoint(p);
-        point.m_combinedFriction = robot->getFriction();
-        point.m_combinedRestitution = robot->getRestitution();
+        point.m_combinedFriction = friction;
+        point.m_combinedRestitution = restitution;
       }
     }
     const int first = this->m_tmpSolverContactConstraintPool.size();
@@ -275,6 +316,7 @@ class PlanarSolver final : public Base {
     }
   }
 
+  const RobotDescription& robot_;
   double joint_warmstart_;
   std::vector<double> impulses_;  // per hinge and row: the impulse of the last step
 };
@@ -355,6 +397,8 @@ class AnchorConstraint final : public btGeneric6DofSpring2Constraint {
 // One episode's engine objects. Members are declared in construction order; the destructor
 // takes the bodies and constraints out of the world before anything is freed.
 struct World {
+  std::unique_ptr<BodyCollisions> collisions;  // which bodies collide, and
+  std::unique_ptr<BodyPairFilter> filter;      // the pair cache's filter that applies it
   std::unique_ptr<btDefaultCollisionConfiguration> config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btBroadphaseInterface> broadphase;
@@ -551,19 +595,26 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
   }
   world.dispatcher = std::make_unique<btCollisionDispatcher>(world.config.get());
   world.broadphase = std::make_unique<btDbvtBroadphase>();
+  world.collisions = std::make_unique<BodyCollisions>(robot);
+  const bool bodies_collide = !world.collisions->pairs().empty();
+  if (bodies_collide) {
+    world.filter = std::make_unique<BodyPairFilter>(*world.collisions);
+    world.broadphase->getOverlappingPairCache()->setOverlapFilterCallback(world.filter.get());
+  }
   const int hinges = static_cast<int>(robot.joints.size());
   const double warm = options_.joint_warmstarting_factor;
   switch (options_.solver) {
     case BulletSolver::kSequentialImpulse:
       world.solver =
-          std::make_unique<PlanarSolver<btSequentialImpulseConstraintSolver>>(hinges, warm);
+          std::make_unique<PlanarSolver<btSequentialImpulseConstraintSolver>>(robot, hinges, warm);
       break;
     case BulletSolver::kNNCG:
-      world.solver = std::make_unique<PlanarSolver<btNNCGConstraintSolver>>(hinges, warm);
+      world.solver = std::make_unique<PlanarSolver<btNNCGConstraintSolver>>(robot, hinges, warm);
       break;
     case BulletSolver::kDantzig:
       world.mlcp = std::make_unique<btDantzigSolver>();
-      world.solver = std::make_unique<PlanarSolver<btMLCPSolver>>(hinges, 0.0, world.mlcp.get());
+      world.solver =
+          std::make_unique<PlanarSolver<btMLCPSolver>>(robot, hinges, 0.0, world.mlcp.get());
       break;
   }
   world.world = std::make_unique<btDiscreteDynamicsWorld>(
@@ -663,7 +714,8 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
           btVector3(pose.vx - pose.omega * r.y, pose.vy + pose.omega * r.x, 0.0));
       body->setAngularVelocity(btVector3(0.0, 0.0, pose.omega));
     }
-    dw.addRigidBody(body.get(), kRobotGroup, kGroundGroup);
+    dw.addRigidBody(body.get(), kRobotGroup,
+                    bodies_collide ? kGroundGroup | kRobotGroup : kGroundGroup);
     com_offset_[b] = bt(desc.mass.center);
     angle_[b] = pose.angle;
     world.bodies.push_back(std::move(body));
@@ -902,22 +954,24 @@ void BulletBackend::DoReadState(State& out) const {
   DoReadJoints(out.joints);
 
   out.contacts.clear();
+  out.body_contacts.clear();
   out.anchors.clear();
   const int manifolds = world.dispatcher->getNumManifolds();
   for (int i = 0; i < manifolds; ++i) {
     const btPersistentManifold* m = world.dispatcher->getManifoldByIndexInternal(i);
-    const bool robot_is_0 = m->getBody0()->getUserIndex() >= 0;
-    const btCollisionObject* robot = robot_is_0 ? m->getBody0() : m->getBody1();
+    const int a = m->getBody0()->getUserIndex(), b = m->getBody1()->getUserIndex();
     for (int p = 0; p < m->getNumContacts(); ++p) {
       const btManifoldPoint& point = m->getContactPoint(p);
       if (point.getDistance() > 0.0 && point.getAppliedImpulse() <= 0.0) continue;
+      const double force = std::max(0.0, point.getAppliedImpulse()) / last_dt_;
+      if (a >= 0 && b >= 0) {  // between two bodies: the point midway between their surfaces
+        const btVector3 at = 0.5 * (point.getPositionWorldOnA() + point.getPositionWorldOnB());
+        out.body_contacts.push_back({std::min(a, b), std::max(a, b), {at.x(), at.y()}, force});
+        continue;
+      }
       const btVector3& on_robot =
-          robot_is_0 ? point.getPositionWorldOnA() : point.getPositionWorldOnB();
-      ContactPoint c;
-      c.body = robot->getUserIndex();
-      c.point = {on_robot.x(), on_robot.y()};
-      c.normal_force = std::max(0.0, point.getAppliedImpulse()) / last_dt_;
-      out.contacts.push_back(c);
+          a >= 0 ? point.getPositionWorldOnA() : point.getPositionWorldOnB();
+      out.contacts.push_back({a >= 0 ? a : b, {on_robot.x(), on_robot.y()}, force});
     }
   }
 }

@@ -16,12 +16,16 @@
 // polygon -> a convex mesh extruded to slab_depth (as the sphere and capsule meet a flat ground
 // on their 2D outline, see bullet_backend.cc).
 //
-// Contacts: only robot-ground, as explicit contact pairs (every geom has contype = conaffinity
-// = 0), each with the friction mix_friction gives (infinite: 1e4) and condim 3 on MuJoCo's
-// cone (mujoco.cone). Flat ground is a plane; terrain a height field of one column per terrain
-// sample, flat to kGroundHalfLength on both sides. MuJoCo's contacts are soft: a spring-damper
-// of time constant mujoco.contact_timeconst and damping ratio mujoco.contact_dampratio reached
-// with impedance solimp; bodies rest slightly sunk (conformance.toml has the figures).
+// Contacts: as explicit contact pairs (every geom has contype = conaffinity = 0), each with the
+// friction mix_friction gives (infinite: 1e4) and condim 3 on MuJoCo's cone (mujoco.cone):
+// every body with the ground, and one pair per two bodies that collide (BodyCollisions,
+// physics/engine_rules.h: a robot's parts never do, so its model is what it always was), mixed
+// from the two bodies; a fixed body's geom is welded to the world and meets moving ones like
+// any other. Contacts of the ground pairs are State::contacts, the others body_contacts. Flat
+// ground is a plane; terrain a height field of one column per terrain sample, flat to
+// kGroundHalfLength on both sides. MuJoCo's contacts are soft: a spring-damper of time constant
+// mujoco.contact_timeconst and damping ratio mujoco.contact_dampratio reached with impedance
+// solimp; bodies rest slightly sunk (conformance.toml has the figures).
 //
 // Restitution, which MuJoCo has no coefficient for, is the contact's damping ratio: a contact
 // of restitution e (mix_restitution) gets solref (mujoco.restitution_timeconst, z(e)) while it
@@ -33,7 +37,9 @@
 // rebounds 5.7% high; held out, up to 19.5% off (a flat box, four corner contacts). The
 // threshold (WorldSettings::restitution_threshold): the choice is made while the body is off
 // the ground, from its centre of mass' downward speed before the step; slower than the
-// threshold, it gets the restitution-free solref.
+// threshold, it gets the restitution-free solref. Between two bodies, while they do not touch,
+// from the speed of one centre of mass relative to the other (the normal is not known before
+// they meet; a body falling onto another, as the threshold is meant for, approaches along it).
 //
 // Joint stops: MuJoCo's limits with its stiffest solref (2 dt), engaged one step early as on
 // ODE and Bullet (engage_stops_early, mujoco_model.h).
@@ -59,6 +65,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <utility>
@@ -105,6 +112,8 @@ struct Bounce {
   int body = 0;  // MuJoCo body id
   int geom = 0;  // and its geom
   double bouncing = 0.0, still = 0.0;
+  int other_body = -1;  // a pair of two bodies: the other's MuJoCo body id (-1: the ground)
+  int other_geom = -1;  // and its geom
 };
 
 class MujocoBackend final : public PhysicsBackend {
@@ -134,7 +143,10 @@ class MujocoBackend final : public PhysicsBackend {
   void DoRemoveAnchor(int body) override;
   double DoAnchorForce(int body) const override;
 
+  void add_bounces(const RobotDescription& robot, const WorldSettings& settings);
   void choose_bounces();
+  bool bounces(const Bounce& b) const;
+  bool touching(int geom_a, int geom_b) const;
   void check_warnings() const;
   double restitution_dampratio(double e);
 
@@ -189,13 +201,7 @@ void MujocoBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
   for (std::size_t b = 0; b < layout_.body_id.size(); ++b) {
     body_of_id_[static_cast<std::size_t>(layout_.body_id[b])] = static_cast<int>(b);
   }
-  bounces_.clear();
-  for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
-    const double e = mix_restitution(robot.bodies[b].restitution, settings.ground_restitution);
-    if (e <= 0.0 || layout_.pair_of_body[b] < 0) continue;
-    bounces_.push_back({layout_.pair_of_body[b], layout_.body_id[b], layout_.geom_of_body[b],
-                        restitution_dampratio(e), options_.contact_dampratio});
-  }
+  add_bounces(robot, settings);
   geom_touches_.assign(static_cast<std::size_t>(m.ngeom), 0);
   angle_.assign(robot.bodies.size(), 0.0);
   omega_.assign(robot.bodies.size(), 0.0);
@@ -206,6 +212,25 @@ void MujocoBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
   warnings_ = 0;
   mj_forward(&m, d_.get());  // positions, velocities and contacts of the initial state
   check_warnings();
+}
+
+// The contact pairs that bounce: with the ground, then between bodies.
+void MujocoBackend::add_bounces(const RobotDescription& robot, const WorldSettings& settings) {
+  bounces_.clear();
+  for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
+    const double e = mix_restitution(robot.bodies[b].restitution, settings.ground_restitution);
+    if (e <= 0.0 || layout_.pair_of_body[b] < 0) continue;
+    bounces_.push_back({layout_.pair_of_body[b], layout_.body_id[b], layout_.geom_of_body[b],
+                        restitution_dampratio(e), options_.contact_dampratio});
+  }
+  for (const MujocoLayout::BodyPair& p : layout_.body_pairs) {
+    const auto a = static_cast<std::size_t>(p.body_a), b = static_cast<std::size_t>(p.body_b);
+    const double e = mix_restitution(robot.bodies[a].restitution, robot.bodies[b].restitution);
+    if (e <= 0.0) continue;
+    bounces_.push_back({p.pair, layout_.body_id[a], layout_.geom_of_body[a],
+                        restitution_dampratio(e), options_.contact_dampratio, layout_.body_id[b],
+                        layout_.geom_of_body[b]});
+  }
 }
 
 void MujocoBackend::check_warnings() const {
@@ -222,27 +247,48 @@ void MujocoBackend::check_warnings() const {
 
 // A bouncing contact's damping ratio is chosen while its body is off the ground: by its centre
 // of mass' downward speed in the state the last step started from (d->cvel is computed before
-// MuJoCo integrates), against the restitution threshold. A body touching keeps its choice.
+// MuJoCo integrates), against the restitution threshold. A body touching keeps its choice; so
+// does a pair of bodies touching each other.
 void MujocoBackend::choose_bounces() {
-  const mjModel& m = *m_;
   const mjData& d = *d_;
   for (int i = 0; i < d.ncon; ++i) {
     geom_touches_[static_cast<std::size_t>(d.contact[i].geom1)] = 1;
     geom_touches_[static_cast<std::size_t>(d.contact[i].geom2)] = 1;
   }
   for (const Bounce& b : bounces_) {
-    if (geom_touches_[static_cast<std::size_t>(b.geom)]) continue;
-    mjtNum v[6];
-    mj_objectVelocity(&m, &d, mjOBJ_BODY, b.body, v, 0);
-    const bool bounces = -v[5] >= threshold_;
+    if (b.other_body < 0 ? geom_touches_[static_cast<std::size_t>(b.geom)] != 0
+                         : touching(b.geom, b.other_geom)) {
+      continue;
+    }
+    const bool bouncing = bounces(b);
     m_->pair_solref[mjNREF * b.pair] =
-        bounces ? options_.restitution_timeconst : options_.contact_timeconst;
-    m_->pair_solref[mjNREF * b.pair + 1] = bounces ? b.bouncing : b.still;
+        bouncing ? options_.restitution_timeconst : options_.contact_timeconst;
+    m_->pair_solref[mjNREF * b.pair + 1] = bouncing ? b.bouncing : b.still;
   }
   for (int i = 0; i < d.ncon; ++i) {
     geom_touches_[static_cast<std::size_t>(d.contact[i].geom1)] = 0;
     geom_touches_[static_cast<std::size_t>(d.contact[i].geom2)] = 0;
   }
+}
+
+// Whether the pair approaches at the restitution threshold or faster (see the header comment).
+bool MujocoBackend::bounces(const Bounce& b) const {
+  mjtNum v[6];
+  mj_objectVelocity(m_.get(), d_.get(), mjOBJ_BODY, b.body, v, 0);
+  if (b.other_body < 0) return -v[5] >= threshold_;
+  mjtNum w[6];
+  mj_objectVelocity(m_.get(), d_.get(), mjOBJ_BODY, b.other_body, w, 0);
+  return std::hypot(v[3] - w[3], v[5] - w[5]) >= threshold_;
+}
+
+bool MujocoBackend::touching(int geom_a, int geom_b) const {
+  for (int i = 0; i < d_->ncon; ++i) {
+    const mjContact& c = d_->contact[i];
+    if ((c.geom1 == geom_a && c.geom2 == geom_b) || (c.geom1 == geom_b && c.geom2 == geom_a)) {
+      return true;
+    }
+  }
+  return false;
 }
 
 void MujocoBackend::DoStep(std::span<const double> torques, double dt) {
@@ -291,16 +337,23 @@ void MujocoBackend::DoReadState(State& out) const {
   out.joints.resize(layout_.joint_qpos.size());
   DoReadJoints(out.joints);
   out.contacts.clear();
+  out.body_contacts.clear();
   for (int i = 0; i < d.ncon; ++i) {
     const mjContact& c = d.contact[i];
-    const int geom = c.geom1 == layout_.ground_geom ? c.geom2 : c.geom1;
     mjtNum f[6];
     mj_contactForce(&m, &d, i, f);
-    ContactPoint cp;
-    cp.body = body_of_id_[static_cast<std::size_t>(m.geom_bodyid[geom])];
-    cp.point = {c.pos[0], c.pos[2]};
-    cp.normal_force = std::max<mjtNum>(0.0, f[0]);
-    out.contacts.push_back(cp);
+    const Vec2 point{c.pos[0], c.pos[2]};
+    const double force = std::max<mjtNum>(0.0, f[0]);
+    const auto body_of_geom = [&](int geom) {
+      return body_of_id_[static_cast<std::size_t>(m.geom_bodyid[geom])];
+    };
+    if (c.geom1 != layout_.ground_geom && c.geom2 != layout_.ground_geom) {
+      const int a = body_of_geom(c.geom1), b = body_of_geom(c.geom2);
+      out.body_contacts.push_back({std::min(a, b), std::max(a, b), point, force});
+      continue;
+    }
+    const int geom = c.geom1 == layout_.ground_geom ? c.geom2 : c.geom1;
+    out.contacts.push_back({body_of_geom(geom), point, force});
   }
 }
 

@@ -172,6 +172,8 @@ std::string mujoco_xml(const RobotDescription& robot, const WorldSettings& setti
     if (!problem.empty()) throw SimulationError("backend mujoco: " + problem);
   }
   const std::vector<MujocoLink> links = build_tree(robot);
+  const BodyCollisions collisions(robot);
+  const std::size_t body_pairs = collisions.pairs().size();
   const double dt = settings.physics_dt();
   std::ostringstream x;
   static const char* const integrators[] = {"Euler", "RK4", "implicit"};
@@ -197,8 +199,8 @@ std::string mujoco_xml(const RobotDescription& robot, const WorldSettings& setti
     << "\" noslip_iterations=\"" << o.noslip_iterations << "\" impratio=\"" << num(o.impratio)
     << "\"/>\n"
     // Room for every contact of a robot on a height field (up to 50 per pair) and its rows.
-    << "<size nconmax=\"" << 16 * robot.bodies.size() + 100 << "\" njmax=\""
-    << 64 * robot.bodies.size() + 200 << "\"/>\n";
+    << "<size nconmax=\"" << 16 * (robot.bodies.size() + body_pairs) + 100 << "\" njmax=\""
+    << 64 * (robot.bodies.size() + body_pairs) + 200 << "\"/>\n";
 
   x << "<asset>\n";
   for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
@@ -322,6 +324,17 @@ std::string mujoco_xml(const RobotDescription& robot, const WorldSettings& setti
       << num(mu) << " 0 0 0\" solref=\"" << num(o.contact_timeconst) << " "
       << num(o.contact_dampratio) << "\" solimp=\"" << solimp << "\"/>\n";
   }
+  // Between bodies that collide (a robot's parts never do), with the two bodies' mix.
+  for (const auto& [a, b] : collisions.pairs()) {
+    const BodyDesc& da = robot.bodies[static_cast<std::size_t>(a)];
+    const BodyDesc& db = robot.bodies[static_cast<std::size_t>(b)];
+    double mu = mix_friction(da.friction, db.friction);
+    if (std::isinf(mu)) mu = kLargeFriction;
+    x << "<pair name=\"p" << a << "_" << b << "\" geom1=\"g" << a << "\" geom2=\"g" << b
+      << "\" condim=\"3\" friction=\"" << num(mu) << " " << num(mu) << " 0 0 0\" solref=\""
+      << num(o.contact_timeconst) << " " << num(o.contact_dampratio) << "\" solimp=\"" << solimp
+      << "\"/>\n";
+  }
   x << "</contact>\n<tendon>\n";
   for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
     if (!is_foot(robot.bodies[b])) continue;
@@ -402,10 +415,17 @@ MujocoLayout mujoco_layout(const RobotDescription& robot, const mjModel& m) {
   for (std::size_t b = 0; b < n; ++b) out.geom_of_body[b] = id(mjOBJ_GEOM, "g", b);
   // The compiler may put either geom first in a pair.
   for (int p = 0; p < m.npair; ++p) {
+    if (m.pair_geom1[p] != out.ground_geom && m.pair_geom2[p] != out.ground_geom) continue;
     const int geom = m.pair_geom1[p] == out.ground_geom ? m.pair_geom2[p] : m.pair_geom1[p];
     for (std::size_t b = 0; b < n; ++b) {
       if (out.geom_of_body[b] == geom) out.pair_of_body[b] = p;
     }
+  }
+  const BodyCollisions collisions(robot);
+  for (const auto& [a, b] : collisions.pairs()) {
+    std::array<char, 32> name{};
+    std::snprintf(name.data(), name.size(), "p%d_%d", a, b);
+    out.body_pairs.push_back({mj_name2id(&m, mjOBJ_PAIR, name.data()), a, b});
   }
   for (MujocoLink& l : out.links) {
     if (l.kind == MujocoLink::kRoot) {

@@ -63,12 +63,18 @@ struct MujocoStop {
 };
 
 struct MujocoLayout {
-  std::vector<MujocoLink> links;      // parents before children
-  std::vector<int> body_id;           // per description body: its MuJoCo body id
-  std::vector<int> joint_qpos;        // per description joint: its hinge's qpos address
-  std::vector<int> joint_dof;         // and its dof address
-  std::vector<int> geom_of_body;      // per description body: its geom
-  std::vector<int> pair_of_body;      // and its contact pair with the ground
+  std::vector<MujocoLink> links;  // parents before children
+  std::vector<int> body_id;       // per description body: its MuJoCo body id
+  std::vector<int> joint_qpos;    // per description joint: its hinge's qpos address
+  std::vector<int> joint_dof;     // and its dof address
+  std::vector<int> geom_of_body;  // per description body: its geom
+  std::vector<int> pair_of_body;  // and its contact pair with the ground
+  // The contact pairs between bodies that collide (BodyCollisions, physics/engine_rules.h).
+  struct BodyPair {
+    int pair = 0;
+    int body_a = 0, body_b = 0;  // description bodies, body_a < body_b
+  };
+  std::vector<BodyPair> body_pairs;
   std::vector<MujocoAnchor> anchors;  // per description body (tendon -1: not a foot)
   std::vector<MujocoStop> stops;      // the limited hinges
   int ground_geom = -1;

@@ -12,8 +12,10 @@
 //   sphere, not a cylinder along z, because a sphere touches the ground plane in one point on
 //   z = 0, which is the 2D contact exactly and can push no torque about x or y; a cylinder's
 //   rim touches at z = +-d/2, and ODE's cylinder-plane contacts come and go between the two
-//   rims as it rolls. The capsule's core lies in z = 0 for the same reason. Fixed bodies get
-//   no ODE body and no geom: contacts are robot-vs-ground only, and a fixed body never moves.
+//   rims as it rolls. The capsule's core lies in z = 0 for the same reason. A fixed body gets
+//   no ODE body, only a static geom (body 0) at its pose, in a space of its own that is never
+//   collided with the ground (a fixed body never moves); moving bodies of other groups collide
+//   with it.
 // - Plane. Each moving body has a Plane2D joint. Plane2D holds z (with ERP) and the x/y angular
 //   velocities during the solve, but leaves the tilt the integration produces to the
 //   application, so after every step the backend does what ODE's demo_plane2d does: the
@@ -35,10 +37,15 @@
 //   since ODE's engages only once the joint is past it.
 // - Terrain: the ground plane becomes a dGeomHeightfield through the terrain's samples
 //   (build_terrain_ground); everything below treats it as "the ground" unchanged.
-// - Contacts. dSpaceCollide2 of the robot's space against the ground plane (so the robot never
-//   collides with itself); friction mu = mix_friction, a coefficient (dContactApprox1),
-//   infinite as dInfinity; friction direction 1 in the plane, direction 2 along z; soft
-//   ERP/CFM from the settings; bounce = mix_restitution above restitution_threshold. The
+// - Contacts. dSpaceCollide2 of the moving bodies' space against the ground plane; friction
+//   mu = mix_friction, a coefficient (dContactApprox1), infinite as dInfinity; friction
+//   direction 1 in the plane, direction 2 along z; soft ERP/CFM from the settings; bounce =
+//   mix_restitution above restitution_threshold. Between bodies (BodyCollisions,
+//   physics/engine_rules.h): only when the robot has a pair that collides (a robot's parts
+//   never do, so its step is what it always was), dSpaceCollide of the moving space with
+//   itself and dSpaceCollide2 of it against the fixed bodies' space, each candidate pair kept
+//   only if BodyCollisions says it collides, with the same surface mixed from the two bodies
+//   (surface_of); these contacts come after the ground's, from a pool of their own. The
 //   contact group is emptied at the start of each step, so the contact joints' feedback (a
 //   preallocated pool) still holds the last step's forces when the State is read.
 // - Determinism and threads. dInitODE2 runs once per process, dAllocateODEDataForThread once
@@ -141,6 +148,7 @@ struct OdeWorld {
   // threads at once.
   dThreadingImplementationID threading = nullptr;
   dSpaceID space = nullptr;                  // the robot's moving geoms
+  dSpaceID fixed = nullptr;                  // the fixed bodies' static geoms
   dGeomID ground = nullptr;                  // in no space
   dHeightfieldDataID heightfield = nullptr;  // the ground's data, on a terrain
   dJointGroupID contacts = nullptr;
@@ -153,6 +161,7 @@ struct OdeWorld {
     if (ground != nullptr) dGeomDestroy(ground);
     if (heightfield != nullptr) dGeomHeightfieldDataDestroy(heightfield);
     if (space != nullptr) dSpaceDestroy(space);  // destroys the geoms in it
+    if (fixed != nullptr) dSpaceDestroy(fixed);
     if (world != nullptr) dWorldDestroy(world);  // and the bodies and joints
     if (threading != nullptr) dThreadingFreeImplementation(threading);
   }
@@ -201,10 +210,53 @@ struct AnchorRec {
 
 struct ContactRec {
   int body = 0;
+  int other = -1;  // the other body of a contact between bodies (-1: the ground)
   Vec2 point;
-  dVector3 normal{};  // unit, from the ground into the body
+  dVector3 normal{};  // unit, from the ground (the other body) into the body
   dJointFeedback* feedback = nullptr;
 };
+
+// A preallocated pool of contact records and their joints' feedback; the first `count` are the
+// last step's.
+struct ContactPool {
+  std::vector<dJointFeedback> feedback;
+  std::vector<ContactRec> contacts;
+  int count = 0;
+
+  void assign(std::size_t size) {
+    feedback.assign(size, dJointFeedback{});
+    contacts.assign(size, ContactRec{});
+    count = 0;
+  }
+  bool full() const { return count == static_cast<int>(contacts.size()); }
+};
+
+// The contact joint's push on its first body along the contact normal, in the last step (>= 0).
+double normal_force(const ContactRec& c) {
+  const dReal* f = c.feedback->f1;
+  return std::max(0.0, f[0] * c.normal[0] + f[1] * c.normal[1] + f[2] * c.normal[2]);
+}
+
+// ODE's contact surface for a contact of mixed friction and restitution (mix_friction,
+// mix_restitution of the two surfaces).
+dSurfaceParameters surface_of(double friction, double restitution, const OdeOptions& options,
+                              double restitution_threshold) {
+  dSurfaceParameters surface{};
+  surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM | dContactFDir1;
+  surface.mu = ode_real(friction);
+  // Not tuned on a test scene (ODE's usual ERP 0.2, CFM 1e-5); checked on
+  // tests/physics/conformance_test.cc::BoxAtRest and held out on BoxAtRestHeldOut,
+  // RestitutionHeldOut and DroppedBoxSettlesHeldOut, where a heavy ball's rebound falls 25%
+  // short and a cube dropped 1 m bounces 16 mm (physics/ode/conformance.toml: shortfalls).
+  surface.soft_erp = options.contact_erp;
+  surface.soft_cfm = options.contact_cfm;
+  if (restitution > 0.0) {
+    surface.mode |= dContactBounce;
+    surface.bounce = restitution;
+    surface.bounce_vel = restitution_threshold;
+  }
+  return surface;
+}
 
 // A terrain (WorldSettings::terrain) as a dGeomHeightfield: ODE's heightfield is a grid of
 // heights over its local x (width) and z (depth), centred on its position, y up, each cell
@@ -237,6 +289,74 @@ void build_terrain_ground(OdeWorld& w, const WorldSettings& settings) {
   dGeomHeightfieldDataSetBounds(w.heightfield, lo, hi);
   w.ground = dCreateHeightfield(nullptr, w.heightfield, 1);
   dGeomSetPosition(w.ground, x_lo + 0.5 * width, settings.ground_height, 0.0);
+}
+
+// The geom of a 2D shape extruded by `depth` (see the header comment), in `space`, centred on
+// the geom's own origin; a polygon's vertex data is kept in `convex` (reserved: never moved).
+dGeomID make_geom(const Shape& shape, dSpaceID space, double depth,
+                  std::vector<ConvexData>& convex) {
+  dGeomID geom = nullptr;
+  switch (shape.kind) {
+    case ShapeKind::kBox:
+      geom = dCreateBox(space, 2 * shape.half_extents.x, 2 * shape.half_extents.y, depth);
+      break;
+    case ShapeKind::kCircle:
+      geom = dCreateSphere(space, shape.radius);
+      break;
+    case ShapeKind::kCapsule:
+      geom = dCreateCapsule(space, shape.radius, 2 * shape.half_length);
+      break;
+    case ShapeKind::kPolygon: {
+      // The prism of the polygon between z = -depth/2 and +depth/2, counter-clockwise seen
+      // from outside on every face.
+      std::vector<Vec2> v = shape.vertices;
+      double area2 = 0.0;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const Vec2 a = v[i], b = v[(i + 1) % v.size()];
+        area2 += a.x * b.y - b.x * a.y;
+      }
+      if (area2 < 0.0) std::reverse(v.begin(), v.end());
+      const auto k = static_cast<unsigned int>(v.size());
+      const double h = 0.5 * depth;
+      ConvexData& c = convex.emplace_back();
+      for (const Vec2& p : v) c.points.insert(c.points.end(), {p.x, p.y, h});   // 0..k-1
+      for (const Vec2& p : v) c.points.insert(c.points.end(), {p.x, p.y, -h});  // k..2k-1
+      c.planes.insert(c.planes.end(), {0, 0, 1, h});
+      c.polygons.push_back(k);
+      for (unsigned int i = 0; i < k; ++i) c.polygons.push_back(i);
+      c.planes.insert(c.planes.end(), {0, 0, -1, h});
+      c.polygons.push_back(k);
+      for (unsigned int i = k; i-- > 0;) c.polygons.push_back(k + i);
+      for (unsigned int i = 0; i < k; ++i) {
+        const unsigned int j = (i + 1) % k;
+        const Vec2 a = v[i], b = v[j];
+        const double ex = b.x - a.x, ey = b.y - a.y;
+        const double len = std::hypot(ex, ey);
+        const double nx = ey / len, ny = -ex / len;  // outward for a counter-clockwise polygon
+        c.planes.insert(c.planes.end(), {nx, ny, 0, nx * a.x + ny * a.y});
+        c.polygons.insert(c.polygons.end(), {4u, i, k + i, k + j, j});
+      }
+      geom =
+          dCreateConvex(space, c.planes.data(), k + 2, c.points.data(), 2 * k, c.polygons.data());
+      break;
+    }
+  }
+  return geom;
+}
+
+// Puts a static geom (no body) at a body pose of the description.
+void place_geom(dGeomID geom, const Shape& shape, Vec2 position, double angle) {
+  dGeomSetPosition(geom, position.x, position.y, 0);
+  dMatrix3 r;
+  dRFromAxisAndAngle(r, 0, 0, 1, angle);
+  if (shape.kind == ShapeKind::kCapsule) {
+    dMatrix3 along_x, turned;
+    dRFromAxisAndAngle(along_x, 0, 1, 0, 0.5 * std::numbers::pi);  // ODE's capsule axis z -> x
+    dMultiply0(turned, r, along_x, 3, 3, 3);
+    dGeomSetRotation(geom, turned);
+  } else {
+    dGeomSetRotation(geom, r);
+  }
 }
 
 class OdeBackend final : public PhysicsBackend {
@@ -283,7 +403,13 @@ class OdeBackend final : public PhysicsBackend {
   double body_omega(int body) const;
 
   static void near_callback(void* data, dGeomID o1, dGeomID o2);
+  static void near_bodies_callback(void* data, dGeomID o1, dGeomID o2);
   void collide(dGeomID robot_geom);
+  void collide_bodies(dGeomID o1, dGeomID o2);
+  // dCollide of o1 with o2 into the contact group, attached to the bodies of `rec`'s index
+  // and `other` (-1: the ground), recorded in `pool`.
+  void make_contacts(dGeomID o1, dGeomID o2, int body, int other, const dSurfaceParameters& surface,
+                     ContactPool& pool);
   Vec2 pin_position(const BodyRec& b, const AnchorRec& a) const;
   void make_anchor_rows(double dt);
   void update_anchor_references();
@@ -293,10 +419,13 @@ class OdeBackend final : public PhysicsBackend {
   std::vector<JointRec> joints_;
   std::vector<AnchorRec> anchors_;  // one per body
   double anchor_max_force_ = 0.0;
-  std::vector<ConvexData> convex_;        // reserved once per episode, never reallocated
-  std::vector<dJointFeedback> feedback_;  // one per possible contact
-  std::vector<ContactRec> contacts_;      // the first contact_count_ are the last step's
-  int contact_count_ = 0;
+  std::vector<ConvexData> convex_;  // reserved once per episode, never reallocated
+  ContactPool ground_contacts_;     // with the ground
+  ContactPool body_contacts_;       // between bodies
+  std::unique_ptr<BodyCollisions> collisions_;
+  OdeOptions options_;
+  double restitution_threshold_ = 0.0;
+  const RobotDescription* robot_ = nullptr;
   std::array<dContact, kMaxContactsPerGeom> scratch_{};
   bool quickstep_ = false;
   unsigned long seed_ = kEpisodeSeed;  // this world's quickstep seed
@@ -314,6 +443,7 @@ void OdeBackend::DoReset(const RobotDescription& robot, const WorldSettings& set
   dWorldSetStepThreadingImplementation(w->world, dThreadingImplementationGetFunctions(w->threading),
                                        w->threading);
   w->space = dSimpleSpaceCreate(nullptr);
+  w->fixed = dSimpleSpaceCreate(nullptr);
   w->contacts = dJointGroupCreate(0);
   // The ground: the plane y = ground_height, normal +y; on a terrain, a heightfield.
   if (settings.terrain.flat()) {
@@ -322,7 +452,11 @@ void OdeBackend::DoReset(const RobotDescription& robot, const WorldSettings& set
     build_terrain_ground(*w, settings);
   }
   dWorldSetGravity(w->world, settings.gravity.x, settings.gravity.y, 0);
-  const OdeOptions options = engine_options(ode_option_schema(), settings);
+  options_ = engine_options(ode_option_schema(), settings);
+  const OdeOptions& options = options_;
+  robot_ = &robot;
+  restitution_threshold_ = settings.restitution_threshold;
+  collisions_ = std::make_unique<BodyCollisions>(robot);
   dWorldSetContactSurfaceLayer(w->world, options.surface_layer);
   dWorldSetQuickStepNumIterations(w->world, options.quickstep_iterations);
   dWorldSetAutoDisableFlag(w->world, 0);
@@ -341,20 +475,9 @@ void OdeBackend::DoReset(const RobotDescription& robot, const WorldSettings& set
   for (std::size_t i = 0; i < n; ++i) {
     const BodyDesc& desc = robot.bodies[i];
     BodyRec& rec = bodies_[i];
-    rec.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM | dContactFDir1;
-    rec.surface.mu = ode_real(mix_friction(desc.friction, settings.ground_friction));
-    // Not tuned on a test scene (ODE's usual ERP 0.2, CFM 1e-5); checked on
-    // tests/physics/conformance_test.cc::BoxAtRest and held out on BoxAtRestHeldOut,
-    // RestitutionHeldOut and DroppedBoxSettlesHeldOut, where a heavy ball's rebound falls 25%
-    // short and a cube dropped 1 m bounces 16 mm (physics/ode/conformance.toml: shortfalls).
-    rec.surface.soft_erp = options.contact_erp;
-    rec.surface.soft_cfm = options.contact_cfm;
-    const double bounce = mix_restitution(desc.restitution, settings.ground_restitution);
-    if (bounce > 0.0) {
-      rec.surface.mode |= dContactBounce;
-      rec.surface.bounce = bounce;
-      rec.surface.bounce_vel = settings.restitution_threshold;
-    }
+    rec.surface = surface_of(mix_friction(desc.friction, settings.ground_friction),
+                             mix_restitution(desc.restitution, settings.ground_restitution),
+                             options, settings.restitution_threshold);
     build_body(desc, rec, static_cast<int>(i), settings.slab_depth);
     if (rec.body != nullptr) ++moving;
   }
@@ -371,18 +494,22 @@ void OdeBackend::DoReset(const RobotDescription& robot, const WorldSettings& set
     }
   }
 
-  const std::size_t pool = static_cast<std::size_t>(moving) * kMaxContactsPerGeom;
-  feedback_.assign(pool, dJointFeedback{});
-  contacts_.assign(pool, ContactRec{});
-  contact_count_ = 0;
+  ground_contacts_.assign(static_cast<std::size_t>(moving) * kMaxContactsPerGeom);
+  body_contacts_.assign(collisions_->pairs().size() * kMaxContactsPerGeom);
 }
 
 void OdeBackend::build_body(const BodyDesc& desc, BodyRec& rec, int index, double depth) {
   rec.center = desc.mass.center;
   rec.angle = desc.angle;
   rec.fixed_position = desc.position;
-  if (desc.fixed) return;
   OdeWorld& w = *world_;
+  if (desc.fixed) {
+    // A static geom (no body) where the description puts it, for moving bodies to meet.
+    dGeomID geom = make_geom(desc.shape, w.fixed, depth, convex_);
+    dGeomSetData(geom, reinterpret_cast<void*>(static_cast<std::intptr_t>(index)));
+    place_geom(geom, desc.shape, desc.position, desc.angle);
+    return;
+  }
   rec.body = dBodyCreate(w.world);
 
   const double m = desc.mass.mass;
@@ -402,52 +529,7 @@ void OdeBackend::build_body(const BodyDesc& desc, BodyRec& rec, int index, doubl
   dBodySetQuaternion(rec.body, q);
 
   const Shape& shape = desc.shape;
-  dGeomID geom = nullptr;
-  switch (shape.kind) {
-    case ShapeKind::kBox:
-      geom = dCreateBox(w.space, 2 * shape.half_extents.x, 2 * shape.half_extents.y, depth);
-      break;
-    case ShapeKind::kCircle:
-      geom = dCreateSphere(w.space, shape.radius);
-      break;
-    case ShapeKind::kCapsule:
-      geom = dCreateCapsule(w.space, shape.radius, 2 * shape.half_length);
-      break;
-    case ShapeKind::kPolygon: {
-      // The prism of the polygon between z = -depth/2 and +depth/2, counter-clockwise seen
-      // from outside on every face.
-      std::vector<Vec2> v = shape.vertices;
-      double area2 = 0.0;
-      for (std::size_t i = 0; i < v.size(); ++i) {
-        const Vec2 a = v[i], b = v[(i + 1) % v.size()];
-        area2 += a.x * b.y - b.x * a.y;
-      }
-      if (area2 < 0.0) std::reverse(v.begin(), v.end());
-      const auto k = static_cast<unsigned int>(v.size());
-      const double h = 0.5 * depth;
-      ConvexData& c = convex_.emplace_back();
-      for (const Vec2& p : v) c.points.insert(c.points.end(), {p.x, p.y, h});   // 0..k-1
-      for (const Vec2& p : v) c.points.insert(c.points.end(), {p.x, p.y, -h});  // k..2k-1
-      c.planes.insert(c.planes.end(), {0, 0, 1, h});
-      c.polygons.push_back(k);
-      for (unsigned int i = 0; i < k; ++i) c.polygons.push_back(i);
-      c.planes.insert(c.planes.end(), {0, 0, -1, h});
-      c.polygons.push_back(k);
-      for (unsigned int i = k; i-- > 0;) c.polygons.push_back(k + i);
-      for (unsigned int i = 0; i < k; ++i) {
-        const unsigned int j = (i + 1) % k;
-        const Vec2 a = v[i], b = v[j];
-        const double ex = b.x - a.x, ey = b.y - a.y;
-        const double len = std::hypot(ex, ey);
-        const double nx = ey / len, ny = -ex / len;  // outward for a counter-clockwise polygon
-        c.planes.insert(c.planes.end(), {nx, ny, 0, nx * a.x + ny * a.y});
-        c.polygons.insert(c.polygons.end(), {4u, i, k + i, k + j, j});
-      }
-      geom =
-          dCreateConvex(w.space, c.planes.data(), k + 2, c.points.data(), 2 * k, c.polygons.data());
-      break;
-    }
-  }
+  dGeomID geom = make_geom(shape, w.space, depth, convex_);
   dGeomSetBody(geom, rec.body);
   dGeomSetData(geom, reinterpret_cast<void*>(static_cast<std::intptr_t>(index)));
   // The shape is centred on the description's body origin, which is -center from the centre
@@ -514,15 +596,49 @@ void OdeBackend::near_callback(void* data, dGeomID o1, dGeomID o2) {
   self.collide(o1 == self.world_->ground ? o2 : o1);
 }
 
+void OdeBackend::near_bodies_callback(void* data, dGeomID o1, dGeomID o2) {
+  static_cast<OdeBackend*>(data)->collide_bodies(o1, o2);
+}
+
+int body_of_geom(dGeomID geom) {
+  return static_cast<int>(reinterpret_cast<std::intptr_t>(dGeomGetData(geom)));
+}
+
 void OdeBackend::collide(dGeomID robot_geom) {
-  const auto index = static_cast<int>(reinterpret_cast<std::intptr_t>(dGeomGetData(robot_geom)));
+  const int index = body_of_geom(robot_geom);
   const BodyRec& rec = bodies_[static_cast<std::size_t>(index)];
-  const int n = dCollide(robot_geom, world_->ground, kMaxContactsPerGeom, &scratch_[0].geom,
-                         sizeof(dContact));
+  make_contacts(robot_geom, world_->ground, index, -1, rec.surface, ground_contacts_);
+}
+
+void OdeBackend::collide_bodies(dGeomID o1, dGeomID o2) {
+  const int a = body_of_geom(o1), b = body_of_geom(o2);
+  if (!collisions_->collide(a, b)) return;
+  const BodyDesc& da = robot_->bodies[static_cast<std::size_t>(a)];
+  const BodyDesc& db = robot_->bodies[static_cast<std::size_t>(b)];
+  dSurfaceParameters surface =
+      surface_of(mix_friction(da.friction, db.friction),
+                 mix_restitution(da.restitution, db.restitution), options_, restitution_threshold_);
+  // No friction row along z (mu2 = 0: ODE then makes none): both bodies' Plane2D rows already
+  // hold z, and the redundant row made dWorldStep's LCP singular in a stack (three boxes built
+  // touching: "LCP internal error, s <= 0" and the stack blown metres apart).
+  surface.mode |= dContactMu2;
+  surface.mu2 = 0;
+  // The moving body first: ODE's normal then points into it, as with the ground.
+  if (bodies_[static_cast<std::size_t>(a)].body == nullptr) {
+    make_contacts(o2, o1, b, a, surface, body_contacts_);
+  } else {
+    make_contacts(o1, o2, a, b, surface, body_contacts_);
+  }
+}
+
+void OdeBackend::make_contacts(dGeomID o1, dGeomID o2, int body, int other,
+                               const dSurfaceParameters& surface, ContactPool& pool) {
+  const int n = dCollide(o1, o2, kMaxContactsPerGeom, &scratch_[0].geom, sizeof(dContact));
+  dBodyID body2 = other < 0 ? nullptr : bodies_[static_cast<std::size_t>(other)].body;
   for (int i = 0; i < n; ++i) {
-    if (contact_count_ == static_cast<int>(contacts_.size())) return;
+    if (pool.full()) return;
     dContact& c = scratch_[static_cast<std::size_t>(i)];
-    c.surface = rec.surface;
+    c.surface = surface;
     // Friction direction 1 in the plane of motion, so that direction 2 is z.
     const double tx = c.geom.normal[1], ty = -c.geom.normal[0];
     const double tlen = std::hypot(tx, ty);
@@ -534,14 +650,15 @@ void OdeBackend::collide(dGeomID robot_geom) {
       c.surface.mode &= ~dContactFDir1;
     }
     dJointID joint = dJointCreateContact(world_->world, world_->contacts, &c);
-    dJointAttach(joint, rec.body, nullptr);
-    ContactRec& out = contacts_[static_cast<std::size_t>(contact_count_)];
-    out.body = index;
+    dJointAttach(joint, bodies_[static_cast<std::size_t>(body)].body, body2);
+    ContactRec& out = pool.contacts[static_cast<std::size_t>(pool.count)];
+    out.body = body;
+    out.other = other;
     out.point = {c.geom.pos[0], c.geom.pos[1]};
     for (int k = 0; k < 3; ++k) out.normal[k] = c.geom.normal[k];
-    out.feedback = &feedback_[static_cast<std::size_t>(contact_count_)];
+    out.feedback = &pool.feedback[static_cast<std::size_t>(pool.count)];
     dJointSetFeedback(joint, out.feedback);
-    ++contact_count_;
+    ++pool.count;
   }
 }
 
@@ -549,8 +666,14 @@ void OdeBackend::DoStep(std::span<const double> torques, double dt) {
   ensure_ode_thread();
   OdeWorld& w = *world_;
   dJointGroupEmpty(w.contacts);
-  contact_count_ = 0;
+  ground_contacts_.count = 0;
+  body_contacts_.count = 0;
   dSpaceCollide2(reinterpret_cast<dGeomID>(w.space), w.ground, this, &near_callback);
+  if (!collisions_->pairs().empty()) {
+    dSpaceCollide(w.space, this, &near_bodies_callback);
+    dSpaceCollide2(reinterpret_cast<dGeomID>(w.space), reinterpret_cast<dGeomID>(w.fixed), this,
+                   &near_bodies_callback);
+  }
   make_anchor_rows(dt);
 
   for (std::size_t j = 0; j < joints_.size(); ++j) {
@@ -735,15 +858,22 @@ void OdeBackend::DoReadState(State& out) const {
   }
   out.joints.resize(joints_.size());
   DoReadJoints(out.joints);
-  out.contacts.resize(static_cast<std::size_t>(contact_count_));
-  for (int i = 0; i < contact_count_; ++i) {
-    const ContactRec& c = contacts_[static_cast<std::size_t>(i)];
-    const dReal* f = c.feedback->f1;  // the contact's force on the robot body
-    const double normal = f[0] * c.normal[0] + f[1] * c.normal[1] + f[2] * c.normal[2];
+  out.contacts.resize(static_cast<std::size_t>(ground_contacts_.count));
+  for (int i = 0; i < ground_contacts_.count; ++i) {
+    const ContactRec& c = ground_contacts_.contacts[static_cast<std::size_t>(i)];
     ContactPoint& o = out.contacts[static_cast<std::size_t>(i)];
     o.body = c.body;
     o.point = c.point;
-    o.normal_force = std::max(0.0, normal);
+    o.normal_force = normal_force(c);
+  }
+  out.body_contacts.resize(static_cast<std::size_t>(body_contacts_.count));
+  for (int i = 0; i < body_contacts_.count; ++i) {
+    const ContactRec& c = body_contacts_.contacts[static_cast<std::size_t>(i)];
+    BodyContact& o = out.body_contacts[static_cast<std::size_t>(i)];
+    o.body_a = std::min(c.body, c.other);
+    o.body_b = std::max(c.body, c.other);
+    o.point = c.point;
+    o.normal_force = normal_force(c);
   }
 }
 

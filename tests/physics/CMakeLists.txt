@@ -2,6 +2,7 @@
 # backend; ctest shows Backends/Conformance.NAME/BACKEND) and the physics unit tests.
 add_executable(physics_test
   conformance_test.cc
+  engine_rules_test.cc
   foot_anchoring_test.cc
   probes_test.cc
   terrain_test.cc

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "physics/backend.h"
+#include "physics/engine_rules.h"
 #include "physics/error.h"
 #include "physics/geometry.h"
 #include "physics/registry.h"
@@ -1375,6 +1376,259 @@ TEST_P(Conformance, HumanoidStandsAnchored) {
   EXPECT_TRUE(on.stood) << "fell after " << on.seconds << " s";
   // A tenth of the slip without anchoring, or both under 0.1 mm.
   EXPECT_BOUND("foot_slip_anchored_m", on.foot_slip, std::max(0.1 * off.foot_slip, 1e-4));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Collisions between bodies (physics/engine_rules.h, BodyCollisions): bodies of different
+// articulations or collision groups collide, a robot's own parts and bodies joined by a joint
+// do not.
+
+// Scene helpers: a box of `mass` (or fixed) with its bottom at `bottom`, centred on x.
+int add_box(RobotDescription& r, std::string name, double width, double height, double mass,
+            double x, double bottom) {
+  return scenes::add_body(r, std::move(name), scenes::box(width, height), mass,
+                          {x, bottom + 0.5 * height});
+}
+
+int add_fixed_box(RobotDescription& r, std::string name, double width, double height, double x,
+                  double bottom) {
+  const int b = add_box(r, std::move(name), width, height, 1.0, x, bottom);
+  r.bodies[static_cast<std::size_t>(b)].fixed = true;
+  return b;
+}
+
+// Every contact between bodies in `s` is between `a` and `b` (a < b) and pushes (>= 0).
+::testing::AssertionResult only_contacts_between(const State& s, int a, int b) {
+  if (s.body_contacts.empty()) return ::testing::AssertionFailure() << "no contact between bodies";
+  for (const BodyContact& c : s.body_contacts) {
+    if (c.body_a != a || c.body_b != b || !(c.normal_force >= 0.0)) {
+      return ::testing::AssertionFailure()
+             << "contact between " << c.body_a << " and " << c.body_b << " with normal force "
+             << c.normal_force << "; expected only " << a << " and " << b << ", pushing";
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+// A box dropped onto one that rests on the ground lands on it and rests there: at the lower
+// box's top plus its own half height, pressing on it with its weight, the pair reported.
+TEST_P(Conformance, BoxLandsOnABox) {
+  RobotDescription r;
+  const int bottom = add_box(r, "bottom", 0.6, 0.2, 8.0, 0.0, 0.0);
+  const int top = add_box(r, "top", 0.3, 0.2, 2.0, 0.05, 0.25);  // 5 cm above it
+  start(r, WorldSettings{});
+  run(3.0);
+  const State s = read();
+  const double rests_at = s.bodies[bottom].y + 0.1 + 0.1;
+  EXPECT_BOUND("height_error_m", std::abs(s.bodies[top].y - rests_at), 5e-3);
+  const double weight = robot_.bodies[top].mass.mass * kG;
+  EXPECT_BOUND("normal_force_relative_error",
+               std::abs(s.normal_force_between(bottom, top) - weight) / weight, 0.01);
+  EXPECT_TRUE(only_contacts_between(s, bottom, top));
+  for (const BodyContact& c : s.body_contacts) {
+    EXPECT_NEAR(c.point.y, s.bodies[bottom].y + 0.1, 0.01) << "a contact off the boxes' faces";
+  }
+  EXPECT_FALSE(s.in_contact(top)) << "the top box touches the ground";
+  // The ground carries both.
+  const double both = weight + robot_.bodies[bottom].mass.mass * kG;
+  EXPECT_BOUND("ground_force_relative_error", std::abs(s.normal_force(bottom) - both) / both, 0.01);
+}
+
+// A stack of four boxes of different masses and widths, built touching, rests for 5 s: the
+// top box sinks little and does not drift sideways.
+TEST_P(Conformance, StackRests) {
+  RobotDescription r;
+  const double widths[] = {0.5, 0.4, 0.35, 0.3}, masses[] = {6.0, 4.0, 2.0, 1.0};
+  for (int i = 0; i < 4; ++i) {
+    add_box(r, "box" + std::to_string(i), widths[i], 0.2, masses[i], 0.0, 0.2 * i);
+  }
+  start(r, WorldSettings{});
+  const double x0 = read().bodies[3].x, y0 = read().bodies[3].y;
+  double sink = 0.0, drift = 0.0;
+  run(5.0, [&] {
+    const State s = read();
+    sink = std::max(sink, y0 - s.bodies[3].y);
+    drift = std::max(drift, std::abs(s.bodies[3].x - x0));
+  });
+  const State s = read();
+  for (int i = 0; i < 3; ++i) {  // each box carries the weight of those above it
+    double above = 0.0;
+    for (int k = i + 1; k < 4; ++k) above += masses[k] * kG;
+    EXPECT_NEAR(s.normal_force_between(i, i + 1), above, 0.05 * above)
+        << "between box " << i << " and box " << i + 1;
+  }
+  EXPECT_BOUND("top_sink_m", sink, 0.01);
+  EXPECT_BOUND("top_drift_m", drift, 1e-3);
+}
+
+// The scene of BoxLandsOnABox as a robot file, both boxes in one collision group: the top box
+// passes through the lower one and lands on the ground; without the group it lands on the box.
+TEST_P(Conformance, SameCollisionGroupPassesThrough) {
+  const auto scene = [](const std::string& group) {
+    return "[robot]\nname = \"ghosts\"\n"
+           "[[body]]\nname = \"bottom\"\nshape = \"box\"\nsize = [0.6, 0.2]\n"
+           "position = [0.0, 0.1]\nmass = 8.0\n" +
+           group +
+           "[[body]]\nname = \"top\"\nshape = \"box\"\nsize = [0.3, 0.2]\n"
+           "position = [0.05, 0.35]\nmass = 2.0\n" +
+           group;
+  };
+  start(parse_robot(scene("collision_group = \"ghosts\"\n"), "ghosts.toml"), WorldSettings{});
+  std::size_t contacts = 0;
+  run(3.0, [&] { contacts += read().body_contacts.size(); });
+  const State s = read();
+  EXPECT_EQ(contacts, 0u) << "contacts between the boxes of one group";
+  EXPECT_BOUND("landing_height_error_m", std::abs(s.bodies[1].y - 0.1), 5e-3);
+  EXPECT_TRUE(s.in_contact(1)) << "the top box does not stand on the ground";
+
+  start(parse_robot(scene(""), "solid.toml"), WorldSettings{});
+  run(3.0);
+  EXPECT_GT(read().bodies[1].y, 0.25) << "without the group the top box fell through";
+}
+
+// Two boxes that overlap at a hinge, each in a collision group of its own, lie on the ground:
+// joined directly, they never collide (they would be thrown apart) and stay as they lie (the
+// largest speed is that of the first step, g dt = 0.02 m/s, before the ground's contacts hold).
+TEST_P(Conformance, JoinedBodiesDoNotCollide) {
+  RobotDescription r;
+  const int a = add_box(r, "left", 0.4, 0.1, 2.0, 0.0, 0.0);
+  const int b = add_box(r, "right", 0.4, 0.1, 2.0, 0.3, 0.0);  // 0.1 m of overlap
+  scenes::add_joint(r, "hinge", a, b, {0.15, 0.05});
+  r.bodies[static_cast<std::size_t>(a)].collision_group = "left";
+  r.bodies[static_cast<std::size_t>(b)].collision_group = "right";
+  ASSERT_TRUE(BodyCollisions(r).pairs().empty());
+  start(r, WorldSettings{});
+  std::size_t contacts = 0;
+  double turn = 0.0, speed = 0.0;
+  run(2.0, [&] {
+    const State s = read();
+    contacts += s.body_contacts.size();
+    turn = std::max(turn, std::abs(s.joints[0].angle));
+    for (const BodyState& x : s.bodies) speed = std::max(speed, std::hypot(x.vx, x.vy));
+  });
+  EXPECT_EQ(contacts, 0u) << "contacts between bodies joined by a joint";
+  EXPECT_BOUND("joint_turn_rad", turn, 1e-3);
+  EXPECT_BOUND("largest_speed_mps", speed, 0.05);
+}
+
+// The humanoid's parts share its default group: standing, no two of them ever touch.
+TEST_P(Conformance, HumanoidPartsNeverCollide) {
+  const RobotDescription& r = humanoid();
+  ASSERT_TRUE(BodyCollisions(r).pairs().empty());
+  Simulation sim(make_backend(backend_name()));
+  sim.reset(r, world_for(r));
+  for (std::size_t j = 0; j < r.joints.size(); ++j) {
+    const double k = r.joints[j].max_stiffness > 0.0 ? r.joints[j].max_stiffness : 800.0;
+    sim.springs()[j] = {k, 0.0};  // as HumanoidStands holds it
+  }
+  std::size_t contacts = 0;
+  for (int i = 0; i < 120; ++i) {
+    sim.step();
+    contacts += sim.state().body_contacts.size();
+  }
+  EXPECT_EQ(contacts, 0u);
+  EXPECT_FALSE(sim.state().contacts.empty()) << "the feet left the ground";
+}
+
+// A box dropped onto a fixed shelf above the ground lands on it and rests there.
+TEST_P(Conformance, BoxLandsOnAFixedBody) {
+  RobotDescription r;
+  const int shelf = add_fixed_box(r, "shelf", 1.0, 0.1, 0.0, 0.5);
+  const int box = add_box(r, "box", 0.3, 0.2, 2.0, 0.1, 0.7);  // 10 cm above it
+  start(r, WorldSettings{});
+  run(3.0);
+  const State s = read();
+  EXPECT_BOUND("height_error_m", std::abs(s.bodies[box].y - (0.6 + 0.1)), 5e-3);
+  const double weight = robot_.bodies[box].mass.mass * kG;
+  EXPECT_BOUND("normal_force_relative_error",
+               std::abs(s.normal_force_between(shelf, box) - weight) / weight, 0.01);
+  EXPECT_TRUE(only_contacts_between(s, shelf, box));
+  EXPECT_TRUE(s.contacts.empty()) << "a contact with the ground";
+  EXPECT_NEAR(s.bodies[shelf].y, 0.55, 1e-6) << "the shelf moved";
+}
+
+// A ball of restitution `e` dropped `drop` onto a fixed box (restitution 0) high above the
+// ground: the highest its lowest point rises above the box after the first impact, or -1.
+double rebound_off_a_body(std::string_view backend, double e, double drop) {
+  RobotDescription r;
+  add_fixed_box(r, "shelf", 1.0, 0.1, 0.0, 0.9);
+  const int ball =
+      scenes::add_body(r, "ball", scenes::circle(0.1), 1.0, {0.0, 1.1 + drop}, 0.0, 0.8, e);
+  auto b = make_backend(backend);
+  const WorldSettings settings;
+  b->reset(r, settings);
+  const double dt = settings.physics_dt();
+  const std::vector<double> none;
+  State s;
+  double apex = -1.0;
+  for (int i = 0; i < static_cast<int>(std::lround(1.2 / dt)); ++i) {
+    b->step(none, dt);
+    b->read_state(s);
+    if (apex < 0.0 && s.bodies[ball].vy >= 0.0) apex = 0.0;  // the impact
+    if (apex >= 0.0) apex = std::max(apex, s.bodies[ball].y - 0.1 - 1.0);
+  }
+  return apex;
+}
+
+// Restitution between bodies mixes as with the ground (the larger of the two), and the
+// restitution threshold holds: a ball of 0.5 rises to e^2 of its drop off a fixed box, and
+// does not bounce from 2 cm.
+TEST_P(Conformance, RestitutionBetweenBodies) {
+  const double e = 0.5, drop = 1.0;
+  const double apex = rebound_off_a_body(backend_name(), e, drop);
+  measured("rebound height m", apex);
+  ASSERT_GE(apex, 0.0) << "the ball never hit the box";
+  EXPECT_BOUND("rebound_relative_error", std::abs(apex - e * e * drop) / (e * e * drop), 0.05);
+  EXPECT_BOUND("rebound_below_threshold_m", rebound_off_a_body(backend_name(), e, 0.02), 1e-3);
+}
+
+// Friction between bodies mixes as with the ground (the geometric mean): under tilted gravity a
+// box on a fixed shelf sticks when tan a < mu and slides at g (sin a - mu cos a) beyond.
+TEST_P(Conformance, FrictionBetweenBodies) {
+  const double shelf_mu = 1.2, box_mu = 0.3, mu = std::sqrt(shelf_mu * box_mu);
+  double stick = 0.0, slide = 0.0;
+  for (const double ratio : {0.7, 1.5}) {
+    const double a = std::atan(ratio * mu);
+    WorldSettings settings;
+    settings.gravity = {kG * std::sin(a), -kG * std::cos(a)};
+    RobotDescription r;
+    const int shelf = add_fixed_box(r, "shelf", 20.0, 0.1, 0.0, 0.5);
+    r.bodies[static_cast<std::size_t>(shelf)].friction = shelf_mu;
+    const int box = add_box(r, "box", 0.4, 0.2, 5.0, 0.0, 0.6);
+    r.bodies[static_cast<std::size_t>(box)].friction = box_mu;
+    start(r, settings);
+    const double x0 = read().bodies[box].x;
+    run(0.5);
+    const double v1 = read().bodies[box].vx;
+    run(1.0);
+    const State s = read();
+    if (ratio < 1.0) {
+      stick = std::abs(s.bodies[box].x - x0);
+    } else {
+      const double expected = kG * (std::sin(a) - mu * std::cos(a));
+      slide = std::abs((s.bodies[box].vx - v1) - expected) / expected;
+    }
+  }
+  EXPECT_BOUND("creep_while_sticking_m", stick, 1e-3);
+  EXPECT_BOUND("sliding_acceleration_relative_error", slide, 0.05);
+}
+
+// Stepping a scene whose bodies collide allocates nothing either (the contact pools between
+// bodies are preallocated).
+TEST_P(Conformance, SteppingWithBodyContactsDoesNotAllocate) {
+  RobotDescription r;
+  for (int i = 0; i < 3; ++i) add_box(r, "box" + std::to_string(i), 0.4, 0.2, 2.0, 0.0, 0.2 * i);
+  Simulation sim(make_backend(backend_name()));
+  sim.reset(r, WorldSettings{});
+  for (int i = 0; i < 60; ++i) sim.step();
+  ASSERT_FALSE(sim.state().body_contacts.empty());
+  std::size_t allocations = 0;
+  {
+    const ::gaitlab::testing::AllocationCounter counter;
+    for (int i = 0; i < 60; ++i) sim.step();
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0u) << "allocations in 60 control steps";
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Conformance, ::testing::ValuesIn(backend_names()),

@@ -1195,6 +1195,48 @@ TEST(LoadErrors, AreOneLineWithAPosition) {
             "digits, '_', '-' and '.'; expected a plain name like \"knee_l\"");
 }
 
+// collision_group: a plain name, as body names are.
+const char* kGrouped = R"([robot]
+name = "r"
+
+[[body]]
+name = "a"
+shape = "box"
+size = [0.2, 0.2]
+position = [0.0, 0.1]
+mass = 1.0
+collision_group = GROUP
+)";
+
+std::string grouped(const std::string& group) {
+  std::string text = kGrouped;
+  text.replace(text.find("GROUP"), 5, group);
+  return text;
+}
+
+TEST(LoadErrors, CollisionGroupEmpty) {
+  EXPECT_EQ(error_of(grouped("\"\"")),
+            "t.toml:10:19: body 'a': collision_group: expected a non-empty name");
+}
+
+TEST(LoadErrors, CollisionGroupNotAPlainName) {
+  EXPECT_EQ(error_of(grouped("\"boxes/1\"")),
+            "t.toml:10:19: body 'a': collision_group: name \"boxes/1\" has a character other "
+            "than letters, digits, '_', '-' and '.'; expected a plain name like \"knee_l\"");
+}
+
+TEST(LoadErrors, CollisionGroupNotAString) {
+  EXPECT_EQ(error_of(grouped("3")),
+            "t.toml:10:19: body 'a': collision_group: expected a string, got an integer");
+}
+
+TEST(LoadValid, CollisionGroupIsKeptAndOptional) {
+  EXPECT_EQ(parse_robot(grouped("\"stack\""), "t.toml").bodies[0].collision_group, "stack");
+  std::string plain = kGrouped;
+  plain.erase(plain.find("collision_group"));
+  EXPECT_EQ(parse_robot(plain, "t.toml").bodies[0].collision_group, "");
+}
+
 // Loading never crashes and never half-loads: every truncation and every one-line deletion of
 // the humanoid either loads completely or throws LoadError.
 TEST(LoadErrors, DamagedHumanoidNeverCrashes) {
@@ -1415,6 +1457,21 @@ TEST(RobotHash, ChangesWhenAValueChanges) {
   EXPECT_NE(changed("friction = 1.0", "friction = 0.9"), h);
   EXPECT_NE(changed("anchor = [0.0, 0.2]", "anchor = [0.01, 0.2]"), h);
   EXPECT_NE(changed("radius = 0.1", "radius = 0.11"), h);
+  EXPECT_NE(changed("mass = 2\n", "mass = 2\ncollision_group = \"g\"\n"), h);
+}
+
+// The collision group is hashed only when given, so every file without it keeps its hash: the
+// humanoid's is still the one the shipped controllers (evolution/pilots) were made for.
+TEST(RobotHash, UnchangedWithoutACollisionGroup) {
+  EXPECT_EQ(load_robot(kSourceDir + "/robots/models/humanoid.toml").hash, 0xb63f0734429a9c2bULL);
+  const std::string base = kHashed;
+  const auto with_group = [&](const std::string& group) {
+    std::string text = base;
+    text.replace(text.find("mass = 2\n"), 9, "mass = 2\ncollision_group = \"" + group + "\"\n");
+    return parse_robot(text, "t.toml").hash;
+  };
+  EXPECT_NE(with_group("g"), with_group("h"));
+  EXPECT_EQ(with_group("g"), with_group("g"));
 }
 
 }  // namespace
