@@ -176,8 +176,9 @@ constexpr int kHingeRows = 6;
 
 // Bullet's sequential-impulse solver with three changes, all made where Bullet turns contacts
 // and joints into solver rows:
-// - each contact's friction and restitution become the mixed values (stored on the robot
-//   body's btCollisionObject); Bullet would use the product of the two bodies', clamped at 10;
+// - each contact's friction and restitution become the mixed values (with the ground: stored on
+//   the body's btCollisionObject; between two bodies: mixed from the two descriptions); Bullet
+//   would use the product of the two bodies', clamped at 10;
 // - a contact that bounces gets its full restitution velocity (bounce_without_speculation);
 // - optionally (BulletOptions::joint_warmstarting_factor, off by default), joint rows are
 //   warm-started from the impulses of the previous step, as contact rows already are; Bullet

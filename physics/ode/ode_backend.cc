@@ -45,9 +45,11 @@
 //   never do, so its step is what it always was), dSpaceCollide of the moving space with
 //   itself and dSpaceCollide2 of it against the fixed bodies' space, each candidate pair kept
 //   only if BodyCollisions says it collides, with the same surface mixed from the two bodies
-//   (surface_of); these contacts come after the ground's, from a pool of their own. The
-//   contact group is emptied at the start of each step, so the contact joints' feedback (a
-//   preallocated pool) still holds the last step's forces when the State is read.
+//   (surface_of) but without a friction row along z (both bodies' Plane2D rows hold z; the
+//   redundant row made the LCP singular in a stack); these contacts come after the ground's,
+//   from a pool of their own. The contact group is emptied at the start of each step, so the
+//   contact joints' feedback (a preallocated pool) still holds the last step's forces when the
+//   State is read.
 // - Determinism and threads. dInitODE2 runs once per process, dAllocateODEDataForThread once
 //   per thread that builds or steps a world. dWorldStep uses no random numbers (checked by a
 //   test: it leaves ODE's global seed alone), so worlds in several threads at once are

@@ -1613,6 +1613,41 @@ TEST_P(Conformance, FrictionBetweenBodies) {
   EXPECT_BOUND("sliding_acceleration_relative_error", slide, 0.05);
 }
 
+// A busy scene of colliding bodies (a tilted box and a ball dropped onto a box, all of them on
+// a fixed shelf) gives the same bits, contacts between bodies included, from two fresh worlds
+// and after a reset.
+std::vector<double> collision_bits(PhysicsBackend& b, const RobotDescription& r) {
+  const WorldSettings settings;
+  b.reset(r, settings);
+  const std::vector<double> none;
+  for (int i = 0; i < 1200; ++i) b.step(none, settings.physics_dt());
+  State s;
+  b.read_state(s);
+  std::vector<double> out;
+  for (const BodyState& x : s.bodies) out.insert(out.end(), {x.x, x.y, x.angle, x.vx, x.vy});
+  for (const BodyContact& c : s.body_contacts) {
+    out.insert(out.end(), {static_cast<double>(c.body_a), static_cast<double>(c.body_b), c.point.x,
+                           c.point.y, c.normal_force});
+  }
+  return out;
+}
+
+TEST_P(Conformance, BodyContactsAreDeterministic) {
+  RobotDescription r;
+  add_fixed_box(r, "shelf", 2.0, 0.1, 0.0, 0.3);
+  add_box(r, "base", 0.5, 0.2, 3.0, 0.1, 0.4);
+  const int tilted = add_box(r, "tilted", 0.3, 0.15, 1.0, 0.2, 0.9);
+  r.bodies[static_cast<std::size_t>(tilted)].angle = 0.3;
+  scenes::add_body(r, "ball", scenes::circle(0.08), 0.5, {-0.05, 1.4}, 0.0, 0.6, 0.3);
+  auto first = make_backend(backend_name());
+  const std::vector<double> a = collision_bits(*first, r);
+  const std::vector<double> again = collision_bits(*first, r);
+  const std::vector<double> fresh = collision_bits(*make_backend(backend_name()), r);
+  ASSERT_GT(a.size(), 4u * 5u) << "no contact between bodies at the end";
+  EXPECT_TRUE(same_bits(a, fresh));
+  EXPECT_TRUE(same_bits(a, again));
+}
+
 // Stepping a scene whose bodies collide allocates nothing either (the contact pools between
 // bodies are preallocated).
 TEST_P(Conformance, SteppingWithBodyContactsDoesNotAllocate) {
