@@ -1547,6 +1547,41 @@ TEST_P(Conformance, BoxLandsOnAFixedBody) {
   EXPECT_NEAR(s.bodies[shelf].y, 0.55, 1e-6) << "the shelf moved";
 }
 
+// A fixed body of every shape, turned, is where the description puts it: a ball dropped 2 cm
+// onto its top rests there (box and capsule stood on end, a trapezoid upside down, a circle;
+// on the round tops the ball balances for far longer than the 0.25 s it is watched).
+TEST_P(Conformance, BallRestsOnFixedShapes) {
+  struct Case {
+    const char* name;
+    Shape shape;
+    double angle, top;  // the shape's top above its origin when turned by angle
+  };
+  const double pi = std::numbers::pi;
+  const Case cases[] = {
+      {"box", scenes::box(0.4, 0.1), 0.5 * pi, 0.2},
+      {"trapezoid", scenes::polygon({{-0.2, -0.1}, {0.2, -0.1}, {0.1, 0.1}, {-0.1, 0.1}}), pi, 0.1},
+      {"circle", scenes::circle(0.1), 0.0, 0.1},
+      {"capsule", scenes::capsule(0.3, 0.05), 0.5 * pi, 0.2}};
+  double worst = 0.0;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    RobotDescription r;
+    const int fixed = scenes::add_body(r, "fixed", c.shape, 1.0, {0.0, 0.5}, c.angle);
+    r.bodies[static_cast<std::size_t>(fixed)].fixed = true;
+    const double top = 0.5 + c.top;
+    const int ball =
+        scenes::add_body(r, "ball", scenes::circle(0.05), 0.5, {0.0, top + 0.02 + 0.05});
+    start(r, WorldSettings{});
+    run(0.25);
+    const State s = read();
+    const double rests_at = lowest_point(robot_.bodies[ball], s.bodies[ball]).y;
+    EXPECT_TRUE(only_contacts_between(s, fixed, ball));
+    measured(std::string(c.name) + " rest height error m", rests_at - top);
+    worst = std::max(worst, std::abs(rests_at - top));
+  }
+  EXPECT_BOUND("rest_height_error_m", worst, 5e-3);
+}
+
 // A ball of restitution `e` dropped `drop` onto a fixed box (restitution 0) high above the
 // ground: the highest its lowest point rises above the box after the first impact, or -1.
 double rebound_off_a_body(std::string_view backend, double e, double drop) {
