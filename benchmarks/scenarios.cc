@@ -54,6 +54,13 @@ constexpr double kSlideGroundFriction = 0.3125;  // mix_friction(0.8, 0.3125) = 
 constexpr double kBounceHeight = 1.0;   // m: lands at 4.4 m/s, well above the 1 m/s threshold
 constexpr double kBounceSeconds = 1.5;  // s: the fall (0.45 s), a rebound of e = 1 and settling
 constexpr double kBounceRestitutions[] = {0.0, 0.25, 0.5, 0.75, 1.0};
+// stack: five 0.2 m boxes of 1 kg, one on another, and a pyramid of six (3, 2, 1, the base
+// boxes 1 cm apart), each 10 s. A box "topples" when it turns more than kToppleAngle.
+constexpr double kStackBox = 0.2;  // m
+constexpr int kStackHeight = 5;
+constexpr double kPyramidGap = 0.01;    // m between the base boxes
+constexpr double kToppleAngle = 0.2;    // rad
+constexpr double kStackSeconds = 10.0;  // s
 // pendulum-large: the rod starts 80 degrees above horizontal, 10 degrees short of upright.
 constexpr double kLargeSwingStart = 80.0 * std::numbers::pi / 180.0;
 // double-pendulum: the reference's Runge-Kutta step (its convergence is tested), and how far the
@@ -529,6 +536,62 @@ void bounce(RunResult& r, const WorldSettings& settings, const ScenarioOptions& 
       "rebounds " + words + "; rests " + fmt(1000.0 * *r.metric("rest_depth_m"), 2) + " mm deep";
 }
 
+// One stack scene at rest: how far its top box sank and drifted, whether a box toppled, and
+// the ground's push on the bottom row against the stack's weight (the analytic rest: every box
+// where it was put, the ground carrying the whole weight).
+struct StackRun {
+  double top_sink_m = 0.0;
+  double top_drift_m = 0.0;
+  bool toppled = false;
+  double ground_load_error = 0.0;  // (ground's push - total weight) / total weight, at the end
+  Episode episode;
+};
+
+StackRun run_stack(std::string_view backend, const RobotDescription& scene,
+                   const WorldSettings& settings, const ScenarioOptions& o) {
+  const std::size_t top = scene.bodies.size() - 1;
+  const Vec2 start = scene.bodies[top].position;
+  const double g = std::hypot(settings.gravity.x, settings.gravity.y);
+  double weight = 0.0;
+  for (const BodyDesc& b : scene.bodies) weight += b.mass.mass * g;
+  double sink = 0.0, drift = 0.0, ground = 0.0;
+  bool toppled = false;
+  Episode episode = run_episode(
+      backend, scene, settings, {}, duration(o, kStackSeconds), {}, [](Simulation&, int) {},
+      [&](const State& s) {
+        sink = std::max(sink, start.y - s.bodies[top].y);
+        drift = std::max(drift, std::abs(s.bodies[top].x - start.x));
+        for (const BodyState& b : s.bodies) toppled = toppled || std::abs(b.angle) > kToppleAngle;
+        ground = 0.0;
+        for (const ContactPoint& c : s.contacts) ground += c.normal_force;
+      });
+  return StackRun{sink, drift, toppled, (ground - weight) / weight, std::move(episode)};
+}
+
+void stack(RunResult& r, const WorldSettings& settings, const ScenarioOptions& o) {
+  std::string words;
+  double wall = 0.0;
+  long steps = 0;
+  for (const bool pyramid : {false, true}) {
+    const StackRun run = run_stack(r.backend, pyramid ? box_pyramid() : box_stack(), settings, o);
+    wall += run.episode.wall_s;
+    steps += run.episode.steps;
+    if (!pyramid) fill_common(r, run.episode);  // the row's probes: the stack's
+    const std::string prefix = pyramid ? "pyramid_" : "stack_";
+    put(r, prefix + "top_sink_m", run.top_sink_m);
+    put(r, prefix + "top_drift_m", run.top_drift_m);
+    put(r, prefix + "toppled", run.toppled ? 1.0 : 0.0);
+    put(r, prefix + "ground_load_error", run.ground_load_error);
+    words += std::string(pyramid ? "; pyramid" : "stack") + (run.toppled ? " TOPPLES" : " stands") +
+             ", top sinks " + fmt(1000.0 * run.top_sink_m, 2) + " mm, drifts " +
+             fmt(1000.0 * run.top_drift_m, 2) + " mm";
+  }
+  r.wall_s = wall;
+  r.steps = steps;
+  r.steps_per_s = wall > 0.0 ? static_cast<double>(steps) / wall : 0.0;
+  r.summary = words;
+}
+
 // The reference of the double pendulum scene: the exact equations of its two rods.
 DoublePendulum double_pendulum_reference(const RobotDescription& scene,
                                          const WorldSettings& settings) {
@@ -820,6 +883,9 @@ const std::vector<ScenarioInfo>& scenarios() {
       {"double-pendulum",
        "two 1 m rods released horizontal, 10 s: energy drift, when the engine leaves the exact "
        "equations' trajectory"},
+      {"stack",
+       "five boxes one on another, and a pyramid of six, 10 s each: sink and drift of the top "
+       "box, topples, the ground's load against the weight"},
       {"bounce",
        "ball dropped 1 m, restitution 0, 0.25, 0.5, 0.75 and 1: rebound against e^2 h, rest "
        "depth, 1.5 s each"},
@@ -865,7 +931,7 @@ RunResult run_scenario(std::string_view scenario, std::string_view backend, bool
 
   const bool humanoid = scenario != "slide" && scenario != "pendulum" &&
                         scenario != "pendulum-large" && scenario != "double-pendulum" &&
-                        scenario != "bounce";
+                        scenario != "bounce" && scenario != "stack";
   const RobotDescription robot = humanoid ? load_robot(options.robot) : RobotDescription{};
   WorldSettings settings = world_for(robot);
   if (options.substeps > 0) settings.substeps = options.substeps;
@@ -898,6 +964,7 @@ RunResult run_scenario(std::string_view scenario, std::string_view backend, bool
   if (scenario == "pendulum-large") pendulum(r, settings, options, kLargeSwingStart);
   if (scenario == "double-pendulum") double_pendulum(r, settings, options);
   if (scenario == "bounce") bounce(r, settings, options);
+  if (scenario == "stack") stack(r, settings, options);
   if (scenario == "gait") gait(r, robot, settings, options);
   if (scenario == "throughput") throughput(r, robot, settings, options);
   return r;
@@ -972,6 +1039,38 @@ RobotDescription bounce_ball(double restitution) {
   b.position = {0.0, kBounceHeight + b.shape.radius};
   b.restitution = restitution;
   r.bodies.push_back(b);
+  return r;
+}
+
+namespace {
+void add_stack_box(RobotDescription& r, double x, double y) {
+  BodyDesc b;
+  b.name = "box" + std::to_string(r.bodies.size() + 1);
+  b.shape = box_shape(kStackBox, kStackBox);
+  b.mass = compute_mass_properties(b.shape, 1.0 / (kStackBox * kStackBox));  // 1 kg
+  b.position = {x, y};
+  r.bodies.push_back(b);
+}
+}  // namespace
+
+RobotDescription box_stack() {
+  RobotDescription r;
+  r.name = "stack";
+  r.source = "bench::box_stack";
+  for (int i = 0; i < kStackHeight; ++i) add_stack_box(r, 0.0, kStackBox * (i + 0.5));
+  return r;
+}
+
+RobotDescription box_pyramid() {
+  RobotDescription r;
+  r.name = "pyramid";
+  r.source = "bench::box_pyramid";
+  const double pitch = kStackBox + kPyramidGap;
+  for (int row = 0; row < 3; ++row) {
+    for (int k = 0; k < 3 - row; ++k) {
+      add_stack_box(r, pitch * (k - 0.5 * (2 - row)), kStackBox * (row + 0.5));
+    }
+  }
   return r;
 }
 

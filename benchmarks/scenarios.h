@@ -25,6 +25,12 @@
 //               from the trajectory of the exact equations (benchmarks/reference.h, Runge-Kutta
 //               at 1e-5 s; divergence_time_s, null if it never does; largest_tip_gap_m;
 //               reference_energy_drift, the reference's own, over the same energy)
+//   stack       five 0.2 m, 1 kg boxes one on another (built touching), and a pyramid of six (a
+//               base of three 1 cm apart, two, one), 10 s each: the top box's largest sink and
+//               drift (stack_top_sink_m, stack_top_drift_m, pyramid_...), whether any box turned
+//               more than 0.2 rad (..._toppled), and the ground's push at the end against the
+//               whole weight (..._ground_load_error); the analytic rest is 0 for each. The row's
+//               probes are the stack's
 //   bounce      a 1 kg ball (radius 0.1 m) dropped from rest 1 m above the ground, once per
 //               restitution 0, 0.25, 0.5, 0.75 and 1 (ground restitution 0, so the contact's is
 //               the ball's; it lands at 4.4 m/s, above the restitution threshold), 1.5 s each:
@@ -177,6 +183,9 @@ RobotDescription slide_box();
 // The pendulum's rod, its axis at start_angle from +x (0: horizontal, pendulum; pendulum-large:
 // 80 degrees up).
 RobotDescription pendulum_rod(double start_angle = 0.0);
+// stack's scenes: the five boxes one on another, and the pyramid of six (the top box last).
+RobotDescription box_stack();
+RobotDescription box_pyramid();
 // double-pendulum's two rods (1 x 0.04 m boxes, 1 kg), both horizontal.
 RobotDescription double_pendulum_rods();
 // bounce's ball: a 1 kg disc of radius 0.1 m at rest, its lowest point 1 m above the ground.

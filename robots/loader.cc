@@ -32,7 +32,6 @@ namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
 // An anchor more than this far from both bodies it joins is almost surely a typo.
-constexpr double kAnchorTolerance = 0.05;  // m
 // Polygons with less area than this (m^2) are degenerate: a backend cannot make them.
 constexpr double kMinPolygonArea = 1e-8;
 constexpr int kFormatVersion = 1;
@@ -65,44 +64,6 @@ double cross(Vec2 a, Vec2 b) {
 }
 double length(Vec2 v) {
   return std::hypot(v.x, v.y);
-}
-
-double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a;
-  const double len2 = ab.x * ab.x + ab.y * ab.y;
-  double t = len2 > 0.0 ? ((p.x - a.x) * ab.x + (p.y - a.y) * ab.y) / len2 : 0.0;
-  t = std::clamp(t, 0.0, 1.0);
-  return length(p - (a + t * ab));
-}
-
-// Distance from a point in the body frame to the shape (0 inside).
-double distance_to_shape(const Shape& s, Vec2 p) {
-  switch (s.kind) {
-    case ShapeKind::kBox: {
-      const double dx = std::max(std::abs(p.x) - s.half_extents.x, 0.0);
-      const double dy = std::max(std::abs(p.y) - s.half_extents.y, 0.0);
-      return std::hypot(dx, dy);
-    }
-    case ShapeKind::kCircle:
-      return std::max(length(p) - s.radius, 0.0);
-    case ShapeKind::kCapsule: {
-      const Vec2 nearest{std::clamp(p.x, -s.half_length, s.half_length), 0.0};
-      return std::max(length(p - nearest) - s.radius, 0.0);
-    }
-    case ShapeKind::kPolygon: {
-      const std::size_t n = s.vertices.size();
-      bool inside = true;
-      double best = std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < n; ++i) {
-        const Vec2 a = s.vertices[i];
-        const Vec2 b = s.vertices[(i + 1) % n];
-        if (cross(b - a, p - a) < 0.0) inside = false;  // counter-clockwise: inside is left
-        best = std::min(best, distance_to_segment(p, a, b));
-      }
-      return inside ? 0.0 : best;
-    }
-  }
-  return 0.0;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -651,35 +612,11 @@ void Loader::read_joint_bodies(const Table& t, JointDesc& joint) {
   }
 }
 
-// The anchor must lie within kAnchorTolerance of a body it joins (the child, for the ground).
+// The anchor may lie anywhere: no engine needs it on or near the bodies it joins, and a bob on a
+// long light link (a pendulum, a double pendulum of point masses) has it far from both.
 void Loader::read_joint_anchor(const Table& t, JointDesc& joint) {
-  const BodyDesc& child_body = robot_.bodies[joint.child];
-  const BodyDesc* parent_body = joint.parent == kGround ? nullptr : &robot_.bodies[joint.parent];
-  const std::string& child = child_body.name;
-  const std::string parent = parent_body == nullptr ? "ground" : parent_body->name;
   const toml::node& anchor_node = t.required("anchor", "anchor = [x, y] (m)");
   joint.anchor = t.vec2(anchor_node, "anchor", "[x, y] (m)");
-  {
-    const double d_child = distance_to_shape(
-        child_body.shape, to_local(joint.anchor, child_body.position, child_body.angle));
-    const double d_parent =
-        parent_body == nullptr
-            ? 0.0
-            : distance_to_shape(parent_body->shape,
-                                to_local(joint.anchor, parent_body->position, parent_body->angle));
-    // Ground joints: the ground is everywhere, so only the child counts.
-    const bool far = parent_body == nullptr
-                         ? d_child > kAnchorTolerance
-                         : d_child > kAnchorTolerance && d_parent > kAnchorTolerance;
-    if (far) {
-      std::string where = fmt(d_child) + " m from " + in_quotes(child);
-      if (parent_body != nullptr)
-        where = fmt(d_parent) + " m from " + in_quotes(parent) + " and " + where;
-      t.fail_at(anchor_node, "anchor",
-                fmt(joint.anchor) + " is " + where + "; expected a point within " +
-                    fmt(kAnchorTolerance) + " m of the bodies it joins");
-    }
-  }
 }
 
 // limits (radians) or limits_deg, relative to the initial pose: lower <= 0 <= upper.

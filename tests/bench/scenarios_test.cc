@@ -72,6 +72,28 @@ TEST_P(ScenarioOnBackend, DoublePendulumAgainstTheExactEquations) {
   EXPECT_WITHIN_ENGINE_BOUND(GetParam(), "largest_tip_gap_m", *r.metric("largest_tip_gap_m"), 0.05);
 }
 
+// Boxes at rest stay where they were put (the analytic answer: no sink, no drift, the ground
+// carrying the whole weight), the five of the stack and the six of the pyramid.
+TEST_P(ScenarioOnBackend, StackAndPyramidRest) {
+  const RunResult r = run_scenario("stack", GetParam(), false, ScenarioOptions{});
+  for (const char* key : {"stack_top_sink_m", "stack_top_drift_m", "stack_toppled",
+                          "stack_ground_load_error", "pyramid_top_sink_m", "pyramid_top_drift_m",
+                          "pyramid_toppled", "pyramid_ground_load_error"}) {
+    ASSERT_TRUE(r.metric(key)) << key;
+    EXPECT_TRUE(std::isfinite(*r.metric(key))) << key << ": " << r.summary;
+  }
+  EXPECT_WITHIN_ENGINE_BOUND(GetParam(), "stack_top_sink_m", *r.metric("stack_top_sink_m"), 0.001);
+  EXPECT_WITHIN_ENGINE_BOUND(GetParam(), "stack_top_drift_m", *r.metric("stack_top_drift_m"),
+                             0.001);
+  EXPECT_WITHIN_ENGINE_BOUND(GetParam(), "stack_toppled", *r.metric("stack_toppled"), 0.0);
+  EXPECT_WITHIN_ENGINE_BOUND(GetParam(), "pyramid_top_sink_m", *r.metric("pyramid_top_sink_m"),
+                             0.001);
+  EXPECT_WITHIN_ENGINE_BOUND(GetParam(), "pyramid_top_drift_m", *r.metric("pyramid_top_drift_m"),
+                             0.001);
+  EXPECT_WITHIN_ENGINE_BOUND(GetParam(), "pyramid_ground_load_error",
+                             std::abs(*r.metric("pyramid_ground_load_error")), 0.01);
+}
+
 // A ball dropped 1 m rebounds to e^2 h (a hand calculation: 0.25 m at e = 0.5), a ball with
 // restitution 0 does not rebound, and it rests on the ground, not in it; every figure of the
 // sweep is finite on every engine.
@@ -152,9 +174,9 @@ TEST(Scenarios, UnknownScenarioNamesTheKnownOnes) {
 }
 
 // The variant keeps docs/engines.md's push, outside the standard list (the contract's seven,
-// pendulum-large, double-pendulum and bounce).
+// pendulum-large, double-pendulum, stack and bounce).
 TEST(Scenarios, PushHardIsAVariantOutsideTheStandardList) {
-  EXPECT_EQ(scenarios().size(), 10u);
+  EXPECT_EQ(scenarios().size(), 11u);
   for (const ScenarioInfo& s : scenarios()) EXPECT_NE(s.name, "push-hard");
   EXPECT_TRUE(is_scenario("push-hard"));
   ScenarioOptions o;

@@ -154,6 +154,41 @@ TEST(TestScenes, PendulumHangsFromTheGround) {
   EXPECT_NEAR(r.bodies[0].mass.inertia, (1.0 + 0.0016) / 12.0, 1e-15);
 }
 
+// A joint's anchor may lie far from both bodies: a 1 kg bob hanging 1 m below its pivot on a
+// light link, and a second bob 0.8 m below the first (a double pendulum of point masses).
+TEST(TestScenes, BobsOnLongLinksLoad) {
+  const RobotDescription r = parse_robot(R"(
+[robot]
+name = "bobs"
+[[body]]
+name = "upper"
+shape = "circle"
+radius = 0.05
+position = [0.0, 2.0]
+mass = 1.0
+[[body]]
+name = "lower"
+shape = "circle"
+radius = 0.05
+position = [0.0, 1.2]
+mass = 1.0
+[[joint]]
+name = "pivot"
+parent = "ground"
+child = "upper"
+anchor = [0.0, 3.0]
+[[joint]]
+name = "link"
+parent = "upper"
+child = "lower"
+anchor = [0.0, 2.0]
+)",
+                                         "bobs.toml");
+  ASSERT_EQ(r.joints.size(), 2u);
+  EXPECT_EQ(r.joints[0].local_anchor_child, (Vec2{0.0, 1.0}));
+  EXPECT_EQ(r.joints[1].local_anchor_child.y, 0.8);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Mistakes, each with its exact message. The texts are small robots with one thing wrong.
 
@@ -1158,10 +1193,6 @@ TEST(LoadErrorsInFiles, NameTheFileLineAndColumn) {
             dir +
                 "syntax_error.toml:2:7: TOML syntax error: Error while parsing table header: "
                 "expected ']', saw '\\n'");
-  EXPECT_EQ(file_error_of(dir + "anchor_typo.toml"),
-            dir +
-                "anchor_typo.toml:23:10: joint 'j': anchor: [0, 2.2] is 2 m from 'a' and 1.8 m "
-                "from 'b'; expected a point within 0.05 m of the bodies it joins");
   EXPECT_EQ(file_error_of(dir + "mirror_one_way.toml"),
             dir +
                 "mirror_one_way.toml:31:10: joint 'hip_l': mirror: joint 'hip_r' does not name "
