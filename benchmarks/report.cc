@@ -407,6 +407,44 @@ std::string to_markdown(const std::vector<RunResult>& rows, const std::string& c
     }
   }
 
+  o << "\n## The classic scenes (anchoring off)\n\n"
+    << "Scenes from the engines' own test beds and the engine-comparison literature, each "
+       "against an answer computed without any engine (benchmarks/scenarios.h says how): "
+       "pendulum and pendulum-large, a rod released horizontal and 10 degrees from upright, "
+       "against the elliptic-integral period; double-pendulum, two rods released horizontal, "
+       "against the exact equations integrated by Runge-Kutta at 1e-5 s "
+       "(benchmarks/reference.h); bounce, a ball dropped 1 m, against e^2 h; stack, five boxes "
+       "and a pyramid of six at rest. Energy drift is over the energy that can move (the start "
+       "energy less the energy at rest), so a pendulum that stops has lost 100%. What changes "
+       "each figure (the substeps, ERP, CFM, the correcting velocity, the slop) is in "
+       "physics/README.md, with the commands that measure it.\n\n"
+    << "| backend | pendulum energy drift | pendulum-large period error | pendulum-large "
+       "energy drift | double-pendulum energy drift | leaves the exact trajectory s | rebound "
+       "at e = 0, mm | rebound error e = 0.5 | rebound error e = 1 | rest depth mm | stack top "
+       "sink mm | stack falls | pyramid top sink mm |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& b : backends) {
+    const RunResult* p = find_row(rows, b, "pendulum", false);
+    const RunResult* l = find_row(rows, b, "pendulum-large", false);
+    const RunResult* d = find_row(rows, b, "double-pendulum", false);
+    const RunResult* k = find_row(rows, b, "bounce", false);
+    const RunResult* st = find_row(rows, b, "stack", false);
+    if (p == nullptr || l == nullptr || d == nullptr || k == nullptr || st == nullptr) continue;
+    const Metric diverged = d->metric("divergence_time_s");
+    o << "| " << b << " | " << md(p->metric("energy_drift"), 1.0, 4) << " | "
+      << md(l->metric("period_error"), 1.0, 4) << " | " << md(l->metric("energy_drift"), 1.0, 4)
+      << " | " << md(d->metric("energy_drift"), 1.0, 4) << " | "
+      << (diverged ? md(diverged, 1.0, 2)
+                   : "never in " + std::to_string(std::lround(d->seconds)) + " s")
+      << " | " << md(k->metric("rebound_m_e0"), 1000.0, 1) << " | "
+      << md(k->metric("rebound_error_e5000"), 1.0, 3) << " | "
+      << md(k->metric("rebound_error_e10000"), 1.0, 3) << " | "
+      << md(k->metric("rest_depth_m"), 1000.0, 2) << " | "
+      << md(st->metric("stack_top_sink_m"), 1000.0, 2) << " | "
+      << (st->metric("stack_toppled").value_or(0.0) > 0.0 ? "yes" : "no") << " | "
+      << md(st->metric("pyramid_top_sink_m"), 1000.0, 2) << " |\n";
+  }
+
   o << "\n## Anchoring on against off\n\n"
     << "Foot slip as above. The criterion: in stand and push, slip with anchoring on is at most "
        "a tenth of slip with it off, on every backend where slip off is above 1 mm.\n\n"
