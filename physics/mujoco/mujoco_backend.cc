@@ -28,13 +28,18 @@
 // solimp; bodies rest slightly sunk (conformance.toml has the figures).
 //
 // Restitution, which MuJoCo has no coefficient for, is the contact's damping ratio: a contact
-// of restitution e (mix_restitution) gets solref (mujoco.restitution_timeconst, z(e)) while it
-// bounces, z the damping ratio at which the spring-damper, entered at speed v and let go as soon
-// as it would pull (MuJoCo's contact force is never negative), leaves at e v
-// (dampratio_for_restitution; e = 0.5 -> z = 0.255; the linear oscillator's
-// exp(-z pi / sqrt(1 - z^2)), which forgets the letting go, would give 0.215, which bounces at
-// 0.55: a rebound 21% too high). Measured (conformance.toml): the ball of e = 0.5 dropped 1 m
-// rebounds 5.7% high; held out, up to 19.5% off (a flat box, four corner contacts). The
+// of restitution e (mix_restitution) gets, while it bounces, the spring-damper of natural
+// frequency w = 1 / mujoco.restitution_timeconst and damping ratio z(e), z the ratio at which
+// the spring-damper, entered at speed v and let go as soon as it would pull (MuJoCo's contact
+// force is never negative), leaves at e v (dampratio_for_restitution; e = 0.5 -> z = 0.255; the
+// linear oscillator's exp(-z pi / sqrt(1 - z^2)), which forgets the letting go, would give
+// 0.215, which bounces at 0.55: a rebound 21% too high). It is given in solref's direct form
+// (-w^2, -2 z w), not as (timeconst, dampratio): in that form MuJoCo's stiffness is
+// 1 / (dmax timeconst dampratio)^2, so the spring stiffens as z falls, beyond what the step can
+// resolve near e = 1 and infinitely at e = 1 (z = 0), where the ball did not bounce at all
+// (bench-physics bounce: e = 1 gave no rebound, e = 0.75 28% short). Measured
+// (conformance.toml, bench-physics bounce) with w = 200 /s (0.005 s, a period of 15 steps of
+// 1/480 s). The
 // threshold (WorldSettings::restitution_threshold): the choice is made while the body is off
 // the ground, from its centre of mass' downward speed before the step; slower than the
 // threshold, it gets the restitution-free solref. Between two bodies, while they do not touch,
@@ -260,10 +265,17 @@ void MujocoBackend::choose_bounces() {
                          : touching(b.geom, b.other_geom)) {
       continue;
     }
-    const bool bouncing = bounces(b);
-    m_->pair_solref[mjNREF * b.pair] =
-        bouncing ? options_.restitution_timeconst : options_.contact_timeconst;
-    m_->pair_solref[mjNREF * b.pair + 1] = bouncing ? b.bouncing : b.still;
+    mjtNum* solref = m_->pair_solref + mjNREF * b.pair;
+    if (bounces(b)) {
+      // The direct form (-stiffness, -damping): natural frequency 1 / restitution_timeconst
+      // whatever the damping ratio (see the header comment).
+      const double omega = 1.0 / options_.restitution_timeconst;
+      solref[0] = -omega * omega;
+      solref[1] = -2.0 * b.bouncing * omega;
+    } else {
+      solref[0] = options_.contact_timeconst;
+      solref[1] = b.still;
+    }
   }
   for (int i = 0; i < d.ncon; ++i) {
     geom_touches_[static_cast<std::size_t>(d.contact[i].geom1)] = 0;

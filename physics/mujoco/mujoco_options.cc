@@ -28,7 +28,7 @@ const Schema<MujocoOptions>& mujoco_option_schema() {
     s.real("contact_dampratio", &O::contact_dampratio, Range::positive(),
            "damping ratio of contacts without restitution (solref[1])");
     s.real("restitution_timeconst", &O::restitution_timeconst, Range::positive(),
-           "s, time constant of a contact while it bounces (restitution > 0)");
+           "s, 1 / the natural frequency of a contact while it bounces (restitution > 0)");
     s.real("contact_dmin", &O::contact_dmin, Range::between(0.0001, 0.9999),
            "contact impedance at zero penetration (solimp[0])");
     s.real("contact_dmax", &O::contact_dmax, Range::between(0.0001, 0.9999),

@@ -35,11 +35,11 @@ struct MujocoOptions {
   // raises a time constant below 2 dt to 2 dt (at 2 substeps and fewer).
   double contact_timeconst = 0.01;
   double contact_dampratio = 1.0;
-  // A contact of restitution e > 0 while it bounces: time constant restitution_timeconst and the
-  // damping ratio that bounces at e (see mujoco_backend.cc). 0.02 s, MuJoCo's default, where the
-  // mapping was measured (conformance.toml): a contact of 9.6 steps of 1/480 s; at 0.005 s its
-  // discrete spring-damper gains energy (a ball dropped 1 m with damping ratio 0.27 rose 2.9 m).
-  double restitution_timeconst = 0.02;
+  // A contact of restitution e > 0 while it bounces: a spring of natural frequency
+  // 1 / restitution_timeconst with the damping ratio that bounces at e (mujoco_backend.cc).
+  // 0.005 s: 200 /s, a period of 15 steps of 1/480 s, about the stiffness the e = 0.5 contact
+  // had when this was MuJoCo's (timeconst, dampratio) pair at 0.02 s.
+  double restitution_timeconst = 0.005;
   double contact_dmin = 0.9;  // MuJoCo's default solimp
   double contact_dmax = 0.95;
   double contact_width = 0.001;  // m
