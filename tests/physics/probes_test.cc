@@ -141,7 +141,8 @@ TEST(ArtefactProbes, EnergyDriftOfAPassiveScene) {
 // lowered, at rest, from 2 m to 1.5 m where the lowest it can get is 1 m (rest energy 1 kg g
 // 1 m) has lost half of it: (1.5 - 2) / (2 - 1) = -0.5.
 TEST(ArtefactProbes, EnergyDriftIsOverTheEnergyThatCanMove) {
-  ArtefactProbes probes(foot_scene(), WorldSettings{}, ProbeOptions{.rest_energy = kG * 1.0});
+  const RobotDescription r = foot_scene();  // the probes keep a reference to it
+  ArtefactProbes probes(r, WorldSettings{}, ProbeOptions{.rest_energy = kG * 1.0});
   probes.observe(pose(0.0, 0.0, 2.0, 0.0));
   probes.observe(pose(kDt, 0.0, 1.5, 0.0));
   ASSERT_TRUE(probes.metrics().energy_drift.has_value());
