@@ -501,6 +501,7 @@ Drop drop_ball(std::string_view backend, const WorldSettings& settings, double e
         flown = flown || !contact;
         if (b.vy > 0.0) rebound = std::max(rebound, bottom + b.vy * b.vy / (2.0 * g));
       });
+  episode.watch.reset();  // it refers to the ball, which ends here
   return Drop{rebound, -bottom, std::move(episode)};
 }
 
@@ -565,6 +566,7 @@ StackRun run_stack(std::string_view backend, const RobotDescription& scene,
         ground = 0.0;
         for (const ContactPoint& c : s.contacts) ground += c.normal_force;
       });
+  episode.watch.reset();  // it refers to the scene, which the caller's temporary holds
   return StackRun{sink, drift, toppled, (ground - weight) / weight, std::move(episode)};
 }
 
