@@ -2,13 +2,12 @@
 // and reports where every body ended up (a table, or one JSON object with --json). With
 // --list-backends it prints the registered backends' names instead, one per line, so that
 // scripts get the list from the program rather than writing it out by hand.
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 
@@ -92,6 +91,22 @@ void print_json(const Options& o, const RobotDescription& robot, const Simulatio
                       {"vy", s.vy},
                       {"omega", s.omega}});
   }
+  // The last step's contacts: with the ground, and between bodies (State::body_contacts).
+  nlohmann::ordered_json contacts = nlohmann::ordered_json::array();
+  for (const ContactPoint& c : sim.state().contacts) {
+    contacts.push_back({{"body", robot.bodies[static_cast<std::size_t>(c.body)].name},
+                        {"x", c.point.x},
+                        {"y", c.point.y},
+                        {"normal_force", c.normal_force}});
+  }
+  nlohmann::ordered_json body_contacts = nlohmann::ordered_json::array();
+  for (const BodyContact& c : sim.state().body_contacts) {
+    body_contacts.push_back({{"body_a", robot.bodies[static_cast<std::size_t>(c.body_a)].name},
+                             {"body_b", robot.bodies[static_cast<std::size_t>(c.body_b)].name},
+                             {"x", c.point.x},
+                             {"y", c.point.y},
+                             {"normal_force", c.normal_force}});
+  }
   const nlohmann::ordered_json out{{"robot", robot.name},
                                    {"backend", o.backend},
                                    {"seconds", sim.state().time},
@@ -101,7 +116,9 @@ void print_json(const Options& o, const RobotDescription& robot, const Simulatio
                                    {"terrain_amplitude", o.terrain.amplitude},
                                    {"terrain_seed", o.terrain.seed},
                                    {"wall_s", wall_s},
-                                   {"bodies", bodies}};
+                                   {"bodies", bodies},
+                                   {"contacts", contacts},
+                                   {"body_contacts", body_contacts}};
   std::cout << out.dump(2) << "\n";
 }
 

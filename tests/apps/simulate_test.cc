@@ -25,6 +25,30 @@ std::string one_line(const std::string& text) {
 
 class SimulateOnBackend : public ::testing::TestWithParam<std::string> {};
 
+// --json lists the last step's contacts: a 1 kg box resting on a 4 kg box is pushed up by its
+// weight, 9.81 N, at the contacts between them, and the ground carries both, 49.05 N (to 1e-6
+// of the weight on every engine).
+TEST_P(SimulateOnBackend, JsonListsContactsWithTheGroundAndBetweenBodies) {
+  const auto r = run_program({kSimulate, "--robot",
+                              std::string(GAITLAB_SOURCE_DIR) + "/tests/data/box_on_box.toml",
+                              "--backend", GetParam(), "--seconds", "1", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  double between = 0.0, ground = 0.0;
+  for (const nlohmann::json& c : j["body_contacts"]) {
+    EXPECT_EQ(c["body_a"], "bottom");
+    EXPECT_EQ(c["body_b"], "top");
+    EXPECT_NEAR(c["y"].get<double>(), 0.2, 1e-3);
+    between += c["normal_force"].get<double>();
+  }
+  for (const nlohmann::json& c : j["contacts"]) {
+    EXPECT_EQ(c["body"], "bottom");
+    ground += c["normal_force"].get<double>();
+  }
+  EXPECT_NEAR(between, 9.81, 1e-5);
+  EXPECT_NEAR(ground, 5.0 * 9.81, 5e-5);
+}
+
 // A passive humanoid for 5 s collapses onto the ground, every value finite,
 // no body more than 2 cm below the ground, none faster than 0.5 m/s at the end.
 TEST_P(SimulateOnBackend, PassiveHumanoidCollapsesOntoTheGround) {
