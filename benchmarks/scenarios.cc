@@ -510,18 +510,23 @@ std::string restitution_tag(double e) {
   return std::to_string(static_cast<int>(std::lround(e * 10000.0)));
 }
 
+// A row of several episodes (bounce, stack): its timing is theirs together; its probes and
+// trace are those of the first, which fill_common put in.
+void add_timing(RunResult& r, const Episode& e) {
+  r.steps += e.steps;
+  r.wall_s += e.wall_s;
+  r.steps_per_s = r.wall_s > 0.0 ? static_cast<double>(r.steps) / r.wall_s : 0.0;
+}
+
 void bounce(RunResult& r, const WorldSettings& settings, const ScenarioOptions& o) {
   std::string words;
-  double wall = 0.0;
-  long steps = 0;
-  for (double e : kBounceRestitutions) {
+  for (double e : kBounceRestitutions) {  // e = 0 first: the row's probes are its drop's
     const Drop d = drop_ball(r.backend, settings, e, o);
-    wall += d.episode.wall_s;
-    steps += d.episode.steps;
     const std::string tag = restitution_tag(e);
     const double expected = e * e * kBounceHeight;
     put(r, "rebound_m_e" + tag, d.rebound_m);
     if (e > 0.0) {
+      add_timing(r, d.episode);
       put(r, "rebound_error_e" + tag, (d.rebound_m - expected) / expected);
     } else {
       fill_common(r, d.episode);  // the probes of the e = 0 drop: its penetration
@@ -530,9 +535,6 @@ void bounce(RunResult& r, const WorldSettings& settings, const ScenarioOptions& 
     words += (words.empty() ? "" : ", ") + fmt(e, 2) + ": " + fmt(1000.0 * d.rebound_m, 1) +
              (e > 0.0 ? " mm (e^2 h " + fmt(1000.0 * expected, 1) + ")" : " mm");
   }
-  r.wall_s = wall;
-  r.steps = steps;
-  r.steps_per_s = wall > 0.0 ? static_cast<double>(steps) / wall : 0.0;
   r.summary =
       "rebounds " + words + "; rests " + fmt(1000.0 * *r.metric("rest_depth_m"), 2) + " mm deep";
 }
@@ -572,13 +574,13 @@ StackRun run_stack(std::string_view backend, const RobotDescription& scene,
 
 void stack(RunResult& r, const WorldSettings& settings, const ScenarioOptions& o) {
   std::string words;
-  double wall = 0.0;
-  long steps = 0;
   for (const bool pyramid : {false, true}) {
     const StackRun run = run_stack(r.backend, pyramid ? box_pyramid() : box_stack(), settings, o);
-    wall += run.episode.wall_s;
-    steps += run.episode.steps;
-    if (!pyramid) fill_common(r, run.episode);  // the row's probes: the stack's
+    if (pyramid) {
+      add_timing(r, run.episode);
+    } else {
+      fill_common(r, run.episode);  // the row's probes: the stack's
+    }
     const std::string prefix = pyramid ? "pyramid_" : "stack_";
     put(r, prefix + "top_sink_m", run.top_sink_m);
     put(r, prefix + "top_drift_m", run.top_drift_m);
@@ -588,9 +590,6 @@ void stack(RunResult& r, const WorldSettings& settings, const ScenarioOptions& o
              ", top sinks " + fmt(1000.0 * run.top_sink_m, 2) + " mm, drifts " +
              fmt(1000.0 * run.top_drift_m, 2) + " mm";
   }
-  r.wall_s = wall;
-  r.steps = steps;
-  r.steps_per_s = wall > 0.0 ? static_cast<double>(steps) / wall : 0.0;
   r.summary = words;
 }
 

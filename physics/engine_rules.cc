@@ -74,6 +74,15 @@ std::string mass_problem(const BodyDesc& body) {
   return "body '" + body.name + "' needs a positive, finite mass and moment of inertia";
 }
 
+ContactMix ground_contact(const BodyDesc& body, const WorldSettings& settings) {
+  return {mix_friction(body.friction, settings.ground_friction),
+          mix_restitution(body.restitution, settings.ground_restitution)};
+}
+
+ContactMix body_contact(const BodyDesc& a, const BodyDesc& b) {
+  return {mix_friction(a.friction, b.friction), mix_restitution(a.restitution, b.restitution)};
+}
+
 namespace {
 
 // The articulation of each body: the lowest body index it is joined to through joints.
@@ -126,10 +135,13 @@ BodyCollisions::BodyCollisions(const RobotDescription& robot)
     const auto p = static_cast<std::size_t>(j.parent), c = static_cast<std::size_t>(j.child);
     collide_[p * bodies_ + c] = collide_[c * bodies_ + p] = 0;
   }
+  mix_.assign(bodies_ * bodies_, ContactMix{});
   for (std::size_t a = 0; a < bodies_; ++a) {
     for (std::size_t b = a + 1; b < bodies_; ++b) {
-      if (collide_[a * bodies_ + b] != 0)
-        pairs_.emplace_back(static_cast<int>(a), static_cast<int>(b));
+      if (collide_[a * bodies_ + b] == 0) continue;
+      pairs_.emplace_back(static_cast<int>(a), static_cast<int>(b));
+      mix_[a * bodies_ + b] = mix_[b * bodies_ + a] =
+          body_contact(robot.bodies[a], robot.bodies[b]);
     }
   }
 }

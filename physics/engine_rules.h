@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "physics/settings.h"
 #include "robots/description.h"
 
 namespace gaitlab {
@@ -52,6 +53,19 @@ std::optional<InsetPolygon> largest_valid_inset(const std::vector<Vec2>& vertice
 // Bullet's body static without a word, and Box2D and ODE assert on it. "" or why not.
 std::string mass_problem(const BodyDesc& body);
 
+// A contact's friction (may be +infinity: each backend turns that into its engine's largest)
+// and restitution, mixed from its two surfaces by mix_friction and mix_restitution
+// (physics/settings.h): what every backend gives its engine, so that the numbers of a robot
+// file mean the same everywhere.
+struct ContactMix {
+  double friction = 0.0;
+  double restitution = 0.0;
+};
+// A body on the world's ground.
+ContactMix ground_contact(const BodyDesc& body, const WorldSettings& settings);
+// Two bodies on each other.
+ContactMix body_contact(const BodyDesc& a, const BodyDesc& b);
+
 // Which bodies collide with each other (every body collides with the ground). Two bodies
 // collide unless (a) they are in the same collision group, (b) a joint joins them directly
 // (parent and child: Box2D's and MuJoCo's own default, since a hinge's two parts overlap at
@@ -73,12 +87,17 @@ class BodyCollisions {
   }
   // Every pair (a, b), a < b, that collides, ordered by a, then b.
   const std::vector<std::pair<int, int>>& pairs() const { return pairs_; }
+  // The body_contact of two bodies that collide, mixed once here (backends ask per step).
+  const ContactMix& mix(int a, int b) const {
+    return mix_[static_cast<std::size_t>(a) * bodies_ + static_cast<std::size_t>(b)];
+  }
 
  private:
   std::size_t bodies_ = 0;
   int group_count_ = 0;
   std::vector<int> groups_;
-  std::vector<char> collide_;  // bodies_ x bodies_, symmetric
+  std::vector<char> collide_;    // bodies_ x bodies_, symmetric
+  std::vector<ContactMix> mix_;  // bodies_ x bodies_, set for the pairs that collide
   std::vector<std::pair<int, int>> pairs_;
 };
 

@@ -119,6 +119,7 @@ class Box2dBackend final : public PhysicsBackend, private b2ContactListener {
   int robot_index(const b2Body* body) const;
 
   const RobotDescription* robot_ = nullptr;
+  std::optional<BodyCollisions> collisions_;  // which bodies collide, and their contacts' mix
   WorldSettings settings_;
   Box2dOptions options_;
   std::unique_ptr<b2World> world_;
@@ -154,7 +155,7 @@ void Box2dBackend::DoReset(const RobotDescription& robot, const WorldSettings& s
   bodies_.assign(n, nullptr);
   forces_.assign(n, b2Vec2(0.0f, 0.0f));
   anchors_.assign(n, AnchorJoints{});  // the old world took its joints with it
-  const BodyCollisions collisions(robot);
+  const BodyCollisions& collisions = collisions_.emplace(robot);
   if (collisions.group_count() > -std::numeric_limits<int16>::min()) {
     throw SimulationError("backend box2d: robot '" + robot.name + "' has " +
                           std::to_string(collisions.group_count()) +
@@ -446,19 +447,12 @@ void Box2dBackend::BeginContact(b2Contact* contact) {
   const int ia = robot_index(contact->GetFixtureA()->GetBody());
   const int ib = robot_index(contact->GetFixtureB()->GetBody());
   if (ia < 0 && ib < 0) return;  // ground and an anchor's slider (cannot happen)
-  double friction = 0.0, restitution = 0.0;
-  if (ia >= 0 && ib >= 0) {
-    const BodyDesc& a = robot_->bodies[static_cast<std::size_t>(ia)];
-    const BodyDesc& b = robot_->bodies[static_cast<std::size_t>(ib)];
-    friction = mix_friction(a.friction, b.friction);
-    restitution = mix_restitution(a.restitution, b.restitution);
-  } else {
-    const BodyDesc& desc = robot_->bodies[static_cast<std::size_t>(ia >= 0 ? ia : ib)];
-    friction = mix_friction(desc.friction, settings_.ground_friction);
-    restitution = mix_restitution(desc.restitution, settings_.ground_restitution);
-  }
-  contact->SetFriction(finite_friction(friction));
-  contact->SetRestitution(static_cast<float>(restitution));
+  const ContactMix mix =
+      ia >= 0 && ib >= 0
+          ? collisions_->mix(ia, ib)
+          : ground_contact(robot_->bodies[static_cast<std::size_t>(ia >= 0 ? ia : ib)], settings_);
+  contact->SetFriction(finite_friction(mix.friction));
+  contact->SetRestitution(static_cast<float>(mix.restitution));
   contact->SetRestitutionThreshold(static_cast<float>(settings_.restitution_threshold));
 }
 

@@ -190,10 +190,10 @@ template <class Base>
 class PlanarSolver final : public Base {
  public:
   template <class... Args>
-  explicit PlanarSolver(const RobotDescription& robot, int hinges, double joint_warmstart,
+  explicit PlanarSolver(const BodyCollisions& collisions, int hinges, double joint_warmstart,
                         Args&&... args)
       : Base(std::forward<Args>(args)...),
-        robot_(robot),
+        collisions_(collisions),
         joint_warmstart_(joint_warmstart),
         impulses_(static_cast<std::size_t>(hinges) * kHingeRows, 0.0) {}
 
@@ -205,11 +205,9 @@ class PlanarSolver final : public Base {
       const int a = m->getBody0()->getUserIndex(), b = m->getBody1()->getUserIndex();
       double friction = 0.0, restitution = 0.0;
       if (a >= 0 && b >= 0) {  // two bodies
-        const BodyDesc& da = robot_.bodies[static_cast<std::size_t>(a)];
-        const BodyDesc& db = robot_.bodies[static_cast<std::size_t>(b)];
-        friction = mix_friction(da.friction, db.friction);
-        if (std::isinf(friction)) friction = kLargeFriction;
-        restitution = mix_restitution(da.restitution, db.restitution);
+        const ContactMix& mix = collisions_.mix(a, b);
+        friction = std::isinf(mix.friction) ? kLargeFriction : mix.friction;
+        restitution = mix.restitution;
       } else {  // a body and the ground: mixed when the body was made
         const btCollisionObject* robot = a >= 0 ? m->getBody0() : m->getBody1();
         friction = robot->getFriction();
@@ -317,7 +315,7 @@ class PlanarSolver final : public Base {
     }
   }
 
-  const RobotDescription& robot_;
+  const BodyCollisions& collisions_;
   double joint_warmstart_;
   std::vector<double> impulses_;  // per hinge and row: the impulse of the last step
 };
@@ -606,16 +604,17 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
   const double warm = options_.joint_warmstarting_factor;
   switch (options_.solver) {
     case BulletSolver::kSequentialImpulse:
-      world.solver =
-          std::make_unique<PlanarSolver<btSequentialImpulseConstraintSolver>>(robot, hinges, warm);
+      world.solver = std::make_unique<PlanarSolver<btSequentialImpulseConstraintSolver>>(
+          *world.collisions, hinges, warm);
       break;
     case BulletSolver::kNNCG:
-      world.solver = std::make_unique<PlanarSolver<btNNCGConstraintSolver>>(robot, hinges, warm);
+      world.solver =
+          std::make_unique<PlanarSolver<btNNCGConstraintSolver>>(*world.collisions, hinges, warm);
       break;
     case BulletSolver::kDantzig:
       world.mlcp = std::make_unique<btDantzigSolver>();
-      world.solver =
-          std::make_unique<PlanarSolver<btMLCPSolver>>(robot, hinges, 0.0, world.mlcp.get());
+      world.solver = std::make_unique<PlanarSolver<btMLCPSolver>>(*world.collisions, hinges, 0.0,
+                                                                  world.mlcp.get());
       break;
   }
   world.world = std::make_unique<btDiscreteDynamicsWorld>(
@@ -694,10 +693,9 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
                                                 btVector3(inertia, inertia, inertia));
     const Vec2 com = to_world(desc.mass.center, {pose.x, pose.y}, pose.angle);
     ci.m_startWorldTransform = planar_transform(com, pose.angle);
-    ci.m_friction = std::isinf(mix_friction(desc.friction, settings.ground_friction))
-                        ? kLargeFriction
-                        : mix_friction(desc.friction, settings.ground_friction);
-    ci.m_restitution = mix_restitution(desc.restitution, settings.ground_restitution);
+    const ContactMix ground = ground_contact(desc, settings);
+    ci.m_friction = std::isinf(ground.friction) ? kLargeFriction : ground.friction;
+    ci.m_restitution = ground.restitution;
     ci.m_linearDamping = 0.0;
     ci.m_angularDamping = 0.0;
     auto body = std::make_unique<btRigidBody>(ci);

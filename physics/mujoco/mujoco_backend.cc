@@ -71,11 +71,13 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <mutex>
 #include <utility>
 #include <vector>
 
+#include "physics/engine_rules.h"
 #include "physics/error.h"
 #include "physics/mujoco/mujoco_model.h"
 #include "physics/mujoco/mujoco_options.h"
@@ -111,12 +113,12 @@ void install_mujoco_handlers() {
   });
 }
 
-// A contact pair whose body bounces: its damping ratio with and without restitution.
+// A contact pair whose body bounces, and its solref while it bounces.
 struct Bounce {
   int pair = 0;
   int body = 0;  // MuJoCo body id
   int geom = 0;  // and its geom
-  double bouncing = 0.0, still = 0.0;
+  std::array<mjtNum, mjNREF> bouncing{};
   int other_body = -1;  // a pair of two bodies: the other's MuJoCo body id (-1: the ground)
   int other_geom = -1;  // and its geom
 };
@@ -154,6 +156,7 @@ class MujocoBackend final : public PhysicsBackend {
   bool touching(int geom_a, int geom_b) const;
   void check_warnings() const;
   double restitution_dampratio(double e);
+  std::array<mjtNum, mjNREF> bouncing_solref(double e);
 
   const RobotDescription* robot_ = nullptr;
   MujocoOptions options_;
@@ -179,6 +182,13 @@ double MujocoBackend::restitution_dampratio(double e) {
   }
   dampratios_.emplace_back(e, dampratio_for_restitution(e));
   return dampratios_.back().second;
+}
+
+// solref's direct form (-stiffness, -damping) of a contact of restitution e while it bounces:
+// natural frequency 1 / restitution_timeconst whatever the damping ratio (header comment).
+std::array<mjtNum, mjNREF> MujocoBackend::bouncing_solref(double e) {
+  const double omega = 1.0 / options_.restitution_timeconst;
+  return {-omega * omega, -2.0 * restitution_dampratio(e) * omega};
 }
 
 void MujocoBackend::DoReset(const RobotDescription& robot, const WorldSettings& settings,
@@ -223,18 +233,17 @@ void MujocoBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
 void MujocoBackend::add_bounces(const RobotDescription& robot, const WorldSettings& settings) {
   bounces_.clear();
   for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
-    const double e = mix_restitution(robot.bodies[b].restitution, settings.ground_restitution);
+    const double e = ground_contact(robot.bodies[b], settings).restitution;
     if (e <= 0.0 || layout_.pair_of_body[b] < 0) continue;
-    bounces_.push_back({layout_.pair_of_body[b], layout_.body_id[b], layout_.geom_of_body[b],
-                        restitution_dampratio(e), options_.contact_dampratio});
+    bounces_.push_back(
+        {layout_.pair_of_body[b], layout_.body_id[b], layout_.geom_of_body[b], bouncing_solref(e)});
   }
   for (const MujocoLayout::BodyPair& p : layout_.body_pairs) {
     const auto a = static_cast<std::size_t>(p.body_a), b = static_cast<std::size_t>(p.body_b);
-    const double e = mix_restitution(robot.bodies[a].restitution, robot.bodies[b].restitution);
+    const double e = body_contact(robot.bodies[a], robot.bodies[b]).restitution;
     if (e <= 0.0) continue;
-    bounces_.push_back({p.pair, layout_.body_id[a], layout_.geom_of_body[a],
-                        restitution_dampratio(e), options_.contact_dampratio, layout_.body_id[b],
-                        layout_.geom_of_body[b]});
+    bounces_.push_back({p.pair, layout_.body_id[a], layout_.geom_of_body[a], bouncing_solref(e),
+                        layout_.body_id[b], layout_.geom_of_body[b]});
   }
 }
 
@@ -266,16 +275,9 @@ void MujocoBackend::choose_bounces() {
       continue;
     }
     mjtNum* solref = m_->pair_solref + mjNREF * b.pair;
-    if (bounces(b)) {
-      // The direct form (-stiffness, -damping): natural frequency 1 / restitution_timeconst
-      // whatever the damping ratio (see the header comment).
-      const double omega = 1.0 / options_.restitution_timeconst;
-      solref[0] = -omega * omega;
-      solref[1] = -2.0 * b.bouncing * omega;
-    } else {
-      solref[0] = options_.contact_timeconst;
-      solref[1] = b.still;
-    }
+    const bool bouncing = bounces(b);
+    solref[0] = bouncing ? b.bouncing[0] : options_.contact_timeconst;
+    solref[1] = bouncing ? b.bouncing[1] : options_.contact_dampratio;
   }
   for (int i = 0; i < d.ncon; ++i) {
     geom_touches_[static_cast<std::size_t>(d.contact[i].geom1)] = 0;

@@ -315,26 +315,27 @@ std::string mujoco_xml(const RobotDescription& robot, const WorldSettings& setti
   x << "</worldbody>\n<contact>\n";
   // Only robot-ground contacts (the robot's own parts never collide), each pair with the mixed
   // friction; solref is the restitution-free one, a bouncing contact's is set while stepping.
-  for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
-    const BodyDesc& bd = robot.bodies[b];
-    if (bd.fixed) continue;
-    double mu = mix_friction(bd.friction, settings.ground_friction);
-    if (std::isinf(mu)) mu = kLargeFriction;
-    x << "<pair geom1=\"g" << b << "\" geom2=\"ground\" condim=\"3\" friction=\"" << num(mu) << " "
-      << num(mu) << " 0 0 0\" solref=\"" << num(o.contact_timeconst) << " "
-      << num(o.contact_dampratio) << "\" solimp=\"" << solimp << "\"/>\n";
-  }
-  // Between bodies that collide (a robot's parts never do), with the two bodies' mix.
-  for (const auto& [a, b] : collisions.pairs()) {
-    const BodyDesc& da = robot.bodies[static_cast<std::size_t>(a)];
-    const BodyDesc& db = robot.bodies[static_cast<std::size_t>(b)];
-    double mu = mix_friction(da.friction, db.friction);
-    if (std::isinf(mu)) mu = kLargeFriction;
-    x << "<pair name=\"p" << a << "_" << b << "\" geom1=\"g" << a << "\" geom2=\"g" << b
-      << "\" condim=\"3\" friction=\"" << num(mu) << " " << num(mu) << " 0 0 0\" solref=\""
+  // The pair of body a's geom with the ground (b < 0) or, named "pA_B", with body b's.
+  const auto pair = [&](int a, int b, const ContactMix& mix) {
+    const double mu = std::isinf(mix.friction) ? kLargeFriction : mix.friction;
+    x << "<pair ";
+    if (b >= 0) x << "name=\"p" << a << "_" << b << "\" ";
+    x << "geom1=\"g" << a << "\" geom2=\"";
+    if (b >= 0) {
+      x << "g" << b;
+    } else {
+      x << "ground";
+    }
+    x << "\" condim=\"3\" friction=\"" << num(mu) << " " << num(mu) << " 0 0 0\" solref=\""
       << num(o.contact_timeconst) << " " << num(o.contact_dampratio) << "\" solimp=\"" << solimp
       << "\"/>\n";
+  };
+  for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
+    if (!robot.bodies[b].fixed)
+      pair(static_cast<int>(b), -1, ground_contact(robot.bodies[b], settings));
   }
+  // Between bodies that collide (a robot's parts never do), with the two bodies' mix.
+  for (const auto& [a, b] : collisions.pairs()) pair(a, b, collisions.mix(a, b));
   x << "</contact>\n<tendon>\n";
   for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
     if (!is_foot(robot.bodies[b])) continue;

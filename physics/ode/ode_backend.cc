@@ -239,22 +239,21 @@ double normal_force(const ContactRec& c) {
   return std::max(0.0, f[0] * c.normal[0] + f[1] * c.normal[1] + f[2] * c.normal[2]);
 }
 
-// ODE's contact surface for a contact of mixed friction and restitution (mix_friction,
-// mix_restitution of the two surfaces).
-dSurfaceParameters surface_of(double friction, double restitution, const OdeOptions& options,
+// ODE's contact surface for a contact's mixed friction and restitution (physics/engine_rules.h).
+dSurfaceParameters surface_of(const ContactMix& mix, const OdeOptions& options,
                               double restitution_threshold) {
   dSurfaceParameters surface{};
   surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM | dContactFDir1;
-  surface.mu = ode_real(friction);
+  surface.mu = ode_real(mix.friction);
   // Not tuned on a test scene (ODE's usual ERP 0.2, CFM 1e-5); checked on
   // tests/physics/conformance_test.cc::BoxAtRest and held out on BoxAtRestHeldOut,
   // RestitutionHeldOut and DroppedBoxSettlesHeldOut, where a heavy ball's rebound falls 25%
   // short and a cube dropped 1 m bounces 16 mm (physics/ode/conformance.toml: shortfalls).
   surface.soft_erp = options.contact_erp;
   surface.soft_cfm = options.contact_cfm;
-  if (restitution > 0.0) {
+  if (mix.restitution > 0.0) {
     surface.mode |= dContactBounce;
-    surface.bounce = restitution;
+    surface.bounce = mix.restitution;
     surface.bounce_vel = restitution_threshold;
   }
   return surface;
@@ -427,7 +426,6 @@ class OdeBackend final : public PhysicsBackend {
   std::unique_ptr<BodyCollisions> collisions_;
   OdeOptions options_;
   double restitution_threshold_ = 0.0;
-  const RobotDescription* robot_ = nullptr;
   std::array<dContact, kMaxContactsPerGeom> scratch_{};
   bool quickstep_ = false;
   unsigned long seed_ = kEpisodeSeed;  // this world's quickstep seed
@@ -456,7 +454,6 @@ void OdeBackend::DoReset(const RobotDescription& robot, const WorldSettings& set
   dWorldSetGravity(w->world, settings.gravity.x, settings.gravity.y, 0);
   options_ = engine_options(ode_option_schema(), settings);
   const OdeOptions& options = options_;
-  robot_ = &robot;
   restitution_threshold_ = settings.restitution_threshold;
   collisions_ = std::make_unique<BodyCollisions>(robot);
   dWorldSetContactSurfaceLayer(w->world, options.surface_layer);
@@ -478,9 +475,8 @@ void OdeBackend::DoReset(const RobotDescription& robot, const WorldSettings& set
   for (std::size_t i = 0; i < n; ++i) {
     const BodyDesc& desc = robot.bodies[i];
     BodyRec& rec = bodies_[i];
-    rec.surface = surface_of(mix_friction(desc.friction, settings.ground_friction),
-                             mix_restitution(desc.restitution, settings.ground_restitution),
-                             options, settings.restitution_threshold);
+    rec.surface =
+        surface_of(ground_contact(desc, settings), options, settings.restitution_threshold);
     build_body(desc, rec, static_cast<int>(i), settings.slab_depth);
     if (rec.body != nullptr) ++moving;
   }
@@ -616,11 +612,7 @@ void OdeBackend::collide(dGeomID robot_geom) {
 void OdeBackend::collide_bodies(dGeomID o1, dGeomID o2) {
   const int a = body_of_geom(o1), b = body_of_geom(o2);
   if (!collisions_->collide(a, b)) return;
-  const BodyDesc& da = robot_->bodies[static_cast<std::size_t>(a)];
-  const BodyDesc& db = robot_->bodies[static_cast<std::size_t>(b)];
-  dSurfaceParameters surface =
-      surface_of(mix_friction(da.friction, db.friction),
-                 mix_restitution(da.restitution, db.restitution), options_, restitution_threshold_);
+  dSurfaceParameters surface = surface_of(collisions_->mix(a, b), options_, restitution_threshold_);
   // No friction row along z (mu2 = 0: ODE then makes none): both bodies' Plane2D rows already
   // hold z, and the redundant row made dWorldStep's LCP singular in a stack (three boxes built
   // touching: "LCP internal error, s <= 0" and the stack blown metres apart).

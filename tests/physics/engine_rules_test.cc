@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -71,9 +73,9 @@ TEST(BodyCollisions, AnExplicitGroupIsSharedAndApartFromTheDefaults) {
 // with its grandparent.
 TEST(BodyCollisions, BodiesJoinedDirectlyNeverCollide) {
   RobotDescription r = scenes::chain_scene(3, 1.0);
-  r.bodies[0].collision_group = "a";
-  r.bodies[1].collision_group = "b";
-  r.bodies[2].collision_group = "c";
+  r.bodies[0].collision_group = "first";
+  r.bodies[1].collision_group = "second";
+  r.bodies[2].collision_group = "third";
   EXPECT_EQ(BodyCollisions(r).pairs(), (Pairs{{0, 2}}));
 }
 
@@ -82,6 +84,27 @@ TEST(BodyCollisions, TwoFixedBodiesNeverCollide) {
   r.bodies[0].fixed = true;
   r.bodies[1].fixed = true;
   EXPECT_EQ(BodyCollisions(r).pairs(), (Pairs{{0, 2}, {1, 2}}));
+}
+
+// The friction and restitution of a contact: sqrt(a b) and the larger, between two bodies as
+// with the ground, kept by BodyCollisions for every pair that collides, both ways round.
+TEST(ContactMix, TheSameRulesBetweenBodiesAsOnTheGround) {
+  RobotDescription r = boxes(2);
+  r.bodies[0].friction = 0.5;
+  r.bodies[0].restitution = 0.2;
+  r.bodies[1].friction = 2.0;
+  r.bodies[1].restitution = 0.6;
+  const BodyCollisions c(r);
+  EXPECT_DOUBLE_EQ(c.mix(0, 1).friction, 1.0);
+  EXPECT_DOUBLE_EQ(c.mix(0, 1).restitution, 0.6);
+  EXPECT_DOUBLE_EQ(c.mix(1, 0).friction, 1.0);
+  WorldSettings ground;
+  ground.ground_friction = 0.5;
+  ground.ground_restitution = 0.4;
+  EXPECT_DOUBLE_EQ(ground_contact(r.bodies[0], ground).friction, 0.5);
+  EXPECT_DOUBLE_EQ(ground_contact(r.bodies[0], ground).restitution, 0.4);
+  r.bodies[1].friction = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(std::isinf(body_contact(r.bodies[0], r.bodies[1]).friction));
 }
 
 }  // namespace
