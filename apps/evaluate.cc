@@ -9,6 +9,7 @@
 // The episode starts from the config's [episode] stride pose (control/start_pose.h) when it
 // has one; --stride overrides it (0 = the description's pose). --anchoring, when given,
 // overrides the world's foot anchoring; the episode has no noise.
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -19,6 +20,7 @@
 #include "evolution/config.h"
 #include "evolution/fitness.h"
 #include "evolution/score.h"
+#include "physics/error.h"
 #include "physics/registry.h"
 #include "robots/loader.h"
 
@@ -117,6 +119,17 @@ void run(const Options& o) {
     std::cout << out.dump(2) << "\n";
   } else {
     print_table(rows, robot, terms, episode.stride);
+  }
+  // A score of an episode the engine could not simulate (a blow-up, a non-finite state) is no
+  // score: the rows are printed, and the program fails with the first one's error.
+  const auto failed =
+      std::find_if(rows.begin(), rows.end(), [](const Row& r) { return r.score.failed; });
+  if (failed != rows.end()) {
+    const auto count =
+        std::count_if(rows.begin(), rows.end(), [](const Row& r) { return r.score.failed; });
+    throw SimulationError("the episode failed on " + std::to_string(count) + " of " +
+                          std::to_string(rows.size()) +
+                          " engines; the first: " + failed->score.error);
   }
 }
 

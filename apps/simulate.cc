@@ -78,6 +78,15 @@ class TrajectoryWriter final : public EpisodeObserver {
   std::ostringstream text_;
 };
 
+// What the engine said about itself in the episode (physics/engine_messages.h): how many
+// messages, and the first.
+nlohmann::ordered_json engine_messages_json(const Simulation& sim) {
+  const EngineMessages& m = sim.backend().engine_messages();
+  nlohmann::ordered_json out{{"count", m.count}};
+  if (m.count > 0) out["first"] = m.first;
+  return out;
+}
+
 void print_json(const Options& o, const RobotDescription& robot, const Simulation& sim, long steps,
                 double wall_s) {
   nlohmann::ordered_json bodies = nlohmann::ordered_json::array();
@@ -118,7 +127,8 @@ void print_json(const Options& o, const RobotDescription& robot, const Simulatio
                                    {"wall_s", wall_s},
                                    {"bodies", bodies},
                                    {"contacts", contacts},
-                                   {"body_contacts", body_contacts}};
+                                   {"body_contacts", body_contacts},
+                                   {"engine_messages", engine_messages_json(sim)}};
   std::cout << out.dump(2) << "\n";
 }
 
@@ -139,6 +149,9 @@ void print_table(const Options& o, const RobotDescription& robot, const Simulati
               << s.angle << std::setw(9) << s.vx << std::setw(9) << s.vy << std::setw(9) << s.omega
               << "\n";
   }
+  const EngineMessages& m = sim.backend().engine_messages();
+  if (m.count > 0)
+    std::cout << "engine messages: " << m.count << ", the first: " << m.first << "\n";
 }
 
 void run(const Options& o) {

@@ -266,7 +266,8 @@ struct Episode {
   long steps = 0;
   double seconds = 0.0;
   double wall_s = 0.0;
-  std::string error;  // the SimulationError's message, if the physics blew up
+  std::string error;        // the SimulationError's message, if the physics blew up
+  int engine_messages = 0;  // what the engine said about itself (physics/engine_messages.h)
 };
 
 template <class Drive, class Observe>
@@ -296,6 +297,7 @@ Episode run_episode(std::string_view backend, const RobotDescription& robot,
     e.error = err.what();
   }
   e.wall_s = seconds_since(start);
+  e.engine_messages = sim.backend().engine_messages().count;
   e.seconds = sim.state().time;
   e.steps *= settings.substeps;
   e.probes = probes.metrics();
@@ -308,6 +310,7 @@ void fill_common(RunResult& r, const Episode& e) {
   r.wall_s = e.wall_s;
   r.steps_per_s = e.wall_s > 0.0 ? static_cast<double>(e.steps) / e.wall_s : 0.0;
   put_probes(r, e.probes);
+  put(r, "engine_messages", e.engine_messages);
   r.trace = e.trace;
 }
 

@@ -57,6 +57,11 @@ void PhysicsBackend::reset(const RobotDescription& robot, const WorldSettings& s
   body_count_ = static_cast<int>(robot.bodies.size());
   joint_count_ = static_cast<int>(robot.joints.size());
   time_ = 0.0;
+  messages_.count = 0;
+  messages_.first.clear();
+  external_force_.assign(robot.bodies.size(), Vec2{});
+  external_forces_ = 0;
+  EngineMessageScope messages(messages_);
   DoReset(robot, settings, initial);
   built_ = true;
 }
@@ -84,6 +89,7 @@ void PhysicsBackend::step(std::span<const double> torques, double dt) {
                             std::to_string(torques[j]) + " at t = " + std::to_string(time_) + " s");
     }
   }
+  EngineMessageScope messages(messages_);
   DoStep(torques, dt);
   time_ += dt;
 }
@@ -110,6 +116,9 @@ void PhysicsBackend::set_external_force(int body, Vec2 force) {
     throw SimulationError(where(name(), "set_external_force: body '") + robot_->bodies[body].name +
                           "' gets a non-finite force");
   }
+  const bool was = external_force_[body] != Vec2{}, is = force != Vec2{};
+  external_forces_ += static_cast<int>(is) - static_cast<int>(was);
+  external_force_[body] = force;
   DoSetExternalForce(body, force);
 }
 
@@ -127,6 +136,7 @@ void PhysicsBackend::add_anchor(int body, Vec2 ground_point) {
                           "' is fixed");
   }
   remove_anchor(body);
+  EngineMessageScope messages(messages_);
   DoAddAnchor(body, ground_point);
   anchor_bodies_.push_back(body);
   anchor_points_.push_back(ground_point);
@@ -140,6 +150,7 @@ void PhysicsBackend::remove_anchor(int body) {
   }
   const auto it = std::find(anchor_bodies_.begin(), anchor_bodies_.end(), body);
   if (it == anchor_bodies_.end()) return;
+  EngineMessageScope messages(messages_);
   DoRemoveAnchor(body);
   const auto i = it - anchor_bodies_.begin();
   anchor_bodies_.erase(it);

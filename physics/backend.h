@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "physics/engine_messages.h"
 #include "physics/settings.h"
 #include "physics/state.h"
 #include "robots/description.h"
@@ -72,6 +73,11 @@ class PhysicsBackend {
   // too).
   void read_anchors(State& out) const;
 
+  // What the engine said about itself since reset() (physics/engine_messages.h).
+  const EngineMessages& engine_messages() const { return messages_; }
+  // Whether any body has a non-zero external force (set_external_force): a driven scene.
+  bool has_external_forces() const { return external_forces_ > 0; }
+
   int body_count() const { return body_count_; }
   int joint_count() const { return joint_count_; }
   double time() const { return time_; }
@@ -105,6 +111,9 @@ class PhysicsBackend {
   int joint_count_ = 0;
   double time_ = 0.0;
   bool built_ = false;
+  EngineMessages messages_;
+  std::vector<Vec2> external_force_;  // per body, to count the non-zero ones
+  int external_forces_ = 0;
   std::vector<int> anchor_bodies_;      // bodies with an anchor, in the order they got it
   std::vector<Vec2> anchor_points_;     // their ground points
   std::vector<double> anchor_made_at_;  // time_ when each was made: no force before a step

@@ -169,4 +169,20 @@ Vec2 child_anchor(const JointDesc& joint, const State& state) {
   return to_world(joint.local_anchor_child, position(c), c.angle);
 }
 
+double mechanical_energy(const RobotDescription& robot, const WorldSettings& settings,
+                         const State& state) {
+  double e = 0.0;
+  for (std::size_t i = 0; i < robot.bodies.size(); ++i) {
+    const BodyDesc& b = robot.bodies[i];
+    if (b.fixed) continue;
+    const BodyState& s = state.bodies[i];
+    const Vec2 c = center_of_mass(b, s);
+    const Vec2 v = center_of_mass_velocity(b, s);
+    const double m = b.mass.mass;
+    e += 0.5 * m * (v.x * v.x + v.y * v.y) + 0.5 * b.mass.inertia * s.omega * s.omega;
+    e -= m * (settings.gravity.x * c.x + settings.gravity.y * (c.y - settings.ground_height));
+  }
+  return e;
+}
+
 }  // namespace gaitlab

@@ -22,18 +22,7 @@ ArtefactProbes::ArtefactProbes(const RobotDescription& robot, const WorldSetting
 }
 
 double ArtefactProbes::energy(const State& state) const {
-  double e = 0.0;
-  for (std::size_t i = 0; i < robot_.bodies.size(); ++i) {
-    const BodyDesc& b = robot_.bodies[i];
-    if (b.fixed) continue;
-    const BodyState& s = state.bodies[i];
-    const Vec2 c = center_of_mass(b, s);
-    const Vec2 v = center_of_mass_velocity(b, s);
-    const double m = b.mass.mass;
-    e += 0.5 * m * (v.x * v.x + v.y * v.y) + 0.5 * b.mass.inertia * s.omega * s.omega;
-    e -= m * (settings_.gravity.x * c.x + settings_.gravity.y * (c.y - settings_.ground_height));
-  }
-  return e;
+  return mechanical_energy(robot_, settings_, state);
 }
 
 namespace {

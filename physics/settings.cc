@@ -85,6 +85,19 @@ Schema<WorldSettings> make_world_schema() {
   s.field(
       max_force, [](const W& w) { return Value{w.anchoring.max_force}; },
       [](W& w, const Value& v) { w.anchoring.max_force = std::get<double>(v.v); });
+  const Range bound = Range::positive().with_infinity();
+  s.real(
+      "explosion_speed", [](W& w) -> double& { return w.explosion.speed; }, bound,
+      "m/s: a body moving faster has blown up, and the episode ends (inf: no bound)");
+  s.real(
+      "explosion_angular_speed", [](W& w) -> double& { return w.explosion.angular_speed; }, bound,
+      "rad/s: a body turning faster has blown up, and the episode ends (inf: no bound)");
+  s.real(
+      "explosion_distance", [](W& w) -> double& { return w.explosion.distance; }, bound,
+      "m: a body farther from the origin has blown up, and the episode ends (inf: no bound)");
+  s.real(
+      "explosion_energy_gain", [](W& w) -> double& { return w.explosion.energy_gain; }, bound,
+      "J/kg: a passive scene whose energy rises more has blown up, and the episode ends");
   s.rule({"anchor_release_distance", "anchor_capture_distance"}, [](const W& w) {
     return w.anchoring.release_distance > w.anchoring.capture_distance
                ? std::string()

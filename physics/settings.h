@@ -34,6 +34,22 @@ struct AnchoringSettings {
   double max_force = std::numeric_limits<double>::infinity();  // N, horizontal
 };
 
+// Bounds past which an episode has blown up rather than moved. No real motion reaches them (a
+// body that falls 10 km lands at 443 m/s; a humanoid's fastest segment moves at about 10 m/s),
+// and an engine past them returns numbers that mean nothing (a Bullet world at 9e8 m/s, a box
+// started 5 m under the ground and thrown 953 m up). Passing one ends the episode with a
+// SimulationError naming the body and the time (Simulation::step); inf turns a bound off.
+struct ExplosionLimits {
+  double speed = 1000.0;         // m/s, of a body's centre of mass
+  double angular_speed = 1.0e5;  // rad/s, of a body
+  double distance = 1.0e5;       // m, of a body's centre of mass from the world's origin
+  // J/kg of the moving bodies' mass: in a passive scene (no spring stiffness, extra torque or
+  // external force), how far the mechanical energy may rise above its value when the scene
+  // became passive. Such a scene can only lose energy, but for what contacts add pushing a
+  // sunk body out: 100 J/kg is a rise of 10 m.
+  double energy_gain = 100.0;
+};
+
 // Options of the engines, each "ENGINE.KEY" once, checked against that engine's option schema
 // when set (apply_world_settings), sorted by key. An engine reads its own when it builds a
 // world (engine_options() below); options of other engines are carried along and ignored.
@@ -68,6 +84,7 @@ struct WorldSettings {
   double spring_damping = 1.0;  // N m s/rad, the joint springs' damping c in k(r-a) - c w
   double slab_depth = 0.2;      // m, depth of the 3D shapes in 3D engines
   AnchoringSettings anchoring;
+  ExplosionLimits explosion;
   EngineOptions engine;
 
   double physics_dt() const { return control_dt / substeps; }

@@ -6,6 +6,8 @@
 #include <string>
 
 #include "physics/error.h"
+#include "physics/geometry.h"
+#include "util/format.h"
 
 namespace gaitlab {
 
@@ -38,6 +40,9 @@ void Simulation::reset(const RobotDescription& robot, const WorldSettings& setti
   joints_.assign(joints, JointState{});
   torques_.assign(joints, 0.0);
   energy_ = 0.0;
+  moving_mass_ = 0.0;
+  for (const BodyDesc& b : robot.bodies) moving_mass_ += b.fixed ? 0.0 : b.mass.mass;
+  passive_energy_.reset();
   backend_->read_state(state_);
   update_anchors();
 }
@@ -76,11 +81,76 @@ void Simulation::substep(double dt) {
 void Simulation::step() {
   if (robot_ == nullptr) throw SimulationError("simulation: step before reset");
   const double dt = settings_.physics_dt();
+  if (!passive()) {
+    passive_energy_.reset();
+  } else if (!passive_energy_) {
+    passive_energy_ = mechanical_energy(*robot_, settings_, state_);
+  }
   energy_ = 0.0;
   for (int i = 0; i < settings_.substeps; ++i) substep(dt);
   backend_->read_state(state_);
   check_finite();
+  check_explosion();
   update_anchors();
+}
+
+bool Simulation::passive() const {
+  for (const SpringCommand& s : springs_) {
+    if (s.stiffness != 0.0) return false;
+  }
+  for (double t : extra_torques_) {
+    if (t != 0.0) return false;
+  }
+  return !backend_->has_external_forces();
+}
+
+void Simulation::check_explosion() const {
+  const ExplosionLimits& limit = settings_.explosion;
+  for (std::size_t b = 0; b < state_.bodies.size(); ++b) {
+    const BodyDesc& body = robot_->bodies[b];
+    if (body.fixed) continue;
+    const BodyState& s = state_.bodies[b];
+    const Vec2 c = center_of_mass(body, s), v = center_of_mass_velocity(body, s);
+    // Squares first: the per-step path takes no square root unless a bound is passed.
+    if (v.x * v.x + v.y * v.y > limit.speed * limit.speed) {
+      blown_up(b, "moves at " + format_double(std::hypot(v.x, v.y)) +
+                      " m/s, beyond explosion_speed (" + format_double(limit.speed) + " m/s)");
+    }
+    if (std::abs(s.omega) > limit.angular_speed) {
+      blown_up(b, "turns at " + format_double(std::abs(s.omega)) +
+                      " rad/s, beyond explosion_angular_speed (" +
+                      format_double(limit.angular_speed) + " rad/s)");
+    }
+    if (c.x * c.x + c.y * c.y > limit.distance * limit.distance) {
+      blown_up(b, "is " + format_double(std::hypot(c.x, c.y)) +
+                      " m from the origin, beyond explosion_distance (" +
+                      format_double(limit.distance) + " m)");
+    }
+  }
+  if (!passive_energy_) return;
+  const double gain = mechanical_energy(*robot_, settings_, state_) - *passive_energy_;
+  if (!(gain > limit.energy_gain * moving_mass_)) return;
+  // The body with the most kinetic energy is the one the engine threw.
+  std::size_t fastest = 0;
+  double most = -1.0;
+  for (std::size_t b = 0; b < state_.bodies.size(); ++b) {
+    const BodyDesc& body = robot_->bodies[b];
+    if (body.fixed) continue;
+    const Vec2 v = center_of_mass_velocity(body, state_.bodies[b]);
+    const double kinetic = body.mass.mass * (v.x * v.x + v.y * v.y) +
+                           body.mass.inertia * state_.bodies[b].omega * state_.bodies[b].omega;
+    if (kinetic > most) most = kinetic, fastest = b;
+  }
+  blown_up(fastest, "moves in a passive scene whose energy rose by " +
+                        format_double(gain / moving_mass_) +
+                        " J/kg, beyond explosion_energy_gain (" + format_double(limit.energy_gain) +
+                        " J/kg)");
+}
+
+void Simulation::blown_up(std::size_t body, const std::string& why) const {
+  throw SimulationError("backend " + std::string(backend_->name()) + ": body '" +
+                        robot_->bodies[body].name + "' " + why +
+                        " at t = " + format_double(state_.time) + " s: the simulation blew up");
 }
 
 void Simulation::check_finite() const {

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "physics/backend.h"
@@ -35,7 +36,9 @@ class Simulation {
   std::span<double> extra_torques() { return extra_torques_; }
 
   // Advances one control step (settings.substeps physics substeps), then reads the State and
-  // checks it: a non-finite value throws SimulationError naming backend, body and time.
+  // checks it: a non-finite value, or a body past settings.explosion's bounds (too fast, too
+  // far, or a passive scene gaining energy), throws SimulationError naming backend, body and
+  // time.
   // With settings.anchoring.enabled, FootAnchoring then decides from that State which feet to
   // anchor or release, the backend makes and removes its joints (between steps, never inside
   // one), and State::anchors lists the anchors in force for the next control step. reset()
@@ -57,6 +60,9 @@ class Simulation {
  private:
   void substep(double dt);
   void check_finite() const;
+  void check_explosion() const;
+  bool passive() const;
+  [[noreturn]] void blown_up(std::size_t body, const std::string& why) const;
   void update_anchors();
 
   std::unique_ptr<PhysicsBackend> backend_;
@@ -68,6 +74,9 @@ class Simulation {
   std::vector<double> torques_;     // scratch, reused every substep
   State state_;
   double energy_ = 0.0;
+  double moving_mass_ = 0.0;  // kg, of the bodies that are not fixed
+  // The mechanical energy when the scene last became passive; empty while it is driven.
+  std::optional<double> passive_energy_;
   std::optional<FootAnchoring> anchoring_;  // when settings.anchoring.enabled
 };
 

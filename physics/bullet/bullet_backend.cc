@@ -102,6 +102,7 @@
 #include <vector>
 
 #include "physics/bullet/bullet_options.h"
+#include "physics/engine_messages.h"
 #include "physics/engine_rules.h"
 #include "physics/error.h"
 
@@ -393,6 +394,22 @@ class AnchorConstraint final : public btGeneric6DofSpring2Constraint {
   btJointFeedback feedback_;
 };
 
+// Bullet's warnings (btIDebugDraw::reportErrorWarning: "Overflow in AABB, object removed from
+// simulation", once per process) reach the episode's engine messages instead of nobody: Bullet
+// reports them only to a world's debug drawer, and this one draws nothing. (The bodies here are
+// DISABLE_DEACTIVATION, which Bullet does not take out of the simulation after all: such a body
+// flies on, and the blow-up bounds of Simulation::step end the episode.)
+class WarningDrawer final : public btIDebugDraw {
+ public:
+  void reportErrorWarning(const char* text) override { report_engine_message("Bullet", text); }
+  void drawLine(const btVector3&, const btVector3&, const btVector3&) override {}
+  void drawContactPoint(const btVector3&, const btVector3&, btScalar, int,
+                        const btVector3&) override {}
+  void draw3dText(const btVector3&, const char*) override {}
+  void setDebugMode(int) override {}
+  int getDebugMode() const override { return DBG_NoDebug; }
+};
+
 // One episode's engine objects. Members are declared in construction order; the destructor
 // takes the bodies and constraints out of the world before anything is freed.
 struct World {
@@ -404,6 +421,7 @@ struct World {
   std::unique_ptr<btDantzigSolver> mlcp;  // used by the btMLCPSolver, outlives it
   std::unique_ptr<btConstraintSolver> solver;
   std::unique_ptr<btDiscreteDynamicsWorld> world;
+  WarningDrawer warnings;
   std::unique_ptr<btTriangleMesh> terrain_mesh;  // the terrain's triangles, outlive its shape
   std::vector<std::unique_ptr<btCollisionShape>> shapes;  // children before compounds
   std::unique_ptr<btRigidBody> ground;
@@ -620,6 +638,7 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
   world.world = std::make_unique<btDiscreteDynamicsWorld>(
       world.dispatcher.get(), world.broadphase.get(), world.solver.get(), world.config.get());
   btDiscreteDynamicsWorld& dw = *world.world;
+  dw.setDebugDrawer(&world.warnings);
   dw.setGravity(bt(settings.gravity));
 
   btContactSolverInfo& info = dw.getSolverInfo();

@@ -77,6 +77,7 @@
 #include <utility>
 #include <vector>
 
+#include "physics/engine_messages.h"
 #include "physics/engine_rules.h"
 #include "physics/error.h"
 #include "physics/mujoco/mujoco_model.h"
@@ -98,7 +99,8 @@ const char* warning_name(int i) {
   return names[i];
 }
 
-// MuJoCo prints each warning to stdout (mju_user_warning); gaitlab reads d->warning instead.
+// MuJoCo prints each warning to stdout and to MUJOCO_LOG.TXT by default; gaitlab counts its text
+// in the episode's engine messages (mju_user_warning) and ends the episode from d->warning.
 // Its errors (mju_error: an arena or stack that is too small, an internal inconsistency) print
 // and exit the process by default; gaitlab's handler throws instead, so that the caller gets a
 // SimulationError like any other engine failure (MuJoCo documents that the handler must not
@@ -106,7 +108,7 @@ const char* warning_name(int i) {
 void install_mujoco_handlers() {
   static std::once_flag once;
   std::call_once(once, [] {
-    mju_user_warning = [](const char*) {};
+    mju_user_warning = [](const char* text) { report_engine_message("MuJoCo", text); };
     mju_user_error = [](const char* message) {
       throw SimulationError(std::string("backend mujoco: MuJoCo error: ") + message);
     };

@@ -90,7 +90,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdarg>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -98,6 +100,7 @@
 #include <string>
 #include <vector>
 
+#include "physics/engine_messages.h"
 #include "physics/engine_rules.h"
 #include "physics/error.h"
 #include "physics/ode/ode_options.h"
@@ -116,11 +119,40 @@ constexpr double kAnchorErp = 0.2;
 // The anchor's contact normal row acts only on a pin moving down faster than this (m/s).
 constexpr double kInertNormalVelocity = 1.0e6;
 
-// dInitODE2 once per process; ODE's per-thread data once per thread (released by ODE itself
-// when the thread ends, since dInitFlagManualThreadCleanup is not given).
+// ODE's message as text (its handlers get printf arguments).
+std::string format_ode_message(const char* format, va_list args) {
+  std::array<char, 512> text{};
+  std::vsnprintf(text.data(), text.size(), format, args);
+  return text.data();
+}
+
+// ODE's handlers, process-wide (ODE has no others). dMessage (warnings: "LCP internal error",
+// a joint attached twice) is counted in the episode's engine messages instead of going to
+// stderr; dError and dDebug (a user error, an internal assertion) abort the process once their
+// handler returns, so these throw: the episode ends with a SimulationError and its world,
+// which the exception left half-stepped, is thrown away by the next reset.
+void install_ode_handlers() {
+  dSetMessageHandler([](int number, const char* format, va_list args) {
+    report_engine_message(
+        "ODE", "message " + std::to_string(number) + ": " + format_ode_message(format, args));
+  });
+  dSetErrorHandler([](int number, const char* format, va_list args) {
+    throw SimulationError(one_line_message("backend ode: ODE error " + std::to_string(number),
+                                           format_ode_message(format, args)));
+  });
+  dSetDebugHandler([](int number, const char* format, va_list args) {
+    throw SimulationError(
+        one_line_message("backend ode: ODE internal error " + std::to_string(number),
+                         format_ode_message(format, args)));
+  });
+}
+
+// dInitODE2 and the handlers once per process; ODE's per-thread data once per thread (released
+// by ODE itself when the thread ends, since dInitFlagManualThreadCleanup is not given).
 void ensure_ode_thread() {
   static std::once_flag init;
   std::call_once(init, [] {
+    install_ode_handlers();
     if (dInitODE2(0) == 0) throw SimulationError("backend ode: dInitODE2 failed");
   });
   thread_local bool allocated = false;
@@ -292,8 +324,19 @@ void build_terrain_ground(OdeWorld& w, const WorldSettings& settings) {
   dGeomSetPosition(w.ground, x_lo + 0.5 * width, settings.ground_height, 0.0);
 }
 
+// Where a shape's geom has its origin, in the body's frame: the body origin, except for a
+// polygon, whose geom is centred on its vertices' mean. Why: ODE's dxConvex wants the origin
+// inside the prism (each face's plane with the origin behind it), and says otherwise on stdout
+// ("Plane 2 does not contain the origin"), while a body's origin may lie outside its polygon.
+Vec2 geom_origin(const Shape& shape) {
+  if (shape.kind != ShapeKind::kPolygon) return {};
+  Vec2 sum;
+  for (const Vec2& v : shape.vertices) sum = sum + v;
+  return (1.0 / static_cast<double>(shape.vertices.size())) * sum;
+}
+
 // The geom of a 2D shape extruded by `depth` (see the header comment), in `space`, centred on
-// the geom's own origin; a polygon's vertex data is kept in `convex` (reserved: never moved).
+// geom_origin(shape); a polygon's vertex data is kept in `convex` (reserved: never moved).
 dGeomID make_geom(const Shape& shape, dSpaceID space, double depth,
                   std::vector<ConvexData>& convex) {
   dGeomID geom = nullptr;
@@ -311,6 +354,8 @@ dGeomID make_geom(const Shape& shape, dSpaceID space, double depth,
       // The prism of the polygon between z = -depth/2 and +depth/2, counter-clockwise seen
       // from outside on every face.
       std::vector<Vec2> v = shape.vertices;
+      const Vec2 origin = geom_origin(shape);
+      for (Vec2& p : v) p = p - origin;
       double area2 = 0.0;
       for (std::size_t i = 0; i < v.size(); ++i) {
         const Vec2 a = v[i], b = v[(i + 1) % v.size()];
@@ -347,7 +392,8 @@ dGeomID make_geom(const Shape& shape, dSpaceID space, double depth,
 
 // Puts a static geom (no body) at a body pose of the description.
 void place_geom(dGeomID geom, const Shape& shape, Vec2 position, double angle) {
-  dGeomSetPosition(geom, position.x, position.y, 0);
+  const Vec2 at = to_world(geom_origin(shape), position, angle);
+  dGeomSetPosition(geom, at.x, at.y, 0);
   dMatrix3 r;
   dRFromAxisAndAngle(r, 0, 0, 1, angle);
   if (shape.kind == ShapeKind::kCapsule) {
@@ -531,9 +577,10 @@ void OdeBackend::build_body(const BodyDesc& desc, BodyRec& rec, int index, doubl
   dGeomID geom = make_geom(shape, w.space, depth, convex_);
   dGeomSetBody(geom, rec.body);
   dGeomSetData(geom, reinterpret_cast<void*>(static_cast<std::intptr_t>(index)));
-  // The shape is centred on the description's body origin, which is -center from the centre
-  // of mass in the body frame.
-  dGeomSetOffsetPosition(geom, -desc.mass.center.x, -desc.mass.center.y, 0);
+  // The geom is centred on geom_origin in the description's body frame, whose origin is -center
+  // from the centre of mass.
+  const Vec2 offset = geom_origin(shape) - desc.mass.center;
+  dGeomSetOffsetPosition(geom, offset.x, offset.y, 0);
   if (shape.kind == ShapeKind::kCapsule) {
     dMatrix3 r;
     dRFromAxisAndAngle(r, 0, 1, 0, 0.5 * std::numbers::pi);  // ODE's capsule axis z -> x

@@ -3,6 +3,7 @@
 add_executable(physics_test
   conformance_test.cc
   engine_rules_test.cc
+  explosion_test.cc
   foot_anchoring_test.cc
   probes_test.cc
   terrain_test.cc

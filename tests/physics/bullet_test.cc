@@ -20,6 +20,8 @@
 #include "benchmarks/bullet_humanoid.h"
 #include "physics/bullet/bullet_backend.h"
 #include "physics/bullet/bullet_options.h"
+#include "physics/engine_messages.h"
+#include "physics/error.h"
 #include "physics/registry.h"
 #include "physics/simulation.h"
 #include "physics/world.h"
@@ -30,6 +32,7 @@ namespace gaitlab {
 namespace {
 
 constexpr double kG = 9.81;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 WorldSettings settings_480() {
   WorldSettings s;
@@ -413,6 +416,27 @@ TEST(BulletDeterminism, TwiceInOneProcessAndInTwoThreads) {
 TEST(BulletDeterminism, TwoProcesses) {
   const std::string theirs = testing::run_in_child([] { return std::to_string(humanoid_hash()); });
   EXPECT_EQ(theirs, std::to_string(humanoid_hash()));
+}
+
+// Bullet's warning of a bounding box over 1e6 m across reaches the episode's engine messages;
+// the blow-up bounds (off here) would have ended the episode first.
+TEST(BulletMessages, AnOverflowingBoundingBoxIsCounted) {
+  const RobotDescription r = scenes::box_scene(0.2, 0.2, 1.0, 0.5);
+  WorldSettings settings;
+  settings.explosion = {kInfinity, kInfinity, kInfinity, kInfinity};
+  BodyState s;
+  s.y = 1.0;
+  s.vx = 1e9;  // 2e6 m in one step of 1/480 s
+  Simulation sim(make_backend("bullet"));
+  sim.reset(r, settings, std::vector<BodyState>{s});
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  sim.step();
+  EXPECT_EQ(::testing::internal::GetCapturedStdout(), "");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  const EngineMessages& m = sim.backend().engine_messages();
+  EXPECT_GE(m.count, 1);
+  EXPECT_EQ(m.first, "Bullet: Overflow in AABB, object removed from simulation");
 }
 
 }  // namespace

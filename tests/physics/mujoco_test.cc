@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "physics/engine_messages.h"
 #include "physics/error.h"
 #include "physics/mujoco/mujoco_backend.h"
 #include "physics/registry.h"
@@ -184,6 +185,24 @@ TEST(MujocoOptions, EveryOptionChangesTheRun) {
   set_engine_option(settings, "mujoco.restitution_timeconst", Value{0.03});
   const BodyState s = run(settings);
   EXPECT_TRUE(s.x != bouncing.x || s.y != bouncing.y) << "restitution_timeconst changed nothing";
+}
+
+// MuJoCo's warnings (mju_warning, which writes MUJOCO_LOG.TXT and stdout by default) are counted
+// in the episode's engine messages instead.
+TEST(MujocoMessages, AreCountedNotPrinted) {
+  auto backend = make_backend("mujoco");
+  backend->reset(scenes::box_scene(0.2, 0.2, 1.0, 0.5), WorldSettings{});  // installs the handlers
+  EngineMessages log;
+  testing::internal::CaptureStdout();
+  {
+    EngineMessageScope scope(log);
+    mju_warning_i("Nan, Inf or huge value in QACC at DOF %d. The simulation is unstable.", 2);
+  }
+  EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
+  EXPECT_FALSE(std::filesystem::exists("MUJOCO_LOG.TXT"));
+  EXPECT_EQ(log.count, 1);
+  EXPECT_EQ(log.first,
+            "MuJoCo: Nan, Inf or huge value in QACC at DOF 2. The simulation is unstable.");
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // row (both steppers, not a ground contact, no pull-back after giving way). The physics every
 // backend must get right is in conformance_test.cc.
 #include <gtest/gtest.h>
+#include <ode/ode.h>
 
 #include <algorithm>
 #include <cmath>
@@ -18,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "physics/engine_messages.h"
 #include "physics/error.h"
 #include "physics/ode/ode_backend.h"
 #include "physics/ode/ode_options.h"
@@ -250,13 +252,14 @@ TEST(OdeBackend, ShapesRestAtTheir2DHeight) {
     b->read_state(s);
     const BodyState& body = s.bodies[0];
     // Measured (the worst shape): 1.03e-4 m below (ODE's 1e-4 m surface layer), x 1.4e-13 m,
-    // angle 1.0e-6 rad, vy 6.1e-15 m/s, normal force 2.4e-16 of the weight, z 1.6e-19 m,
-    // tilt 5.8e-20 rad; bounds about ten times that.
+    // angle 1.0e-6 rad, vy 6.1e-15 m/s, normal force 2.1e-14 of the weight (the triangle, its
+    // geom centred on its vertices' mean; 2.4e-16 when it was centred on the body origin),
+    // z 1.6e-19 m, tilt 5.8e-20 rad; bounds about ten times that.
     EXPECT_NEAR(body.y, c.origin_y, 1e-3) << c.name;
     EXPECT_NEAR(body.x, 0.0, 2e-12) << c.name;
     EXPECT_NEAR(body.angle, c.angle, 1e-5) << c.name;
     EXPECT_LT(std::abs(body.vy), 1e-13) << c.name;
-    EXPECT_NEAR(s.normal_force(0), 3.0 * 9.81, 3e-15 * 3.0 * 9.81) << c.name;
+    EXPECT_NEAR(s.normal_force(0), 3.0 * 9.81, 2.2e-13 * 3.0 * 9.81) << c.name;
     EXPECT_LT(std::abs(body.z), 2e-18) << c.name;
     EXPECT_LT(body.tilt, 6e-19) << c.name;
   }
@@ -576,6 +579,53 @@ TEST(OdeBackend, MasslessBodyIsRefusedByName) {
   State s;
   b->read_state(s);
   EXPECT_EQ(s.bodies.size(), 1u);
+}
+
+// ODE's messages (dMessage: "LCP internal error") are counted in the episode's engine messages,
+// not written to stderr; its errors and internal assertions (dError, dDebug), which end the
+// process once their handler returns, throw SimulationError instead.
+TEST(OdeMessages, AreCountedNotPrinted) {
+  auto backend = make_backend("ode");
+  backend->reset(scenes::box_scene(0.2, 0.2, 1.0, 0.5), WorldSettings{});  // installs the handlers
+  EngineMessages log;
+  testing::internal::CaptureStderr();
+  testing::internal::CaptureStdout();
+  {
+    EngineMessageScope scope(log);
+    dMessage(3, "LCP internal error, s <= 0 (s=%.4e)", -std::numeric_limits<double>::infinity());
+    dMessage(3, "and\na second\x1b[31m one");
+  }
+  EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(log.count, 2);
+  EXPECT_EQ(log.first, "ODE: message 3: LCP internal error, s <= 0 (s=-inf)");
+  EXPECT_EQ(one_line_message("ODE", "and\na second\x1b[31m one"), "ODE: and a second [31m one");
+  EXPECT_EQ(backend->engine_messages().count, 0) << "another log, the backend's, was not in scope";
+}
+
+TEST(OdeMessages, ErrorsThrowInsteadOfEndingTheProcess) {
+  auto backend = make_backend("ode");
+  backend->reset(scenes::box_scene(0.2, 0.2, 1.0, 0.5), WorldSettings{});
+  EXPECT_THROW_MESSAGE(dError(2, "bad %s", "argument"), SimulationError,
+                       "backend ode: ODE error 2: bad argument");
+  EXPECT_THROW_MESSAGE(dDebug(1, "assertion \"%s\" failed", "x > 0"), SimulationError,
+                       "backend ode: ODE internal error 1: assertion \"x > 0\" failed");
+}
+
+TEST(OdeMessages, APolygonWhoseBodyOriginIsOutsideItSaysNothing) {
+  // ODE's convex shape says "Plane 2 does not contain the origin" on stdout when its origin is
+  // outside the prism; the backend centres the geom on the polygon.
+  RobotDescription r;
+  scenes::add_body(r, "wedge", scenes::polygon({{0.5, 0.0}, {0.9, 0.0}, {0.7, 0.3}}), 1.0,
+                   {0.0, 0.0});
+  testing::internal::CaptureStdout();
+  Simulation sim(make_backend("ode"));
+  sim.reset(r, WorldSettings{});
+  for (int i = 0; i < 60; ++i) sim.step();
+  EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
+  // It rests on its flat side: its vertices' y still 0, within the contact's depth.
+  EXPECT_NEAR(sim.state().bodies[0].y, 0.0, 2e-3);
+  EXPECT_NEAR(sim.state().bodies[0].x, 0.0, 1e-6);
 }
 
 }  // namespace
