@@ -1,7 +1,9 @@
 // The evaluate program as a user runs it: one row per engine, anchoring on and off, its errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "control/controller_file.h"
@@ -60,6 +62,36 @@ TEST_F(EvaluateProgram, OneRowPerEngineWithAll) {
     EXPECT_EQ(row["airborne_s"].get<double>(), 0.0) << row;
     EXPECT_GT(row["energy_j"].get<double>(), 0.0) << row;
   }
+}
+
+// An episode that blows up is no score: the rows are printed, failed, and the program fails with
+// the first one's error (here a blow-up bound of 10 cm from the origin that the standing robot is
+// already past).
+TEST_F(EvaluateProgram, ABlowUpIsAnErrorAfterTheRows) {
+  const fs::path config = dir_ / "tight.toml";
+  {
+    std::ofstream out(config);
+    out << "[physics]\nexplosion_distance = 0.1\n";
+  }
+  const auto r =
+      run_program({kEvaluate, "--robot", kHumanoid, "--backend", "all", "--controller",
+                   controller_path(), "--seconds", "1", "--json", "--config", config.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  const nlohmann::json rows = nlohmann::json::parse(r.out);
+  ASSERT_EQ(rows.size(), backend_names().size());
+  for (const nlohmann::json& row : rows) {
+    EXPECT_TRUE(row["failed"].get<bool>()) << row;
+    EXPECT_NE(row["error"].get<std::string>().find(
+                  " m from the origin, beyond explosion_distance (0.1 m) at t = "
+                  "0.016666666666666666 s: the simulation blew up"),
+              std::string::npos)
+        << row;
+  }
+  const std::string first =
+      "evaluate: the episode failed on " + std::to_string(backend_names().size()) + " of " +
+      std::to_string(backend_names().size()) + " engines; the first: backend box2d: body '";
+  EXPECT_TRUE(r.err.starts_with(first)) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
 // The program's row is the library's score of the same episode, bit for bit.

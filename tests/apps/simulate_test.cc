@@ -47,6 +47,33 @@ TEST_P(SimulateOnBackend, JsonListsContactsWithTheGroundAndBetweenBodies) {
   }
   EXPECT_NEAR(between, 9.81, 1e-5);
   EXPECT_NEAR(ground, 5.0 * 9.81, 5e-5);
+  // The engine said nothing about itself (and nothing reached the terminal but the JSON).
+  EXPECT_EQ(j["engine_messages"], nlohmann::json({{"count", 0}}));
+  EXPECT_EQ(r.err, "");
+}
+
+// A blow-up is an error exit naming the body and the time, not a table of numbers: here a
+// box dropped 0.2 m against a speed bound of 1 m/s, passed at 0.116 s (v = g t = 1.14 m/s).
+TEST_P(SimulateOnBackend, ABlowUpIsAnError) {
+  const std::filesystem::path robot =
+      std::filesystem::temp_directory_path() / ("gaitlab_blow_up_" + GetParam() + ".toml");
+  {
+    std::ofstream out(robot);
+    out << "[robot]\nname = \"box\"\n[[body]]\nname = \"box\"\nshape = \"box\"\n"
+           "size = [0.2, 0.2]\nposition = [0.0, 0.3]\nmass = 1.0\n"
+           "[world]\nexplosion_speed = 1.0\n";
+  }
+  const auto r = run_program(
+      {kSimulate, "--robot", robot.string(), "--backend", GetParam(), "--seconds", "1", "--json"});
+  std::filesystem::remove(robot);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.out, "");
+  EXPECT_TRUE(r.err.starts_with("simulate: backend " + GetParam() + ": body 'box' moves at 1.1"))
+      << r.err;
+  EXPECT_TRUE(
+      r.err.ends_with(" m/s, beyond explosion_speed (1 m/s) at t = 0.11666666666666682 s: "
+                      "the simulation blew up\n"))
+      << r.err;
 }
 
 // A passive humanoid for 5 s collapses onto the ground, every value finite,
