@@ -1,10 +1,14 @@
 #include "apps/cli.h"
 
+#include <charconv>
+#include <cmath>
 #include <iostream>
 #include <map>
 
 #include "physics/registry.h"
 #include "physics/world.h"
+#include "util/atomic_file.h"
+#include "util/format.h"
 
 namespace gaitlab {
 
@@ -28,6 +32,63 @@ int run_program(CLI::App& app, int argc, char** argv, const std::function<void()
   return 0;
 }
 
+namespace {
+
+// A number flag's check: the text must be a finite number in range; `range` says which, for
+// the message ("from 0 to 10", "> 0 and at most 1e+06").
+CLI::Validator finite_number(std::function<bool(double)> in_range, const std::string& range) {
+  return CLI::Validator(
+      [in_range, range](std::string& text) -> std::string {
+        double value = 0.0;
+        const bool number = CLI::detail::lexical_cast(text, value);
+        if (number && std::isfinite(value) && in_range(value)) return "";
+        return "expected a number " + range + ", got " + text;
+      },
+      "NUMBER " + range);
+}
+
+}  // namespace
+
+CLI::Validator number_in(double lo, double hi) {
+  return finite_number([lo, hi](double v) { return v >= lo && v <= hi; },
+                       "from " + format_double(lo) + " to " + format_double(hi));
+}
+
+CLI::Validator positive_up_to(double hi) {
+  return finite_number([hi](double v) { return v > 0.0 && v <= hi; },
+                       "> 0 and at most " + format_double(hi));
+}
+
+CLI::Option* add_seconds_option(CLI::App& app, double& seconds, const std::string& help,
+                                double max) {
+  return app.add_option("--seconds", seconds, help)->check(positive_up_to(max));
+}
+
+namespace {
+
+CLI::Validator no_throw(void (*check)(const std::filesystem::path&), const std::string& name) {
+  return CLI::Validator(
+      [check](std::string& path) -> std::string {
+        try {
+          check(path);
+        } catch (const std::exception& e) {
+          return e.what();
+        }
+        return "";
+      },
+      name);
+}
+
+}  // namespace
+
+CLI::Validator writable_file() {
+  return no_throw(&check_writable, "FILE");
+}
+
+CLI::Validator writable_folder() {
+  return no_throw(&check_writable_folder, "DIR");
+}
+
 CLI::Option* add_backend_option(CLI::App& app, std::string& backend, bool allow_all) {
   std::vector<std::string> names = backend_names();
   if (allow_all) names.push_back("all");
@@ -49,7 +110,7 @@ void add_terrain_options(CLI::App& app, TerrainParams& terrain) {
   app.add_option("--terrain-amplitude", terrain.amplitude,
                  "Terrain bumpiness: the largest height or depth of the fractal ground, in "
                  "metres (default 0: flat ground)")
-      ->check(CLI::Range(0.0, 10.0));
+      ->check(number_in(0.0, 10.0));
   app.add_option("--terrain-seed", terrain.seed,
                  "Seed of the fractal terrain (default 0); the same seed and amplitude give the "
                  "same ground on every backend");

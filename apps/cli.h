@@ -16,6 +16,31 @@ namespace gaitlab {
 // for a usage error, 1 for any other error.
 int run_program(CLI::App& app, int argc, char** argv, const std::function<void()>& body);
 
+// Numbers on the command line are checked with these, never with CLI11's Range, PositiveNumber
+// or NonNegativeNumber: those compare, and every comparison with NaN is false, so "nan" passed
+// them all. Both refuse NaN and the infinities, and a failure reads
+//   --FLAG: expected a number from LO to HI, got TEXT
+// lo <= x <= hi:
+CLI::Validator number_in(double lo, double hi);
+// 0 < x <= hi:
+CLI::Validator positive_up_to(double hi);
+
+// The longest episode of any program, in simulated seconds: the bound an evolution config's
+// [episode] seconds has. 1e6 s (11.6 days) at the default 60 Hz is 6e7 control steps, hours of
+// wall time, and fits the episode's step counter (control/episode.h checks that with the
+// world's own control_dt); --seconds 1e12 would never end.
+inline constexpr double kMaxEpisodeSeconds = 1e6;
+// --seconds T, 0 < T <= `max`.
+CLI::Option* add_seconds_option(CLI::App& app, double& seconds, const std::string& help,
+                                double max = kMaxEpisodeSeconds);
+
+// An output file the program will write (util/atomic_file.h's check_writable at parse time):
+// a missing folder, a folder given as the file, or a folder one cannot write into is a usage
+// error before any work starts.
+CLI::Validator writable_file();
+// The same for a folder the program creates if need be and writes into (check_writable_folder).
+CLI::Validator writable_folder();
+
 // --backend NAME, checked against the registry (with "all" allowed when `allow_all`).
 CLI::Option* add_backend_option(CLI::App& app, std::string& backend, bool allow_all);
 

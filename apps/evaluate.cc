@@ -135,8 +135,7 @@ int main(int argc, char** argv) {
   app.add_option("--controller", o.controller, "Controller file (from evolve)")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("--seconds", o.seconds, "Simulated seconds (default 40, the paper's episode)")
-      ->check(CLI::PositiveNumber);
+  add_seconds_option(app, o.seconds, "Simulated seconds (default 40, the paper's episode)");
   app.add_option("--config", o.config,
                  "Evolution config (e.g. RUN/config.toml) for the world and the fitness rules")
       ->check(CLI::ExistingFile);
@@ -147,11 +146,12 @@ int main(int argc, char** argv) {
   add_engine_options(app, o.engine_options);
   app.add_option("--hysteresis", o.hysteresis,
                  "Metres the feet must pass each other by to count a change (default: the "
-                 "config's foot_switch_hysteresis)")
-      ->check(CLI::NonNegativeNumber);
+                 "config's foot_switch_hysteresis; at most 10 m)")
+      ->check(number_in(0.0, 10.0));
   app.add_option("--stride", o.stride,
                  "Start with the hips at +-RAD/2 (control/start_pose.h; default: the config's "
-                 "[episode] stride, 0 = the description's pose)");
+                 "[episode] stride, 0 = the description's pose; -1 to 1, as there)")
+      ->check(number_in(-1.0, 1.0));
   app.add_flag("--json", o.json, "Print a JSON array, one object per engine");
   return run_program(app, argc, argv, [&] { run(o); });
 }

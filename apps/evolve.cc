@@ -22,6 +22,7 @@
 #include "evolution/config.h"
 #include "evolution/run.h"
 #include "physics/world.h"
+#include "util/thread_pool.h"
 
 namespace {
 
@@ -95,15 +96,14 @@ void add_run_options(CLI::App& app, Flags& f) {
                                 "Evolution config (TOML); default: the paper's values "
                                 "(--resume: the run's)")
                      ->check(CLI::ExistingFile);
-  f.out_opt = app.add_option("--out", f.out, "Run folder");
+  f.out_opt = app.add_option("--out", f.out, "Run folder")->check(gaitlab::writable_folder());
   f.generations_opt = app.add_option("--generations", f.generations,
-                                     "Generations in all (overrides "
-                                     "the config)")
-                          ->check(CLI::NonNegativeNumber);
+                                     "Generations in all, at most 1e6 (overrides the config)")
+                          ->check(gaitlab::number_in(0, gaitlab::kMaxGenerations));
   f.threads_opt = app.add_option("--threads", f.threads,
-                                 "Worker threads; 0 = all cores "
-                                 "(overrides the config)")
-                      ->check(CLI::NonNegativeNumber);
+                                 "Worker threads, at most 256; 0 = all cores (overrides the "
+                                 "config)")
+                      ->check(gaitlab::number_in(0, gaitlab::kMaxThreads));
   f.seed_opt = app.add_option("--seed", f.seed, "Run seed (overrides the config)");
   gaitlab::add_terrain_options(app, f.terrain);
   gaitlab::add_engine_options(app, f.engine_options);
@@ -111,18 +111,19 @@ void add_run_options(CLI::App& app, Flags& f) {
                                 "Continue the run in DIR (or --out) from its checkpoint, "
                                 "with its robot, backend and config")
                      ->expected(0, 1)
-                     ->type_name("[DIR]");
+                     ->type_name("[DIR]")
+                     ->check(gaitlab::writable_folder());
 }
 
 void add_report_options(CLI::App& app, Flags& f) {
   app.add_option("--plot-every", f.report.plot_every,
                  "Redraw fitness.svg/.png and report.html every N generations (default 5; 0: "
                  "only at the end)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(gaitlab::number_in(0, gaitlab::kMaxGenerations));
   app.add_option("--gif-seconds", f.report.gif_seconds,
                  "Length of best.gif, the best controller walking, made at the end (default "
                  "10; 0: none)")
-      ->check(CLI::Range(0.0, 600.0));
+      ->check(gaitlab::number_in(0.0, 600.0));
   app.add_flag("--no-report", f.no_report,
                "No fitness plot, GIF or report.html (only the run's own files)");
   app.add_flag("--help-config", f.help_config,

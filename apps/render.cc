@@ -36,10 +36,6 @@ struct Options {
 };
 
 void run(const Options& o) {
-  const fs::path out_dir = fs::path(o.out).parent_path();
-  if (!out_dir.empty() && !fs::is_directory(out_dir)) {
-    throw Error("--out: directory " + out_dir.string() + " does not exist");
-  }
   std::vector<Track> tracks;
   if (!o.trajectories.empty()) {
     for (const std::string& file : o.trajectories) {
@@ -94,13 +90,16 @@ int main(int argc, char** argv) {
                      "Controller file (from evolve); without it the robot is passive")
           ->check(CLI::ExistingFile);
   CLI::Option* backend = add_backend_option(app, o.backend, true)->required(false);
-  CLI::Option* seconds = app.add_option("--seconds", o.seconds, "Simulated time in seconds")
-                             ->check(CLI::PositiveNumber);
+  // Every state of the episode is held for the frames: an hour of them is 216,000 frames.
+  CLI::Option* seconds = add_seconds_option(
+      app, o.seconds, "Simulated time in seconds (at most 3600: the movie's states are in memory)",
+      3600.0);
   CLI::Option* anchoring = add_anchoring_option(app, o.anchoring);
   add_engine_options(app, o.engine_options);
   add_terrain_options(app, o.terrain);
   app.add_option("--out", o.out, "Output file: .gif, .mp4 or .png (a filmstrip)")
       ->required()
+      ->check(writable_file())
       ->check(CLI::Validator(
           [](std::string& path) -> std::string {
             if (output_kind(path)) return "";
@@ -110,8 +109,8 @@ int main(int argc, char** argv) {
           "FILE.gif|.mp4|.png"));
   app.add_option("--fps", o.movie.fps,
                  "Frames per second of a video (default: the control rate, 60, or 50 for a "
-                 "GIF, the most a GIF can show; lower values subsample)")
-      ->check(CLI::PositiveNumber);
+                 "GIF, the most a GIF can show; lower values subsample; at most 1000)")
+      ->check(positive_up_to(1000.0));
   app.add_option("--width", o.movie.panel_width, "Width of one panel in pixels (default 640)")
       ->check(CLI::Range(16, 8192));
   app.add_option("--height", o.movie.panel_height, "Height of a panel in pixels (default 360)")

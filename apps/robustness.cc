@@ -172,9 +172,6 @@ void run(const Options& o) {
   }
   std::vector<ControllerFile> files;
   for (const std::string& c : o.controllers) files.push_back(load_controller(c, robot));
-  for (double a : o.amplitudes) {
-    if (!(a >= 0.0 && a <= 10.0)) throw Error("--amplitudes: each must be 0..10 m");
-  }
   std::vector<Row> rows;
   for (const std::string& backend : backends) {
     Episode episode(robot, make_backend(backend));
@@ -255,20 +252,24 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   add_backend_option(app, o.backend, true);
-  app.add_option("--amplitudes", o.amplitudes, "Terrain amplitudes in metres (default 0,0.02,0.05)")
-      ->delimiter(',');
+  app.add_option("--amplitudes", o.amplitudes,
+                 "Terrain amplitudes in metres, each 0 to 10 (default 0,0.02,0.05)")
+      ->delimiter(',')
+      ->check(number_in(0.0, 10.0));
   app.add_option("--terrains", o.terrains, "Terrains per amplitude (default 5)")
       ->check(CLI::Range(1, 1000));
   app.add_option("--seed", o.seed, "Seed of the terrain set (default 1000)");
-  app.add_option("--seconds", o.seconds, "Seconds per episode (default 20)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--feature-noise", o.feature_noise, "Std dev of noise on each feature")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--torque-noise", o.torque_noise, "Std dev of a torque per joint (N m)")
-      ->check(CLI::NonNegativeNumber);
+  add_seconds_option(app, o.seconds, "Seconds per episode (default 20)");
+  app.add_option("--feature-noise", o.feature_noise,
+                 "Std dev of noise on each feature, at most 100")
+      ->check(number_in(0.0, 100.0));
+  app.add_option("--torque-noise", o.torque_noise,
+                 "Std dev of a torque per joint (N m), at most 10000")
+      ->check(number_in(0.0, 1e4));
   add_anchoring_option(app, o.anchoring);
   add_engine_options(app, o.engine_options);
   app.add_flag("--json", o.json, "Print a JSON array instead of a table");
-  app.add_option("--plot", o.plot, "Write a gnuplot SVG of distance against amplitude");
+  app.add_option("--plot", o.plot, "Write a gnuplot SVG of distance against amplitude")
+      ->check(writable_file());
   return run_program(app, argc, argv, [&] { run(o); });
 }

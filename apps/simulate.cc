@@ -196,9 +196,8 @@ int main(int argc, char** argv) {
                            ->required()
                            ->check(CLI::ExistingFile);
   CLI::Option* backend = add_backend_option(app, o.backend, false);
-  CLI::Option* seconds = app.add_option("--seconds", o.seconds, "Simulated time in seconds")
-                             ->required()
-                             ->check(CLI::PositiveNumber);
+  CLI::Option* seconds =
+      add_seconds_option(app, o.seconds, "Simulated time in seconds (at most 1e6)")->required();
   app.add_option("--controller", o.controller,
                  "Controller file (from evolve); without it the robot is passive")
       ->check(CLI::ExistingFile);
@@ -206,7 +205,8 @@ int main(int argc, char** argv) {
   add_engine_options(app, o.engine_options);
   add_terrain_options(app, o.terrain);
   app.add_option("--trajectory", o.trajectory,
-                 "Write every control step's body states to this CSV file");
+                 "Write every control step's body states to this CSV file")
+      ->check(writable_file());
   app.add_flag("--json", o.json, "Print one JSON object instead of a table");
   // Listing needs no robot: the flag's callback runs as soon as it is parsed, before CLI11
   // checks the required options at the end of parsing, and lifts those requirements.

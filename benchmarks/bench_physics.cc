@@ -141,13 +141,17 @@ int main(int argc, char** argv) {
   add_engine_options(app, o.engine_options);
   app.add_flag("--json", o.json,
                "Print a JSON array, one object per (backend, scenario, anchoring)");
-  app.add_option("--csv", o.csv, "Also write one CSV row per run to this file");
-  app.add_option("--plots", o.plots, "Also write SVG plots (gnuplot) into this directory");
+  app.add_option("--csv", o.csv, "Also write one CSV row per run to this file")
+      ->check(writable_file());
+  app.add_option("--plots", o.plots, "Also write SVG plots (gnuplot) into this directory")
+      ->check(writable_folder());
   app.add_option("--markdown", o.markdown,
-                 "Also write the results report (method and tables, as benchmarks/RESULTS.md)");
+                 "Also write the results report (method and tables, as benchmarks/RESULTS.md)")
+      ->check(writable_file());
   app.add_option("--report", o.report,
                  "Also write a self-contained HTML report (tables and inline plots; needs "
-                 "gnuplot) to this file");
+                 "gnuplot) to this file")
+      ->check(writable_file());
   app.add_option("--command", o.command,
                  "The command named in the --markdown report as the one that regenerates it")
       ->default_str("bench-physics");
@@ -157,11 +161,12 @@ int main(int argc, char** argv) {
   app.add_option("--robot", o.run.robot, "The humanoid's robot file")
       ->check(CLI::ExistingFile)
       ->default_str(ScenarioOptions::default_robot_path().string());
-  app.add_option("--repeats", o.run.repeats, "Timed runs of each throughput loop (default 3)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--seconds", o.run.seconds,
-                 "Simulated seconds of every scenario, replacing each one's own (for quick runs)")
-      ->check(CLI::PositiveNumber);
+  app.add_option("--repeats", o.run.repeats,
+                 "Timed runs of each throughput loop (default 3, at most 1000)")
+      ->check(CLI::Range(1, 1000));
+  add_seconds_option(app, o.run.seconds,
+                     "Simulated seconds of every scenario, replacing each one's own (for quick "
+                     "runs)");
   app.add_option("--seed", o.run.seed, "Seed of throughput's random springs (default 1)");
   return run_program(app, argc, argv, [&] { run(o, scenario->count() > 0); });
 }

@@ -13,6 +13,7 @@
 
 #include "util/atomic_file.h"
 #include "util/format.h"
+#include "util/hash.h"
 #include "util/toml_table.h"
 
 namespace gaitlab {
@@ -38,6 +39,51 @@ std::string float_text(double value, const fs::path& path) {
     throw ControllerError(path.string() + ": weight " + text + " does not read back exactly");
   }
   return text;
+}
+
+constexpr std::string_view kChecksumPrefix = "fnv1a64:";
+
+std::string checksum_line(std::uint64_t checksum) {
+  // format_hex64 is "0x" and 16 digits.
+  return "checksum = \"" + std::string(kChecksumPrefix) + format_hex64(checksum).substr(2) + "\"\n";
+}
+
+// `text` without its line `line` (1-based; the line's newline included).
+std::string without_line(std::string_view text, std::size_t line) {
+  std::size_t begin = 0;
+  for (std::size_t n = 1; n < line && begin != std::string_view::npos; ++n) {
+    begin = text.find('\n', begin);
+    if (begin != std::string_view::npos) ++begin;
+  }
+  if (begin == std::string_view::npos) return std::string(text);
+  const std::size_t end = text.find('\n', begin);
+  std::string out(text.substr(0, begin));
+  if (end != std::string_view::npos) out += text.substr(end + 1);
+  return out;
+}
+
+// The top-level checksum, when the file has one: "fnv1a64:" and 16 hex digits, the FNV-1a 64 of
+// the file's bytes without the checksum's own line. A file without one is accepted (that is how
+// a file edited on purpose is accepted: by removing the line).
+void check_checksum(const TomlTable& root, std::string_view text) {
+  const toml::node* node = root.get("checksum");
+  if (node == nullptr) return;
+  const std::string value = root.string(*node, "checksum");
+  std::uint64_t expected = 0;
+  const char* begin = value.data() + kChecksumPrefix.size();
+  const char* end = value.data() + value.size();
+  const bool ok = value.size() == kChecksumPrefix.size() + 16 &&
+                  value.starts_with(kChecksumPrefix) &&
+                  std::from_chars(begin, end, expected, 16).ptr == end;
+  if (!ok) {
+    root.fail_at(*node, "checksum",
+                 "expected \"fnv1a64:\" and 16 hex digits, got \"" + value + "\"");
+  }
+  if (fnv1a64(without_line(text, node->source().begin.line)) != expected) {
+    root.fail_at(*node, "checksum",
+                 "the file does not match its checksum: it changed since it was saved (to "
+                 "accept a change made on purpose, remove the checksum line)");
+  }
 }
 
 std::string render(const ControllerFile& file, const fs::path& path) {
@@ -68,8 +114,9 @@ std::string render(const ControllerFile& file, const fs::path& path) {
   out.reserve(32 * file.weights.size() + 1024);
   out += "# gaitlab controller: a neural network and the robot it was made for.\n";
   out += "# Weights are decimal, in the shortest form that reads back to the same double.\n";
-  out += "format = " + std::to_string(kControllerFormatVersion) + "\n\n";
-  out += "[robot]\n";
+  out += "format = " + std::to_string(kControllerFormatVersion) + "\n";
+  const std::size_t checksum_at = out.size();
+  out += "\n[robot]\n";
   out += "name = " + to_toml_text(Value{file.robot_name}) + "\n";
   out += "hash = \"" + format_hex64(file.robot_hash) + "\"\n\n";
   out += "[network]\n";
@@ -113,6 +160,8 @@ std::string render(const ControllerFile& file, const fs::path& path) {
     while (k < file.weights.size()) line(std::min<std::size_t>(8, file.weights.size() - k));
   }
   out += "]\n";
+  // The checksum covers the file as it is without its own line.
+  out.insert(checksum_at, checksum_line(fnv1a64(out)));
   return out;
 }
 
@@ -223,11 +272,13 @@ ControllerFile parse_controller_file(const std::string& text, const std::string&
                  "version " + std::to_string(version) + " is not supported (this gaitlab reads " +
                      std::to_string(kControllerFormatVersion) + ")");
   }
-  root.check_keys({"format", "robot", "network", "weights"});
+  root.check_keys({"format", "checksum", "robot", "network", "weights"});
   ControllerFile file;
   read_robot(root, file);
   read_network(root, file);
   file.weights = read_weights(root);
+  // Last, so that a truncated or mistyped file is reported for what is wrong with it.
+  check_checksum(root, text);
   return file;
 }
 

@@ -2,6 +2,7 @@
 //
 //   # gaitlab controller
 //   format = 1
+//   checksum = "fnv1a64:3f5a9c0e12b7d4e6"   # FNV-1a 64 of the file without this line
 //
 //   [robot]
 //   name = "humanoid"
@@ -25,6 +26,11 @@
 //
 // Weights are written in decimal in the shortest form that reads back to the same double, so
 // they round-trip bit for bit. Non-finite weights are refused.
+//
+// The checksum is of the file's bytes without the checksum line (util/hash.h), so any change
+// after saving, a flipped bit in a weight, another activation or mirrored flag, even a comment,
+// is refused when the file is read. A file edited on purpose is accepted once its checksum line
+// is removed; saving it again gives it a new one.
 #pragma once
 
 #include <cstdint>
@@ -59,9 +65,11 @@ ControllerFile make_controller_file(const Controller& controller, const RobotDes
 void save_controller(const std::filesystem::path& path, const ControllerFile& file);
 
 // Reads and checks a controller file for `robot`. Throws ControllerError, one line starting
-// with the path, when the file cannot be read, is not valid TOML (truncated, corrupt), has an
-// unknown format version, misses a key or has a bad value, was made for another robot (name
-// or hash differ), or holds the wrong number of weights for the network it describes.
+// with the path, when the file cannot be read (util/read_file.h: a regular file of at most
+// kTextFileLimit bytes), is not valid TOML (truncated, corrupt), has an unknown format
+// version, misses a key or has a bad value, does not match its checksum, was made for another
+// robot (name or hash differ), or holds the wrong number of weights for the network it
+// describes.
 ControllerFile load_controller(const std::filesystem::path& path, const RobotDescription& robot);
 
 // Reads a controller file without checking it against a robot (for tools that inspect one).

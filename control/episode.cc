@@ -1,10 +1,13 @@
 #include "control/episode.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "control/start_pose.h"
 #include "physics/error.h"
+#include "util/error.h"
+#include "util/format.h"
 #include "util/random.h"
 
 namespace gaitlab {
@@ -39,7 +42,19 @@ void Episode::reset(const WorldSettings& world, const EpisodeSettings& settings,
 }
 
 int episode_control_steps(double seconds, double control_dt) {
-  return static_cast<int>(std::lround(seconds / control_dt));
+  const double steps = std::round(seconds / control_dt);
+  if (!(seconds >= control_dt)) {
+    throw Error("an episode of " + format_double(seconds) +
+                " s is shorter than one control step (control_dt " + format_double(control_dt) +
+                " s)");
+  }
+  if (!(steps <= std::numeric_limits<int>::max())) {
+    throw Error("an episode of " + format_double(seconds) + " s at control_dt " +
+                format_double(control_dt) + " s is " + format_double(steps) +
+                " control steps, more than the " + std::to_string(std::numeric_limits<int>::max()) +
+                " an episode can count");
+  }
+  return static_cast<int>(steps);
 }
 
 EpisodeOutcome Episode::run(Policy* policy, const WorldSettings& world,

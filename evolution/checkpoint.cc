@@ -1,10 +1,8 @@
 #include "evolution/checkpoint.h"
 
-#include <fstream>
-#include <sstream>
-
 #include "util/atomic_file.h"
 #include "util/hash.h"
+#include "util/read_file.h"
 
 namespace gaitlab {
 
@@ -87,11 +85,13 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& check
 }
 
 Checkpoint read_checkpoint(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CheckpointError(path.string() + ": cannot read the checkpoint");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return decode_checkpoint(bytes.str(), path.string());
+  std::string bytes;
+  try {
+    bytes = read_file_bounded(path, kDataFileLimit);
+  } catch (const FileReadError& e) {
+    throw CheckpointError(path.string() + ": cannot read the checkpoint: " + e.reason());
+  }
+  return decode_checkpoint(bytes, path.string());
 }
 
 }  // namespace gaitlab

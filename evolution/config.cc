@@ -7,6 +7,7 @@
 #include "physics/registry.h"
 #include "physics/world.h"
 #include "util/random.h"
+#include "util/thread_pool.h"
 #include "util/toml_table.h"
 
 namespace gaitlab {
@@ -24,9 +25,9 @@ Schema<RunKeys> make_run_schema() {
   Schema<RunKeys> s("");
   s.integer("seed", &RunKeys::seed, 0, std::numeric_limits<std::int64_t>::max(),
             "the run seed: every random draw derives from it (util/random.h)");
-  s.integer("generations", &RunKeys::generations, 0, std::numeric_limits<int>::max(),
+  s.integer("generations", &RunKeys::generations, 0, kMaxGenerations,
             "generations to run (gaitlab's choice: the paper does not say)");
-  s.integer("threads", &RunKeys::threads, 0, 4096,
+  s.integer("threads", &RunKeys::threads, 0, kMaxThreads,
             "worker threads, 0 = all cores; the result "
             "does not depend on it");
   return s;

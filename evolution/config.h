@@ -155,6 +155,10 @@ struct TerrainConfig {
 // The controller: hidden layers, activation, feature set, mirroring (the seed's 26-74-26).
 using NetworkConfig = ControllerSpec;
 
+// The most generations a run may have (config generations, --generations): far beyond any
+// campaign (the longest ran 300), well inside the checkpoint's generation counter.
+inline constexpr int kMaxGenerations = 1'000'000;
+
 struct EvolutionConfig {
   std::uint64_t seed = 1;
   int generations = 300;

@@ -186,6 +186,9 @@ void OpenAiEs::load_state(ByteReader& in) {
     fail("a vector has the wrong length");
   }
   if (t < 0) fail("negative Adam step count");
+  check_finite_state(theta, "openai-es state: the mean genome (theta)");
+  check_finite_state(m, "openai-es state: Adam's first moment");
+  check_finite_state(v, "openai-es state: Adam's second moment");
   report_.load(in, static_cast<int>(n), "openai-es state");
   generation_ = static_cast<int>(generation);
   theta_ = std::move(theta);

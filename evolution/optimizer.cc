@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "util/format.h"
+
 namespace gaitlab {
 
 std::vector<int> rank_order(std::span<const double> fitness) {
@@ -62,6 +64,15 @@ void check_start(std::span<const double> start, int dimension) {
   }
 }
 
+void check_finite_state(std::span<const double> values, const std::string& what) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!std::isfinite(values[i])) {
+      throw CheckpointError(what + ": weight " + std::to_string(i) + " is " +
+                            format_double(values[i]));
+    }
+  }
+}
+
 void GenerationReport::update(std::span<const Genome> genomes, std::span<const double> fitness,
                               std::span<const int> order, double median_fraction) {
   const int best = order.front();
@@ -89,6 +100,10 @@ void GenerationReport::load(ByteReader& in, int dimension, std::string_view what
   if (valid && (static_cast<int>(best.size()) != dimension ||
                 static_cast<int>(median.size()) != dimension)) {
     throw CheckpointError(std::string(what) + ": the reported genomes have the wrong length");
+  }
+  if (valid) {
+    check_finite_state(best, std::string(what) + ": the best genome");
+    check_finite_state(median, std::string(what) + ": the median genome");
   }
   valid_ = valid;
   best_ = std::move(best);

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -110,5 +111,10 @@ void per_weight_median(std::span<const Genome> genomes, std::span<const int> whi
 // Throws std::invalid_argument unless `start` is empty (no start genome) or has `dimension`
 // weights, all finite.
 void check_start(std::span<const double> start, int dimension);
+
+// A saved state's numbers are checked finite as they are loaded (load_state): a forged or
+// corrupt checkpoint whose checksum was made to fit would otherwise run a whole generation of
+// NaN genomes. Throws CheckpointError "WHAT: weight I is nan".
+void check_finite_state(std::span<const double> values, const std::string& what);
 
 }  // namespace gaitlab

@@ -33,9 +33,9 @@ double seconds_since(Clock::time_point start) {
 
 // A new run's start genome ([algorithm] start_from, relative to the config file's folder). A
 // resumed run restores its optimizer from the checkpoint and does not read the file again.
-Genome start_genome(const RunInputs& in, const RunOptions& options) {
+Genome start_genome(const RunInputs& in) {
   if (in.checkpoint) return {};
-  const fs::path config_dir = options.config ? options.config->parent_path() : fs::path();
+  const fs::path config_dir = in.config_file ? in.config_file->parent_path() : fs::path();
   return read_start_genome(in.config.algorithm, in.config.network, config_dir, in.robot);
 }
 
@@ -92,7 +92,7 @@ EvolutionRun::EvolutionRun(RunInputs inputs, const RunOptions& options,
       spec_(in_.config.network),
       evaluator_(in_.robot, in_.backend, in_.config, in_.config.threads),
       optimizer_(make_optimizer(in_.config.algorithm, evaluator_.parameter_count(), in_.config.seed,
-                                start_genome(in_, options))),
+                                start_genome(in_))),
       total_(in_.config.generations),
       progress_(out, options.live, total_),
       world_anchor_max_force_(world_settings(in_.config, in_.robot).anchoring.max_force) {

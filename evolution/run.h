@@ -28,7 +28,10 @@
 // config.toml stays the engine-neutral config it always was), the config from config.toml. A
 // robot, backend or config given as well must be the run's (the same robot hash, backend name
 // and config hash), or the resume is refused. A folder made before robot.toml existed resumes
-// with the robot given, and gets its copy then.
+// with the robot given, and gets its copy then. A folder with no checkpoint yet (its run was
+// killed in the first generation), or none at all, has nothing to resume: --resume starts the
+// run, from the options or the folder's robot.toml and config.toml, with --backend given; the
+// result is the one a new run gives.
 //
 // Order of writes: at the start of a session config.toml and robot.toml (a new run), then in a
 // generation: controllers, log rows, then the checkpoint (all atomic but the CSV appends). A

@@ -11,6 +11,7 @@
 #include "evolution/run.h"
 #include "util/atomic_file.h"
 #include "util/format.h"
+#include "util/read_file.h"
 
 namespace gaitlab {
 
@@ -93,11 +94,11 @@ PoolStats pool_stats(std::span<const double> fitness) {
 }
 
 std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw EvolveError(path.string() + ": cannot read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  try {
+    return read_file_bounded(path, kDataFileLimit);
+  } catch (const FileReadError& e) {
+    throw EvolveError(e.what());
+  }
 }
 
 void RunFolder::set_up(int first, bool resuming, std::string_view config_toml,

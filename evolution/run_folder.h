@@ -20,7 +20,8 @@ struct PoolStats {
 };
 PoolStats pool_stats(std::span<const double> fitness);
 
-// The bytes of a file; EvolveError naming it if it cannot be read.
+// The bytes of a run folder's file (util/read_file.h, kDataFileLimit); EvolveError naming it if
+// it cannot be read.
 std::string read_file(const std::filesystem::path& path);
 
 // What one generation adds to the log.

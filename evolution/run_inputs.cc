@@ -7,6 +7,7 @@
 
 #include "physics/registry.h"
 #include "robots/loader.h"
+#include "util/thread_pool.h"
 
 namespace gaitlab {
 
@@ -20,9 +21,6 @@ void check_run_dir(const RunOptions& options, const RunFolder& folder) {
     throw EvolveError(dir.string() +
                       " already holds a run (checkpoint.bin); add --resume to continue it, or "
                       "choose another --out");
-  }
-  if (options.resume && !fs::exists(folder.checkpoint())) {
-    throw EvolveError(dir.string() + ": no checkpoint.bin to resume from");
   }
   if (fs::exists(dir) && !fs::is_directory(dir)) {
     throw EvolveError(dir.string() + ": exists and is not a directory");
@@ -48,8 +46,12 @@ void apply_options(EvolutionConfig& config, const RunOptions& options) {
   if (options.terrain_seed) config.terrain.seed = *options.terrain_seed;
   config.physics.insert(config.physics.end(), options.engine_options.begin(),
                         options.engine_options.end());
-  if (config.generations < 0) throw EvolveError("--generations must be >= 0");
-  if (config.threads < 0) throw EvolveError("--threads must be >= 0 (0 = all cores)");
+  if (config.generations < 0 || config.generations > kMaxGenerations) {
+    throw EvolveError("--generations must be from 0 to " + std::to_string(kMaxGenerations));
+  }
+  if (config.threads < 0 || config.threads > kMaxThreads) {
+    throw EvolveError("--threads must be from 0 (all cores) to " + std::to_string(kMaxThreads));
+  }
 }
 
 RunInputs new_run_inputs(const RunOptions& options) {
@@ -63,6 +65,35 @@ RunInputs new_run_inputs(const RunOptions& options) {
   in.backend = *options.backend;
   check_run_dir(options, in.folder);
   if (options.config) in.config = load_config(*options.config);
+  in.config_file = options.config;
+  return in;
+}
+
+// A --resume with no checkpoint yet (the run was killed in its first generation, or never
+// began) has nothing to continue: it starts the run, which gives what its first session would
+// have. The inputs come from the options, or else from what the folder already holds
+// (robot.toml, config.toml); the backend is recorded only in the checkpoint, so it must be
+// given.
+RunInputs restart_inputs(const RunOptions& options) {
+  const RunFolder folder(options.out);
+  const std::string cannot = "cannot resume " + folder.dir().string() +
+                             ": it has no checkpoint.bin yet, so the run starts from the beginning";
+  RunOptions fresh = options;
+  fresh.resume = false;
+  if (!fresh.robot && fs::exists(folder.robot_copy())) fresh.robot = folder.robot_copy();
+  const bool config_from_folder = !fresh.config && fs::exists(folder.config());
+  if (config_from_folder) fresh.config = folder.config();
+  if (!fresh.robot) throw EvolveError(cannot + ", and needs --robot");
+  if (!fresh.backend) {
+    throw EvolveError(cannot + ", and needs --backend (recorded only in the checkpoint)");
+  }
+  RunInputs in = new_run_inputs(fresh);
+  // The copy's start_from was written as the run's --config gave it, relative to that file.
+  if (config_from_folder && !in.config.algorithm.start_from.empty() &&
+      fs::path(in.config.algorithm.start_from).is_relative()) {
+    throw EvolveError(cannot + ", and its start_from '" + in.config.algorithm.start_from +
+                      "' is relative to the config it was started with: give that --config");
+  }
   return in;
 }
 
@@ -186,10 +217,18 @@ void check_config(const RunInputs& in, const RunOptions& options) {
 }  // namespace
 
 RunInputs read_run_inputs(const RunOptions& options) {
-  RunInputs in = options.resume ? resume_inputs(options) : new_run_inputs(options);
+  RunInputs in = !options.resume                                   ? new_run_inputs(options)
+                 : fs::exists(RunFolder(options.out).checkpoint()) ? resume_inputs(options)
+                                                                   : restart_inputs(options);
   apply_options(in.config, options);
   resolve_physics(in.config, in.robot);
   if (in.checkpoint) check_config(in, options);
+  try {
+    episode_control_steps(in.config.episode.seconds,
+                          world_settings(in.config, in.robot).control_dt);
+  } catch (const Error& e) {
+    throw EvolveError(std::string("[episode] seconds: ") + e.what());
+  }
   return in;
 }
 

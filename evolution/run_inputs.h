@@ -25,8 +25,9 @@ struct RunInputs {
   // The robot file's bytes, for robot.toml: a new run, or an old folder that has none yet.
   std::optional<std::string> robot_copy;
   std::string backend;
-  EvolutionConfig config;                // resolved, the options applied
-  std::optional<Checkpoint> checkpoint;  // when resuming
+  EvolutionConfig config;                            // resolved, the options applied
+  std::optional<std::filesystem::path> config_file;  // a new run's, where start_from is relative to
+  std::optional<Checkpoint> checkpoint;              // when resuming
 };
 
 // Throws EvolveError (or the loaders' and the checkpoint's errors) naming what is wrong.

@@ -232,6 +232,11 @@ void SepCmaes::load_state(ByteReader& in) {
   if (mean.size() != n || c.size() != n || p_c.size() != n || p_sigma.size() != n) {
     fail("a vector has the wrong length");
   }
+  if (!(std::isfinite(sigma) && sigma > 0.0)) fail("the step size is not a positive number");
+  check_finite_state(mean, "sep-cmaes state: the mean genome");
+  check_finite_state(c, "sep-cmaes state: the covariance diagonal");
+  check_finite_state(p_c, "sep-cmaes state: the evolution path p_c");
+  check_finite_state(p_sigma, "sep-cmaes state: the evolution path p_sigma");
   report_.load(in, strategy_.n, "sep-cmaes state");
   generation_ = static_cast<int>(generation);
   mean_ = std::move(mean);

@@ -134,9 +134,10 @@ void SimpleEvolution::load_state(ByteReader& in) {
   const auto generation = in.i64();
   if (generation < 0) fail("negative generation");
   std::vector<Genome> population(params_.pool);
-  for (Genome& g : population) {
-    g = in.f64s();
-    if (static_cast<int>(g.size()) != dimension_) fail("a genome has the wrong length");
+  for (std::size_t i = 0; i < population.size(); ++i) {
+    population[i] = in.f64s();
+    if (static_cast<int>(population[i].size()) != dimension_) fail("a genome has the wrong length");
+    check_finite_state(population[i], "simple evolution state: genome " + std::to_string(i));
   }
   report_.load(in, dimension_, "simple evolution state");
   generation_ = static_cast<int>(generation);

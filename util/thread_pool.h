@@ -43,6 +43,13 @@ class ThreadPool {
   std::vector<std::jthread> workers_;
 };
 
+// The most workers a `threads` setting may ask for (--threads, an evolution config's threads):
+// a fixed cap rather than a multiple of this machine's cores, so that a config valid on one
+// machine is valid on every one. Evaluation is parallel over a generation's genomes, and the
+// largest pools in evolution/configs are a few hundred: more threads than that would only
+// wait, and a million of them fail to start ("Resource temporarily unavailable").
+inline constexpr int kMaxThreads = 256;
+
 // The number of workers a `threads` setting means (0 = all cores).
 int resolve_threads(int threads);
 

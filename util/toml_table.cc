@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "util/read_file.h"
+
 namespace gaitlab {
 
 namespace {
@@ -56,19 +58,11 @@ toml::table parse_toml(std::string_view text, std::string_view source) {
 }
 
 std::string read_text_file(const std::string& path, std::string_view expected) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw TomlError(path + ":1:1: file: is a directory; expected " + std::string(expected));
+  try {
+    return read_file_bounded(path, kTextFileLimit);
+  } catch (const FileReadError& e) {
+    throw TomlError(path + ":1:1: file: " + e.reason() + "; expected " + std::string(expected));
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw TomlError(path + ":1:1: file: cannot open (" + std::strerror(errno) + "); expected " +
-                    std::string(expected));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw TomlError(path + ":1:1: file: cannot read (" + std::strerror(errno) + ")");
-  return text.str();
 }
 
 std::string position(std::string_view source, const toml::source_region& region) {

@@ -26,7 +26,8 @@ class TomlError : public Error {
 
 // Parses a whole file's text; a syntax error throws "SOURCE:LINE:COL: TOML syntax error: ...".
 toml::table parse_toml(std::string_view text, std::string_view source);
-// Reads a file's text; throws TomlError "PATH:1:1: file: cannot open (...)" and the like.
+// Reads a file's text (util/read_file.h: a regular file of at most kTextFileLimit bytes); throws
+// TomlError "PATH:1:1: file: cannot open (...); expected EXPECTED" and the like.
 std::string read_text_file(const std::string& path, std::string_view expected);
 
 // Throws TomlError "SOURCE:LINE:COL: message" (newlines in it become spaces: one line).

@@ -8,6 +8,7 @@
 
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/read_file.h"
 
 namespace gaitlab::report {
 
@@ -434,12 +435,7 @@ void Page::write(const std::filesystem::path& path) const {
 }
 
 std::string read_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path.string() + ": cannot read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw Error(path.string() + ": cannot read");
-  return s.str();
+  return read_file_bounded(path, kDataFileLimit);
 }
 
 }  // namespace gaitlab::report

@@ -72,7 +72,8 @@ class Page {
   int figures_ = 0;
 };
 
-// The bytes of a file; throws Error naming it if it cannot be read.
+// The bytes of a file the program wrote (util/read_file.h, kDataFileLimit); throws Error naming
+// it if it cannot be read.
 std::string read_file(const std::filesystem::path& path);
 
 }  // namespace gaitlab::report

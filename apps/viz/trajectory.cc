@@ -3,10 +3,12 @@
 #include <charconv>
 #include <fstream>
 #include <ostream>
+#include <sstream>
 #include <string_view>
 
 #include "robots/loader.h"
 #include "util/format.h"
+#include "util/read_file.h"
 
 namespace gaitlab {
 namespace {
@@ -296,8 +298,13 @@ void write_trajectory_row(std::ostream& out, const RobotDescription& robot, cons
 
 Trajectory read_trajectory(const fs::path& path) {
   const Reader reader(path);
-  std::ifstream in(path);
-  if (!in) reader.fail("cannot read the trajectory file");
+  std::string text;
+  try {
+    text = read_file_bounded(path, kDataFileLimit);
+  } catch (const FileReadError& e) {
+    reader.fail("cannot read the trajectory file: " + e.reason());
+  }
+  std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line)) reader.fail("empty file, not a gaitlab trajectory");
   Trajectory t;

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -20,6 +21,7 @@
 #include <tuple>
 
 #include "control/controller_file.h"
+#include "evolution/checkpoint.h"
 #include "evolution/evaluator.h"
 #include "evolution/run.h"
 #include "evolution/simple_evolution.h"
@@ -735,6 +737,71 @@ TEST_F(EvolveProgram, ResumeWithAnotherConfigRobotOrBackendIsRefused) {
   EXPECT_EQ(r.code, 0) << r.err;
 }
 
+// --resume before the first checkpoint (a run killed in generation 0, or none at all) starts
+// the run, and ends where a new run does: the same files but for log.csv's wall_s column and
+// the checkpoint's wall time.
+TEST_F(EvolveProgram, ResumeWithoutACheckpointStartsTheRun) {
+  const fs::path fresh = root_ / "fresh", none = root_ / "none", killed = root_ / "killed";
+  ASSERT_EQ(evolve(args(fresh), root_).code, 0);
+  Result r = evolve(args(none, {"--resume"}), root_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  // Generation 0 of 0 leaves what a kill in the first generation leaves: config.toml,
+  // robot.toml, the CSV headers, no checkpoint.
+  ASSERT_EQ(evolve(args(killed, {"--generations", "0"}), root_).code, 0);
+  ASSERT_FALSE(fs::exists(killed / "checkpoint.bin"));
+  // The folder gives the robot and the config; the backend must be given.
+  r = evolve(
+      {"--resume", killed.string(), "--backend", "box2d", "--generations", "8", "--no-report"},
+      root_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const fs::path& dir : {none, killed}) {
+    EXPECT_EQ(log_without_wall(dir / "log.csv"), log_without_wall(fresh / "log.csv")) << dir;
+    for (const char* file : {"config.toml", "robot.toml", "report.csv", "best.controller.toml",
+                             "median.controller.toml"}) {
+      EXPECT_EQ(read(dir / file), read(fresh / file)) << dir << " " << file;
+    }
+  }
+}
+
+// A checkpoint forged with a checksum that fits, but a NaN in a genome, is refused as it is
+// loaded, naming the file and the genome, and the run folder is left as it was.
+TEST_F(EvolveProgram, ACheckpointWithANaNGenomeIsRefusedAtLoad) {
+  const fs::path out = root_ / "run";
+  ASSERT_EQ(evolve(args(out, {"--generations", "2"}), root_).code, 0);
+  const fs::path path = out / "checkpoint.bin";
+  Checkpoint c = read_checkpoint(path);
+  // Simple evolution's state: version, pool, elite, mutated, sigma, init_sigma, crossover,
+  // median_fraction, dimension (at byte 56), seed, generation: 80 bytes; then each genome as
+  // its length and its weights.
+  std::uint64_t dimension = 0;
+  std::memcpy(&dimension, c.optimizer_state.data() + 56, 8);
+  const std::size_t weight = 80 + 2 * (8 + 8 * dimension) + 8 + 5 * 8;  // genome 2, weight 5
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::memcpy(c.optimizer_state.data() + weight, &nan, 8);
+  write_checkpoint(path, c);
+  const std::string log = read(out / "log.csv");
+  const Result r = evolve({"--resume", out.string(), "--generations", "3", "--no-report"}, root_);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err,
+            "evolve: " + path.string() + ": simple evolution state: genome 2: weight 5 is nan\n");
+  EXPECT_EQ(read(out / "log.csv"), log);
+}
+
+// An --out that is a file, or a folder that cannot be made, is refused before any work.
+TEST_F(EvolveProgram, AnOutThatCannotBeWrittenIsAUsageError) {
+  const fs::path file = root_ / "a-file";
+  write(file, "x");
+  Result r = evolve(args(file), root_);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err,
+            "evolve: --out: " + file.string() + ": exists and is not a folder (see --help)\n");
+  r = evolve(args(file / "run"), root_);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "evolve: --out: " + (file / "run").string() + ": '" + file.string() +
+                       "' is not a folder (see --help)\n");
+  EXPECT_EQ(read(file), "x");
+}
+
 TEST_F(EvolveProgram, BadInputsGiveOneLineAndNoFiles) {
   const fs::path out = root_ / "never";
   auto one_line_error = [&](const std::vector<std::string>& a, const std::string& needle) {
@@ -752,8 +819,25 @@ TEST_F(EvolveProgram, BadInputsGiveOneLineAndNoFiles) {
   write(config_, "[algorithm]\npool = 8\nelitee = 2\n");
   one_line_error(args(out), "tiny.toml:3:1: algorithm: elitee: unknown key");
   write(config_, kTinyConfig);
-  one_line_error(args(out, {"--resume"}), "no checkpoint.bin to resume from");
-  one_line_error({"--resume", out.string()}, "no checkpoint.bin to resume from");
+  one_line_error({"--resume", out.string()},
+                 "evolve: cannot resume " + out.string() +
+                     ": it has no checkpoint.bin yet, so the run starts from the beginning, and "
+                     "needs --robot\n");
+  one_line_error({"--resume", out.string(), "--robot", kHumanoid},
+                 "evolve: cannot resume " + out.string() +
+                     ": it has no checkpoint.bin yet, so the run starts from the beginning, and "
+                     "needs --backend (recorded only in the checkpoint)\n");
+  // Numbers out of range, NaN among them, are usage errors before anything is read.
+  one_line_error(args(out, {"--threads", "1000000"}),
+                 "evolve: --threads: expected a number from 0 to 256, got 1000000 (see --help)\n");
+  one_line_error(args(out, {"--gif-seconds", "nan"}),
+                 "evolve: --gif-seconds: expected a number from 0 to 600, got nan (see --help)\n");
+  one_line_error(args(out, {"--generations", "2000000"}),
+                 "evolve: --generations: expected a number from 0 to 1e+06, got 2000000 (see "
+                 "--help)\n");
+  one_line_error(args(out, {"--terrain-amplitude", "nan"}),
+                 "evolve: --terrain-amplitude: expected a number from 0 to 10, got nan (see "
+                 "--help)\n");
   // A new run needs --robot, --backend and --out; a resume one run folder.
   one_line_error({"--backend", "box2d", "--out", out.string()}, "evolve: --robot is required");
   one_line_error({"--robot", kHumanoid, "--out", out.string()}, "evolve: --backend is required");
