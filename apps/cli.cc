@@ -9,6 +9,7 @@
 #include "physics/world.h"
 #include "util/atomic_file.h"
 #include "util/format.h"
+#include "util/interrupt.h"
 
 namespace gaitlab {
 
@@ -26,6 +27,12 @@ int run_program(CLI::App& app, int argc, char** argv, const std::function<void()
   try {
     body();
   } catch (const std::exception& e) {
+    // Whatever an interruption made fail on its way (ffmpeg gets the terminal's Ctrl-C too, and
+    // its end is an error in the writer), the cause is the interruption.
+    if (interrupted()) {
+      std::cerr << program << ": interrupted; no output written\n";
+      return 130;
+    }
     std::cerr << program << ": " << e.what() << "\n";
     return 1;
   }

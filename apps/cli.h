@@ -13,7 +13,8 @@
 namespace gaitlab {
 
 // Parses argv into `app`, then runs `body`. Returns the process exit code: 0 on success, 2
-// for a usage error, 1 for any other error.
+// for a usage error, 130 (the shell's code for SIGINT) when `body` failed after an interrupt
+// (util/interrupt.h), 1 for any other error.
 int run_program(CLI::App& app, int argc, char** argv, const std::function<void()>& body);
 
 // Numbers on the command line are checked with these, never with CLI11's Range, PositiveNumber

@@ -16,6 +16,7 @@
 #include "physics/world.h"
 #include "robots/loader.h"
 #include "util/error.h"
+#include "util/interrupt.h"
 
 namespace gaitlab {
 namespace {
@@ -132,6 +133,9 @@ int main(int argc, char** argv) {
       throw CLI::RequiredError("--trajectory FILE, or --robot FILE --backend NAME --seconds T,");
     }
   });
+  // Ctrl-C stops the work between frames and removes the temporary files (the movie and its
+  // palette beside --out; ffmpeg writes only those), instead of leaving them behind.
+  const CatchInterrupts catch_interrupts;
   const int status = run_program(app, argc, argv, [&] { run(o); });
   release_drawing_caches();
   return status;

@@ -21,11 +21,13 @@
 #include <iostream>
 #include <limits>
 
+#include "apps/cli.h"
 #include "evolution/evaluator.h"
 #include "evolution/simple_evolution.h"
 #include "physics/geometry.h"
 #include "physics/registry.h"
 #include "robots/loader.h"
+#include "util/thread_pool.h"
 
 namespace {
 
@@ -162,10 +164,12 @@ int main(int argc, char** argv) {
   app.add_option("--backend", backend,
                  "Backend for the episodes, or all (generation: box2d "
                  "or the one given)");
-  app.add_option("--seconds", seconds, "Simulated seconds per episode (40)");
-  app.add_option("--pool", pool, "Genomes per generation (60)");
-  app.add_option("--repeats", repeats, "Runs per measurement; the minimum is kept (3)");
-  app.add_option("--threads", threads, "Threads of the parallel generation (0 = all cores)");
+  add_seconds_option(app, seconds, "Simulated seconds per episode (40)");
+  app.add_option("--pool", pool, "Genomes per generation (60)")->check(CLI::Range(1, 100000));
+  app.add_option("--repeats", repeats, "Runs per measurement; the minimum is kept (3)")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--threads", threads, "Threads of the parallel generation (0 = all cores)")
+      ->check(number_in(0, kMaxThreads));
   CLI11_PARSE(app, argc, argv);
 
   try {

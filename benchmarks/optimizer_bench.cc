@@ -391,8 +391,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-evaluations", o.max_evaluations,
                  "Evaluation cap of every run (default 200000 at n <= 100, 100000 above)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--max-seconds", o.max_seconds, "Wall-time cap of every run (default 60)")
-      ->check(CLI::PositiveNumber);
+  app.add_option("--max-seconds", o.max_seconds,
+                 "Wall-time cap of every run (default 60, at most 86400)")
+      ->check(gaitlab::positive_up_to(86400.0));
   app.add_option("--dense-3948", o.dense,
                  "estimate: time one 3948^2 matrix product and eigendecomposition for pagmo's "
                  "rows at n > 1000 (default); skip: do not")

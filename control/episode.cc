@@ -42,6 +42,7 @@ void Episode::reset(const WorldSettings& world, const EpisodeSettings& settings,
 }
 
 int episode_control_steps(double seconds, double control_dt) {
+  if (seconds == 0.0) return 0;  // the reset alone: a probe that the world can be built
   const double steps = std::round(seconds / control_dt);
   if (!(seconds >= control_dt)) {
     throw Error("an episode of " + format_double(seconds) +

@@ -86,9 +86,10 @@ struct EpisodeOutcome {
 // The control steps of an episode of `seconds` at control period `control_dt`: the nearest
 // whole number, so an episode that is not a multiple of control_dt runs at most half a step
 // longer or shorter (5 s at 1/60 s is 300.00000000000006 steps: a multiple in decimal rarely is
-// one in binary). Throws Error when the episode is shorter than one control step (it would run
-// none, or one that lasts longer than asked: control_dt 10 on a 5 s episode) or has more steps
-// than an int counts (NaN and infinities fail both).
+// one in binary). 0 s is no step (the reset alone: EpisodeRunner probes its world so). Throws
+// Error when a longer episode is shorter than one control step (it would run none, or one that
+// lasts longer than asked: control_dt 10 on a 5 s episode) or has more steps than an int
+// counts (NaN and infinities fail both).
 int episode_control_steps(double seconds, double control_dt);
 
 class Episode {

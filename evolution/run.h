@@ -34,10 +34,11 @@
 // result is the one a new run gives.
 //
 // Order of writes: at the start of a session config.toml and robot.toml (a new run), then in a
-// generation: controllers, log rows, then the checkpoint (all atomic but the CSV appends). A
-// run killed between them repeats that generation on --resume, which first cuts log.csv and
-// report.csv back to the rows before the checkpoint's generation (and drops a half-written
-// last line), so no row is ever doubled.
+// generation: controllers, log rows, then the checkpoint (every one atomic: a CSV gets its row
+// by being replaced whole). A run killed between them repeats that generation on --resume,
+// which first cuts log.csv and report.csv back to the rows before the checkpoint's generation
+// (and drops a half-written last line, which only a file from before these writes can have),
+// so no row is ever doubled.
 #pragma once
 
 #include <cstdint>

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <vector>
@@ -27,11 +26,15 @@ std::string num(double v) {
   return format_double(v);
 }
 
+// The file with `text` added at its end, replaced atomically, so that a kill or a full disk
+// leaves the old file or the new one, never half a row. Rewriting a log of a few hundred rows
+// costs microseconds against a generation's seconds.
 void append_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::app);
-  out << text;
-  out.flush();
-  if (!out) throw EvolveError(path.string() + ": cannot append");
+  try {
+    write_file_atomically(path, read_file(path) + text);
+  } catch (const Error& e) {
+    throw EvolveError(e.what());
+  }
 }
 
 // Keeps the header and the complete rows of generations < next (a CSV whose first column is

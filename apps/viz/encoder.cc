@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "util/interrupt.h"
+
 extern char** environ;
 
 namespace gaitlab {
@@ -240,6 +242,7 @@ void encode_video(const fs::path& path, const VideoSpec& spec, const DrawFrame& 
   TempFile out(temp_beside(path, "video"));
 
   auto feed = [&](Ffmpeg& ffmpeg, int index) {
+    throw_if_interrupted();  // the temporary files go as the stack unwinds
     canvas.clear();
     draw(index, canvas.get());
     ffmpeg.write_frame(canvas.get());

@@ -12,6 +12,7 @@
 #include "physics/error.h"
 #include "physics/registry.h"
 #include "physics/simulation.h"
+#include "util/interrupt.h"
 
 namespace gaitlab {
 namespace {
@@ -109,7 +110,7 @@ class StateRecorder final : public EpisodeObserver {
   void begin(const State& initial, const StepTerms&) override { states_.push_back(initial); }
   bool observe(const EpisodeStep& step) override {
     states_.push_back(step.state);
-    return true;
+    return !interrupted();
   }
 
  private:
@@ -134,6 +135,7 @@ Track record_track(const RobotDescription& robot, const WorldSettings& settings,
   StateRecorder recorder(track.states);
   const EpisodeOutcome outcome =
       episode.run(brain ? &*brain : nullptr, settings, length, 0, {&recorder});
+  throw_if_interrupted();
   if (outcome.failed) {
     if (track.states.empty()) throw SimulationError(outcome.error);
     char when[32];

@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "control/controller_file.h"
 #include "evolution/config.h"
@@ -10,6 +12,7 @@
 #include "evolution/score.h"
 #include "physics/registry.h"
 #include "robots/loader.h"
+#include "tests/support/files.h"
 #include "tests/support/subprocess.h"
 
 namespace gaitlab {
@@ -104,6 +107,55 @@ TEST_F(EvaluateProgram, BadInputsAreOneLine) {
   EXPECT_NE(r.err.find("box2d: velocity_iterations: expected an integer from 1 to 1000, got 0"),
             std::string::npos)
       << r.err;
+}
+
+// NaN passed CLI11's NonNegativeNumber: --hysteresis nan counted no foot change at all.
+TEST_F(EvaluateProgram, NaNFlagsAreUsageErrors) {
+  for (const auto& [flag, value, range] :
+       {std::tuple{"--hysteresis", "nan", "from 0 to 10"},
+        std::tuple{"--stride", "nan", "from -1 to 1"},
+        std::tuple{"--seconds", "1e300", "> 0 and at most 1e+06"}}) {
+    const auto r = run_program({kEvaluate, "--robot", kHumanoid, "--backend", "box2d",
+                                "--controller", controller_path(), flag, value});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, std::string("evaluate: ") + flag + ": expected a number " + range + ", got " +
+                         value + " (see --help)\n");
+  }
+}
+
+// control_dt 1 s on a 0.5 s episode ran one control step of 1 s, and reported a head high
+// for longer than the episode; now it is refused.
+TEST_F(EvaluateProgram, AnEpisodeShorterThanAControlStepIsRefused) {
+  const fs::path config = dir_ / "slow.toml";
+  std::ofstream(config) << "[physics]\ncontrol_dt = 1.0\n";
+  const auto r = run_program({kEvaluate, "--robot", kHumanoid, "--backend", "box2d", "--controller",
+                              controller_path(), "--config", config.string(), "--seconds", "0.5"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err,
+            "evaluate: an episode of 0.5 s is shorter than one control step (control_dt 1 s)\n");
+}
+
+// A controller file changed after it was saved (a weight, the activation, the mirrored flag)
+// is refused by its checksum; with the checksum line removed, the change is accepted.
+TEST_F(EvaluateProgram, AHandEditedControllerIsRefusedUnlessItsChecksumIsRemoved) {
+  std::string text = testing::read(controller_path());
+  const std::size_t weight = text.find(" 0.0,");
+  ASSERT_NE(weight, std::string::npos);
+  text.replace(weight, 5, " 0.5,");
+  const std::size_t line = text.find("checksum = ");
+  ASSERT_NE(line, std::string::npos);
+  std::ofstream(controller_path(), std::ios::binary) << text;
+  auto r = run_program({kEvaluate, "--robot", kHumanoid, "--backend", "box2d", "--controller",
+                        controller_path(), "--seconds", "0.5"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "evaluate: " + controller_path() +
+                       ":4:12: checksum: the file does not match its checksum: it changed since "
+                       "it was saved (to accept a change made on purpose, remove the checksum "
+                       "line)\n");
+  std::ofstream(controller_path(), std::ios::binary) << testing::without_checksum(text);
+  r = run_program({kEvaluate, "--robot", kHumanoid, "--backend", "box2d", "--controller",
+                   controller_path(), "--seconds", "0.5"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
 }  // namespace

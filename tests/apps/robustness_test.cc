@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "control/controller.h"
 #include "control/controller_file.h"
@@ -82,6 +83,24 @@ TEST_F(RobustnessProgram, TableAndPlot) {
   EXPECT_NE(r.out.find("0.050"), std::string::npos) << r.out;  // the default amplitudes
   ASSERT_TRUE(fs::exists(svg));
   EXPECT_GT(fs::file_size(svg), 1000u);
+}
+
+// NaN passed CLI11's NonNegativeNumber (every comparison with NaN is false): now refused, as
+// is a noise beyond its maximum.
+TEST_F(RobustnessProgram, NaNNoiseIsAUsageError) {
+  const std::string controller = (dir_ / "zero.controller.toml").string();
+  for (const auto& [flag, value, range] :
+       {std::tuple{"--feature-noise", "nan", "from 0 to 100"},
+        std::tuple{"--torque-noise", "nan", "from 0 to 10000"},
+        std::tuple{"--feature-noise", "1e9", "from 0 to 100"},
+        std::tuple{"--amplitudes", "nan", "from 0 to 10"},
+        std::tuple{"--seconds", "nan", "> 0 and at most 1e+06"}}) {
+    const auto r = run_program({kRobustness, "--robot", kHumanoid, "--backend", "box2d",
+                                "--controller", controller, flag, value});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, std::string("robustness: ") + flag + ": expected a number " + range +
+                         ", got " + value + " (see --help)\n");
+  }
 }
 
 TEST_F(RobustnessProgram, BadAmplitudeIsOneLine) {

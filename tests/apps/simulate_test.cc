@@ -1,6 +1,9 @@
 // The simulate program as a user runs it: its JSON contract, its errors, its files.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,11 +12,13 @@
 #include "physics/geometry.h"
 #include "physics/registry.h"
 #include "robots/loader.h"
+#include "tests/support/files.h"
 #include "tests/support/subprocess.h"
 
 namespace gaitlab {
 namespace {
 
+namespace fs = std::filesystem;
 using testing::run_program;
 
 const std::string kSimulate = GAITLAB_SIMULATE;
@@ -149,6 +154,79 @@ TEST(Simulate, MalformedRobotFileIsOneLineNamingFileAndLine) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find(bad.string() + ":4:"), std::string::npos) << r.err;
   std::filesystem::remove(bad);
+}
+
+// --seconds nan ran 0 steps and printed "steps": -9223372036854775808, 1e300 the same, and 1e12
+// never ended: an episode is at most 1e6 s, and finite.
+TEST(Simulate, SecondsOutOfRangeAreAUsageError) {
+  for (const char* seconds : {"nan", "1e300", "1e12", "inf", "0", "-1"}) {
+    const auto r =
+        run_program({kSimulate, "--robot", kHumanoid, "--backend", "box2d", "--seconds", seconds});
+    EXPECT_EQ(r.exit_code, 2) << seconds;
+    EXPECT_EQ(r.err, std::string("simulate: --seconds: expected a number > 0 and at most 1e+06, "
+                                 "got ") +
+                         seconds + " (see --help)\n");
+    EXPECT_EQ(r.out, "");
+  }
+}
+
+// A robot "file" that is a device or a FIFO is refused at once, not read until memory runs out
+// (/dev/zero) or waited on forever (a FIFO nobody writes).
+TEST(Simulate, ARobotThatIsNotARegularFileIsRefusedAtOnce) {
+  const fs::path fifo = fs::temp_directory_path() / ("gaitlab_fifo_" + std::to_string(::getpid()));
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string robot : {std::string("/dev/zero"), fifo.string()}) {
+    const auto start = std::chrono::steady_clock::now();
+    const auto r =
+        run_program({kSimulate, "--robot", robot, "--backend", "box2d", "--seconds", "1"});
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err, "simulate: " + robot +
+                         ":1:1: file: is not a regular file (a device, a FIFO or a socket); "
+                         "expected a robot file (.toml)\n");
+  }
+  fs::remove(fifo);
+}
+
+// An episode shorter than one control step ran none (exit 0, 0 steps), or one longer than asked.
+TEST(Simulate, AnEpisodeShorterThanAControlStepIsRefused) {
+  const fs::path robot =
+      fs::temp_directory_path() / ("gaitlab_slow_box_" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(robot) << testing::read(std::string(GAITLAB_SOURCE_DIR) + "/tests/data/box.toml")
+                       << "\n[world]\ncontrol_dt = 1.0\n";
+  auto r =
+      run_program({kSimulate, "--robot", robot.string(), "--backend", "box2d", "--seconds", "0.5"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err,
+            "simulate: an episode of 0.5 s is shorter than one control step (control_dt 1 s)\n");
+  // Not a multiple: the nearest whole number of control steps.
+  r = run_program(
+      {kSimulate, "--robot", robot.string(), "--backend", "box2d", "--seconds", "2.4", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["steps"].get<int>(), 2);
+  fs::remove(robot);
+}
+
+// An output that cannot be written is a usage error before the episode runs, and leaves the
+// place as it was.
+TEST(Simulate, AnUnwritableTrajectoryIsRefusedBeforeTheEpisode) {
+  const fs::path file = fs::temp_directory_path() / ("gaitlab_plain_" + std::to_string(::getpid()));
+  std::ofstream(file) << "x";
+  const fs::path inside = file / "t.csv";
+  auto r = run_program({kSimulate, "--robot", kHumanoid, "--backend", "box2d", "--seconds", "1",
+                        "--trajectory", inside.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "simulate: --trajectory: " + inside.string() + ": folder '" + file.string() +
+                       "' is not a folder (see --help)\n");
+  const fs::path dir = fs::temp_directory_path();
+  r = run_program({kSimulate, "--robot", kHumanoid, "--backend", "box2d", "--seconds", "1",
+                   "--trajectory", dir.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err,
+            "simulate: --trajectory: " + dir.string() + ": is a folder, not a file (see --help)\n");
+  EXPECT_EQ(testing::read(file), "x");
+  fs::remove(file);
 }
 
 TEST(Simulate, UnknownBackendIsAUsageError) {

@@ -1,6 +1,7 @@
 // bench-physics as a user runs it: its JSON contract, its table, its CSV, its errors. Every run
 // is short (--seconds), so each test takes well under a few seconds.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -135,6 +136,46 @@ TEST(BenchPhysics, BadFlagIsOneLineOnStderrAndNonZeroExit) {
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;  // exactly one line
     EXPECT_EQ(r.err.rfind("bench-physics: ", 0), 0u) << r.err;
   }
+}
+
+// An output that cannot be written is refused before the benchmark runs (it used to fail after
+// the whole run): one line, and nothing on stdout (no table, no progress on stderr). Every
+// scenario on every backend with both anchorings would take minutes; the refusal takes less
+// than a second.
+TEST(BenchPhysics, AnUnwritableOutputIsRefusedBeforeTheRun) {
+  const auto file = temp_path("plain");
+  std::ofstream(file) << "x";
+  const std::string inside = (file / "runs.csv").string();
+  for (const char* flag : {"--csv", "--markdown", "--report"}) {
+    const auto r = run_program({kBench, "--backend", "all", flag, inside});
+    EXPECT_EQ(r.exit_code, 2) << flag;
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err, "bench-physics: " + std::string(flag) + ": " + inside + ": folder '" +
+                         file.string() + "' is not a folder (see --help)\n");
+  }
+  const auto r = run_program({kBench, "--backend", "all", "--plots", inside});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "bench-physics: --plots: " + inside + ": '" + file.string() +
+                       "' is not a folder (see --help)\n");
+  std::filesystem::remove(file);
+}
+
+// The same for a read-only folder. Root writes into one regardless (so the write would work,
+// and the check rightly lets it through): the case is skipped there, and the test above, with
+// a path under a regular file, covers the refusal for every user.
+TEST(BenchPhysics, AReadOnlyFolderIsRefusedBeforeTheRun) {
+  if (::geteuid() == 0) GTEST_SKIP() << "running as root, which may write into a read-only folder";
+  const auto dir = temp_path("read-only");
+  std::filesystem::create_directories(dir);
+  std::filesystem::permissions(
+      dir, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+  const std::string csv = (dir / "runs.csv").string();
+  const auto r = run_program({kBench, "--backend", "all", "--csv", csv});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "bench-physics: --csv: " + csv + ": cannot create a temporary file in '" +
+                       dir.string() + "': Permission denied (see --help)\n");
+  std::filesystem::permissions(dir, std::filesystem::perms::owner_all);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(BenchPhysics, CsvHasOneRowPerRun) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "tests/control/test_robot.h"
+#include "tests/support/files.h"
 
 namespace gaitlab {
 namespace {
@@ -142,7 +143,7 @@ TEST_F(ControllerFileTest, FileIsReadableText) {
   save_controller(path("c.toml"), sample(true));
   const std::string text = read(path("c.toml"));
   for (const char* line :
-       {"format = 1\n", "[robot]\n", "name = \"test_humanoid\"\n",
+       {"format = 1\nchecksum = \"fnv1a64:", "[robot]\n", "name = \"test_humanoid\"\n",
         "hash = \"0x0123456789abcdef\"\n", "layers = [26, 74, 26]", "hidden = [74]\n",
         "activation = \"sigmoid\"\n", "features = \"seed26\"\n", "mirrored = true\n",
         "count = 3948\n", "# layer 1: 74 neurons x 26 inputs, one line per neuron\n",
@@ -308,7 +309,7 @@ TEST_F(ControllerFileTest, EditedValuesAreRefusedWithTheirLine) {
   EXPECT_EQ(
       error_of(p, test_humanoid()),
       p.string() +
-          ":12:14: network: activation: expected one of \"sigmoid\" or \"tanh\", got \"relu\"");
+          ":13:14: network: activation: expected one of \"sigmoid\" or \"tanh\", got \"relu\"");
   write(p, replaced("count = 3948", "count = 3000"));
   const std::string what = error_of(p, test_humanoid());
   EXPECT_NE(
@@ -317,7 +318,75 @@ TEST_F(ControllerFileTest, EditedValuesAreRefusedWithTheirLine) {
       << what;
   write(p, replaced("hidden = [74]", "hidden = [75]"));
   EXPECT_EQ(error_of(p, test_humanoid()),
-            p.string() + ":10:10: network: layers: [26, 74, 26] disagrees with hidden [75]");
+            p.string() + ":11:10: network: layers: [26, 74, 26] disagrees with hidden [75]");
+}
+
+// Any change after saving is refused by the checksum: of 300 single-bit flips anywhere in the
+// file, 104 used to be accepted (a weight's digit, the activation, the mirrored flag).
+TEST_F(ControllerFileTest, EverySingleBitFlipIsRefused) {
+  const fs::path p = path("c.toml");
+  save_controller(p, sample());
+  const std::string text = read(p);
+  std::mt19937_64 rng(7);
+  for (int flip = 0; flip < 300; ++flip) {
+    const std::size_t byte = rng() % text.size();
+    const int bit = static_cast<int>(rng() % 8);
+    std::string damaged = text;
+    damaged[byte] = static_cast<char>(damaged[byte] ^ (1 << bit));
+    write(p, damaged);
+    EXPECT_NE(error_of(p, test_humanoid()), "(no error)") << "byte " << byte << ", bit " << bit;
+  }
+}
+
+// A weight changed by hand is refused, naming the checksum's line; with the checksum line
+// removed the same file is accepted, with the new weight.
+TEST_F(ControllerFileTest, AnEditIsAcceptedOnlyWithoutTheChecksumLine) {
+  const fs::path p = path("c.toml");
+  save_controller(p, sample());
+  std::string text = read(p);
+  const std::size_t at = text.find(" 0.1,");
+  text.replace(at, 5, " 0.2,");
+  write(p, text);
+  EXPECT_EQ(error_of(p, test_humanoid()),
+            p.string() +
+                ":4:12: checksum: the file does not match its checksum: it changed since it was "
+                "saved (to accept a change made on purpose, remove the checksum line)");
+  write(p, testing::without_checksum(text));
+  const ControllerFile loaded = load_controller(p, test_humanoid());
+  EXPECT_EQ(loaded.weights[11], 0.2);
+  // Saved again, it has a checksum once more.
+  save_controller(p, loaded);
+  EXPECT_NE(read(p).find("\nchecksum = \"fnv1a64:"), std::string::npos);
+  EXPECT_NO_THROW(load_controller(p, test_humanoid()));
+}
+
+TEST_F(ControllerFileTest, AMalformedChecksumIsRefused) {
+  const fs::path p = path("c.toml");
+  save_controller(p, sample());
+  std::string text = read(p);
+  const std::size_t at = text.find("fnv1a64:");
+  write(p, text.substr(0, at) + "sha1:" + text.substr(at + 8));
+  const std::string what = error_of(p, test_humanoid());
+  EXPECT_EQ(what.rfind(p.string() + ":4:12: checksum: expected \"fnv1a64:\" and 16 hex digits, got "
+                                    "\"sha1:",
+                       0),
+            0u)
+      << what;
+}
+
+// The controllers shipped with gaitlab carry their checksums and read as they are.
+TEST(ShippedControllers, CarryAChecksumThatFits) {
+  int files = 0;
+  for (const auto& entry :
+       fs::directory_iterator(std::string(GAITLAB_SOURCE_DIR) + "/evolution/pilots")) {
+    if (!entry.path().string().ends_with(".controller.toml")) continue;
+    ++files;
+    std::ifstream in(entry.path(), std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_NE(text.find("\nchecksum = \"fnv1a64:"), std::string::npos) << entry.path();
+    EXPECT_NO_THROW(read_controller_file(entry.path())) << entry.path();
+  }
+  EXPECT_GT(files, 0);
 }
 
 TEST_F(ControllerFileTest, UnknownVersionIsRefused) {
@@ -328,6 +397,17 @@ TEST_F(ControllerFileTest, UnknownVersionIsRefused) {
   write(p, text);
   EXPECT_EQ(error_of(p, test_humanoid()),
             p.string() + ":3:10: format: version 2 is not supported (this gaitlab reads 1)");
+}
+
+// Files are read with a bound (util/read_file.h): a huge one is refused without being read.
+TEST_F(ControllerFileTest, AFileLargerThanTheLimitIsRefusedUnread) {
+  const fs::path p = path("huge.toml");
+  write(p, "");
+  fs::resize_file(p, (std::uintmax_t{64} << 20) + 1);  // sparse: no time, no disk
+  EXPECT_EQ(error_of(p, test_humanoid()),
+            p.string() +
+                ":1:1: file: is larger than 64 MiB, the most this kind of file may hold; expected "
+                "a controller file (.controller.toml)");
 }
 
 TEST_F(ControllerFileTest, MissingFileIsNamed) {

@@ -646,7 +646,7 @@ TEST_F(EvolveProgram, AStartGenomeForAnotherRobotOrNetworkIsRefused) {
   ASSERT_EQ(evolve(args(root_ / "a", {"--generations", "1"}), root_).code, 0);
   std::string controller = read(root_ / "a" / "best.controller.toml");
   controller.replace(controller.find("name = \"humanoid\""), 17, "name = \"walker\"");
-  write(root_ / "walker.controller.toml", controller);
+  write(root_ / "walker.controller.toml", ::gaitlab::testing::without_checksum(controller));
   const fs::path out = root_ / "never";
 
   write(config_, tiny_config_with("start_from = \"walker.controller.toml\""));

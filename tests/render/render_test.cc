@@ -3,15 +3,20 @@
 // backend, trajectory files round-tripped from simulate, and its one-line errors that leave no
 // file behind.
 #include <cairo.h>
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "apps/viz/frame.h"
 #include "apps/viz/movie.h"
@@ -625,6 +630,49 @@ TEST_F(RenderTest, OutputInAMissingFolderIsOneLine) {
   expect_clean_failure({"--robot", kBox, "--backend", "box2d", "--seconds", "0.1", "--out",
                         file("no/such/x.gif").string()},
                        "does not exist");
+}
+
+// Ctrl-C while the movie is being encoded: render stops between frames, removes its temporary
+// files (the movie, ffmpeg's output, beside --out) and says so; the folder is as it was.
+TEST_F(RenderTest, InterruptedLeavesNoTemporaryFile) {
+  const fs::path err =
+      fs::temp_directory_path() / ("gaitlab_render_err_" + std::to_string(::getpid()));
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, STDERR_FILENO);
+    const std::string out = file("x.mp4").string();
+    ::execl(kRender.c_str(), kRender.c_str(), "--robot", kHumanoid.c_str(), "--backend", "box2d",
+            "--seconds", "30", "--out", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  // Until a temporary file is there: the frames are being written.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  bool encoding = false;
+  while (!encoding && std::chrono::steady_clock::now() < deadline) {
+    for (const std::string& name : files()) encoding |= name.find(".tmp.") != std::string::npos;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_TRUE(encoding);
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  std::ifstream in(err);
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), {}),
+            "render: interrupted; no output written\n");
+  EXPECT_EQ(files(), std::vector<std::string>{});
+  fs::remove(err);
+}
+
+TEST_F(RenderTest, AnOutThatIsAFolderIsOneLineBeforeAnyWork) {
+  fs::create_directories(file("x.gif"));
+  expect_clean_failure(
+      {"--robot", kBox, "--backend", "box2d", "--seconds", "0.1", "--out", file("x.gif").string()},
+      "render: --out: " + file("x.gif").string() + ": is a folder, not a file (see --help)",
+      {"x.gif"});
 }
 
 TEST_F(RenderTest, HelpExplainsEveryOption) {
