@@ -147,7 +147,7 @@ void write_plot(const std::string& path, const std::vector<Row>& rows) {
   write_file_atomically(dat, data.str());
   std::ostringstream script;
   script << "set terminal svg size 800,500 dynamic background '#ffffff'\n"
-         << "set output '" << svg.string() << ".tmp'\n"
+         << "set output " << report::gnuplot_string(svg.string()) << "\n"
          << "set title 'Distance walked on unseen terrains'\n"
          << "set xlabel 'terrain amplitude (m)'\nset ylabel 'mean distance (m)'\n"
          << "set key outside right\nset grid\n"
@@ -157,9 +157,7 @@ void write_plot(const std::string& path, const std::vector<Row>& rows) {
            << " using 1:2 with linespoints title '" << series[i] << "'";
   }
   script << "\n";
-  write_file_atomically(gp, script.str());
-  report::run_gnuplot(gp, gp.string() + ".log");
-  std::filesystem::rename(svg.string() + ".tmp", svg);
+  report::draw_plots(script.str(), gp, gp.string() + ".log", std::span(&svg, 1));
 }
 
 void run(const Options& o) {

@@ -252,16 +252,12 @@ std::vector<std::filesystem::path> write_plots(const std::filesystem::path& dir,
   plot("pendulum", "angle", "pendulum: joint angle (rod released horizontal)", "angle (rad)", 5);
   s << "\nunset output\n";
   const std::filesystem::path script = abs / "plots.gp";
-  write_file_atomically(script, s.str());
-  if (svgs.empty()) return svgs;
-
-  // gnuplot's messages go to DIR/gnuplot.log, so a failure is one line here.
-  try {
-    report::run_gnuplot(script, abs / "gnuplot.log");
-  } catch (const std::runtime_error&) {
-    for (const auto& svg : svgs) std::filesystem::remove(svg);
-    throw;
+  if (svgs.empty()) {
+    write_file_atomically(script, s.str());
+    return svgs;
   }
+  // gnuplot's messages go to DIR/gnuplot.log, so a failure is one line here.
+  report::draw_plots(s.str(), script, abs / "gnuplot.log", svgs);
   return svgs;
 }
 

@@ -1,7 +1,5 @@
 #include "apps/report/evolve_report.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -101,10 +99,6 @@ std::string algorithm_text(const AlgorithmConfig& a) {
   return name + ", pool " + std::to_string(a.simple.pool);
 }
 
-std::string temporary(const fs::path& path) {
-  return path.string() + ".tmp." + std::to_string(::getpid());
-}
-
 }  // namespace
 
 std::vector<GenerationRow> read_run_log(const fs::path& dir) {
@@ -165,7 +159,6 @@ void write_fitness_plot(const fs::path& dir_in, const std::vector<GenerationRow>
   const int first = rows.front().generation, last = rows.back().generation;
 
   const fs::path svg = dir / "fitness.svg", png = dir / "fitness.png";
-  const std::string svg_tmp = temporary(svg), png_tmp = temporary(png);
   // Two panels over the same generations: the best of the pool, and its median and mean (the
   // walk stage's falls pull those down by hundreds, which would flatten the best's curve).
   std::ostringstream s;
@@ -201,34 +194,13 @@ void write_fitness_plot(const fs::path& dir_in, const std::vector<GenerationRow>
       "     '' using 1:4 with lines lw 1.5 dt 2 lc rgb '#2ca02c' title 'mean'\n"
       "unset multiplot\n";
   s << "\nset terminal svg size 960,640 dynamic enhanced font 'sans,13' background '#ffffff'\n"
-    << "set output " << gnuplot_string(svg_tmp) << "\n"
+    << "set output " << gnuplot_string(svg.string()) << "\n"
     << plot << "set output\n"
     << "\nset terminal pngcairo size 960,640 enhanced font 'sans,11' background '#ffffff'\n"
-    << "set output " << gnuplot_string(png_tmp) << "\n"
+    << "set output " << gnuplot_string(png.string()) << "\n"
     << plot << "set output\n";
-  write_file_atomically(dir / "fitness.gp", s.str());
-  try {
-    run_gnuplot(dir / "fitness.gp", dir / "gnuplot.log");
-    if (!fs::exists(svg_tmp) || !fs::exists(png_tmp)) {
-      throw Error("gnuplot wrote no plot (see " + (dir / "gnuplot.log").string() + ")");
-    }
-    fs::rename(svg_tmp, svg);
-    fs::rename(png_tmp, png);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(svg_tmp, ec);
-    fs::remove(png_tmp, ec);
-    throw;
-  }
-  // The script names the temporaries; point it at the real files for a user who reruns it.
-  std::string script = s.str();
-  for (const auto& [from, to] :
-       {std::pair{svg_tmp, svg.string()}, std::pair{png_tmp, png.string()}}) {
-    const std::size_t at = script.find(gnuplot_string(from));
-    if (at != std::string::npos)
-      script.replace(at, gnuplot_string(from).size(), gnuplot_string(to));
-  }
-  write_file_atomically(dir / "fitness.gp", script);
+  const fs::path plots[] = {svg, png};
+  draw_plots(s.str(), dir / "fitness.gp", dir / "gnuplot.log", plots);
 }
 
 RunFacts facts_of(const RunProgress& progress) {

@@ -9,7 +9,9 @@
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
+#include "util/atomic_file.h"
 #include "util/error.h"
 
 extern char** environ;
@@ -56,6 +58,38 @@ void run_gnuplot(const std::filesystem::path& script, const std::filesystem::pat
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw Error("gnuplot failed on " + script.string() + " (see " + log.string() + ")");
   }
+}
+
+void draw_plots(const std::string& script, const std::filesystem::path& script_path,
+                const std::filesystem::path& log, std::span<const std::filesystem::path> outputs) {
+  std::string drawn = script;
+  std::vector<std::filesystem::path> temporaries;
+  for (const std::filesystem::path& out : outputs) {
+    temporaries.push_back(out.string() + ".tmp." + std::to_string(::getpid()));
+    const std::string from = gnuplot_string(out.string());
+    const std::string to = gnuplot_string(temporaries.back().string());
+    for (std::size_t at = drawn.find(from); at != std::string::npos;
+         at = drawn.find(from, at + to.size())) {
+      drawn.replace(at, from.size(), to);
+    }
+  }
+  try {
+    write_file_atomically(script_path, drawn);
+    run_gnuplot(script_path, log);
+    for (const std::filesystem::path& t : temporaries) {
+      if (!std::filesystem::exists(t)) {
+        throw Error("gnuplot wrote no " + t.string() + " (see " + log.string() + ")");
+      }
+    }
+    for (std::size_t i = 0; i < outputs.size(); ++i) {
+      std::filesystem::rename(temporaries[i], outputs[i]);
+    }
+  } catch (...) {
+    std::error_code ec;
+    for (const std::filesystem::path& t : temporaries) std::filesystem::remove(t, ec);
+    throw;
+  }
+  write_file_atomically(script_path, script);
 }
 
 }  // namespace gaitlab::report

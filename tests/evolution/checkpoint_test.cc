@@ -116,7 +116,18 @@ TEST(Checkpoint, UnreadableFileNamesThePath) {
     read_checkpoint("/nonexistent/checkpoint.bin");
     FAIL();
   } catch (const CheckpointError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/checkpoint.bin: cannot read the checkpoint");
+    EXPECT_EQ(std::string(e.what()),
+              "/nonexistent/checkpoint.bin: cannot read the checkpoint: cannot open (No such file "
+              "or directory)");
+  }
+  // A device is refused unread (util/read_file.h), not read until memory runs out.
+  try {
+    read_checkpoint("/dev/zero");
+    FAIL();
+  } catch (const CheckpointError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "/dev/zero: cannot read the checkpoint: is not a regular file (a device, a FIFO or "
+              "a socket)");
   }
 }
 

@@ -818,6 +818,10 @@ TEST_F(EvolveProgram, BadInputsGiveOneLineAndNoFiles) {
                  "/nonexistent.toml");
   write(config_, "[algorithm]\npool = 8\nelitee = 2\n");
   one_line_error(args(out), "tiny.toml:3:1: algorithm: elitee: unknown key");
+  write(config_, "[episode]\nseconds = 0.01\n");
+  one_line_error(args(out),
+                 "evolve: [episode] seconds: an episode of 0.01 s is shorter than one control "
+                 "step (control_dt 0.016666666666666666 s)\n");
   write(config_, kTinyConfig);
   one_line_error({"--resume", out.string()},
                  "evolve: cannot resume " + out.string() +
