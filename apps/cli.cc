@@ -1,6 +1,5 @@
 #include "apps/cli.h"
 
-#include <charconv>
 #include <cmath>
 #include <iostream>
 #include <map>

@@ -183,7 +183,9 @@ int main(int argc, char** argv) {
       "--threads may change. --robot, --backend, --config, --seed and --terrain-* given with "
       "--resume must be the run's, and can be left out. --engine-option adds to the config's "
       "[physics]. Every config key with its default: evolve --help-config. A folder made before "
-      "run folders kept robot.toml resumes with --robot given.");
+      "run folders kept robot.toml resumes with --robot given. A folder with no checkpoint yet "
+      "(killed in its first generation), or none at all, starts the run: give --backend (and "
+      "--robot and --config when the folder lacks them).");
   Flags flags;
   add_run_options(app, flags);
   add_report_options(app, flags);

@@ -70,11 +70,10 @@ void check_checksum(const TomlTable& root, std::string_view text) {
   if (node == nullptr) return;
   const std::string value = root.string(*node, "checksum");
   std::uint64_t expected = 0;
-  const char* begin = value.data() + kChecksumPrefix.size();
   const char* end = value.data() + value.size();
-  const bool ok = value.size() == kChecksumPrefix.size() + 16 &&
-                  value.starts_with(kChecksumPrefix) &&
-                  std::from_chars(begin, end, expected, 16).ptr == end;
+  const bool ok =
+      value.size() == kChecksumPrefix.size() + 16 && value.starts_with(kChecksumPrefix) &&
+      std::from_chars(value.data() + kChecksumPrefix.size(), end, expected, 16).ptr == end;
   if (!ok) {
     root.fail_at(*node, "checksum",
                  "expected \"fnv1a64:\" and 16 hex digits, got \"" + value + "\"");
