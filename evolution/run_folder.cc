@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <vector>
@@ -11,6 +10,7 @@
 #include "evolution/run.h"
 #include "util/atomic_file.h"
 #include "util/format.h"
+#include "util/read_file.h"
 
 namespace gaitlab {
 
@@ -26,11 +26,15 @@ std::string num(double v) {
   return format_double(v);
 }
 
+// The file with `text` added at its end, replaced atomically, so that a kill or a full disk
+// leaves the old file or the new one, never half a row. Rewriting a log of a few hundred rows
+// costs microseconds against a generation's seconds.
 void append_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::app);
-  out << text;
-  out.flush();
-  if (!out) throw EvolveError(path.string() + ": cannot append");
+  try {
+    write_file_atomically(path, read_file(path) + text);
+  } catch (const Error& e) {
+    throw EvolveError(e.what());
+  }
 }
 
 // Keeps the header and the complete rows of generations < next (a CSV whose first column is
@@ -93,11 +97,11 @@ PoolStats pool_stats(std::span<const double> fitness) {
 }
 
 std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw EvolveError(path.string() + ": cannot read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  try {
+    return read_file_bounded(path, kDataFileLimit);
+  } catch (const FileReadError& e) {
+    throw EvolveError(e.what());
+  }
 }
 
 void RunFolder::set_up(int first, bool resuming, std::string_view config_toml,
