@@ -24,6 +24,14 @@ if(GAITLAB_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+option(GAITLAB_FUZZ "Build tests/fuzz as libFuzzer targets (clang; see scripts/fuzz)" OFF)
+if(GAITLAB_FUZZ)
+  # Coverage for libFuzzer in every library; the fuzz targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(PkgConfig REQUIRED)
 find_package(box2d REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)

@@ -167,7 +167,7 @@ void read_robot(const TomlTable& root, ControllerFile& file) {
                   std::from_chars(begin, end, file.robot_hash, 16).ptr == end;
   if (!ok) {
     robot.fail_at(hash_node, "hash",
-                  "expected \"0x\" and up to 16 hex digits, got \"" + hash + "\"");
+                  "expected \"0x\" and up to 16 hex digits, got " + quote_for_message(hash, '"'));
   }
 }
 
@@ -209,7 +209,7 @@ void read_network(const TomlTable& root, ControllerFile& file) {
   }
 }
 
-ControllerFile parse_controller_file(const std::string& text, const std::string& name) {
+ControllerFile parse_controller_text(std::string_view text, const std::string& name) {
   const toml::table doc = parse_toml(text, name);
   const TomlTable root(doc, name, "");
   const toml::node* format = root.get("format");
@@ -247,11 +247,9 @@ void save_controller(const fs::path& path, const ControllerFile& file) {
   write_atomically(path, render(file, path));
 }
 
-ControllerFile read_controller_file(const fs::path& path) {
-  const std::string name = path.string();
+ControllerFile parse_controller_file(std::string_view text, const std::string& source) {
   try {
-    return parse_controller_file(read_text_file(name, "a controller file (.controller.toml)"),
-                                 name);
+    return parse_controller_text(text, source);
   } catch (const TomlError& e) {
     throw ControllerError(e.what());
   } catch (const SettingError& e) {
@@ -259,17 +257,28 @@ ControllerFile read_controller_file(const fs::path& path) {
   }
 }
 
+ControllerFile read_controller_file(const fs::path& path) {
+  const std::string name = path.string();
+  std::string text;
+  try {
+    text = read_text_file(name, "a controller file (.controller.toml)");
+  } catch (const TomlError& e) {
+    throw ControllerError(e.what());
+  }
+  return parse_controller_file(text, name);
+}
+
 ControllerFile load_controller(const fs::path& path, const RobotDescription& robot) {
   const std::string name = path.string();
   ControllerFile file = read_controller_file(path);
   if (file.robot_name != robot.name) {
-    throw ControllerError(name + ": made for robot '" + file.robot_name + "', not for robot '" +
-                          robot.name + "'" +
+    throw ControllerError(name + ": made for robot " + quote_for_message(file.robot_name) +
+                          ", not for robot '" + robot.name + "'" +
                           (robot.source.empty() ? "" : " (" + robot.source + ")"));
   }
   if (file.robot_hash != robot.hash) {
-    throw ControllerError(name + ": made for robot '" + file.robot_name +
-                          "' with description hash " + format_hex64(file.robot_hash) +
+    throw ControllerError(name + ": made for robot " + quote_for_message(file.robot_name) +
+                          " with description hash " + format_hex64(file.robot_hash) +
                           ", but this robot '" + robot.name + "' has hash " +
                           format_hex64(robot.hash) + " (its description changed)");
   }

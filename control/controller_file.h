@@ -30,6 +30,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "control/controller.h"
@@ -67,6 +68,8 @@ ControllerFile load_controller(const std::filesystem::path& path, const RobotDes
 // Reads a controller file without checking it against a robot (for tools that inspect one).
 // `layers` is filled only if the file has it.
 ControllerFile read_controller_file(const std::filesystem::path& path);
+// The same from a file's text; `source` names it in messages.
+ControllerFile parse_controller_file(std::string_view text, const std::string& source);
 
 // Builds a controller from a loaded file: Controller(robot, file.spec) with the file's weights.
 Controller make_controller(const ControllerFile& file, const RobotDescription& robot);

@@ -19,6 +19,7 @@
 #include "evolution/run_inputs.h"
 #include "evolution/run_progress.h"
 #include "evolution/start_genome.h"
+#include "util/format.h"
 
 namespace gaitlab {
 
@@ -106,8 +107,9 @@ EvolutionRun::EvolutionRun(RunInputs inputs, const RunOptions& options,
 void EvolutionRun::restore(const Checkpoint& checkpoint) {
   const fs::path path = in_.folder.checkpoint();
   if (checkpoint.optimizer != optimizer_->name()) {
-    throw EvolveError(path.string() + ": holds optimizer '" + checkpoint.optimizer +
-                      "', the config asks for '" + std::string(optimizer_->name()) + "'");
+    throw EvolveError(path.string() + ": holds optimizer " +
+                      quote_for_message(checkpoint.optimizer) + ", the config asks for '" +
+                      std::string(optimizer_->name()) + "'");
   }
   ByteReader state(checkpoint.optimizer_state);
   try {

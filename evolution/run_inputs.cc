@@ -7,6 +7,7 @@
 
 #include "physics/registry.h"
 #include "robots/loader.h"
+#include "util/format.h"
 
 namespace gaitlab {
 
@@ -77,7 +78,7 @@ bool is_the_runs(const RobotDescription& robot, const Checkpoint& checkpoint) {
 // How `robot`, read from `file`, differs from the robot of the checkpoint.
 std::string robot_difference(const Checkpoint& checkpoint, const RobotDescription& robot,
                              const fs::path& file) {
-  const std::string made_for = "it was made for robot '" + checkpoint.robot_name + "'";
+  const std::string made_for = "it was made for robot " + quote_for_message(checkpoint.robot_name);
   if (robot.name != checkpoint.robot_name) {
     return made_for + ", not '" + robot.name + "' (" + file.string() + ")";
   }

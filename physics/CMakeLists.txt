@@ -2,6 +2,7 @@
 # then one library per engine, then the registry that ties them together (gaitlab_physics).
 add_library(gaitlab_physics_core
   backend.cc
+  engine_limits.cc
   engine_rules.cc
   foot_anchoring.cc
   geometry.cc

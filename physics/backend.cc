@@ -4,8 +4,9 @@
 #include <cmath>
 #include <string>
 
-#include "physics/engine_rules.h"
+#include "physics/engine_limits.h"
 #include "physics/error.h"
+#include "util/format.h"
 
 namespace gaitlab {
 
@@ -23,16 +24,10 @@ void PhysicsBackend::reset(const RobotDescription& robot, const WorldSettings& s
                           std::to_string(initial.size()) + " bodies, the robot has " +
                           std::to_string(robot.bodies.size()));
   }
-  if (!(settings.control_dt > 0.0) || settings.substeps < 1) {
-    throw SimulationError(where(name(), "reset: control_dt must be > 0 and substeps >= 1"));
-  }
-  if (!(settings.slab_depth > 0.0)) {
-    throw SimulationError(where(name(), "reset: slab_depth must be > 0"));
-  }
-  for (const BodyDesc& body : robot.bodies) {
-    if (const std::string why = mass_problem(body); !why.empty()) {
-      throw SimulationError(where(name(), "reset: ") + why);
-    }
+  try {
+    validate_for_engines(robot, settings);
+  } catch (const SimulationError& e) {
+    throw with_context(e, where(name(), "reset"));
   }
   if (!settings.terrain.flat() && !capabilities().terrain) {
     throw SimulationError(where(name(), "reset: terrain is not supported by this backend yet"));
@@ -81,7 +76,7 @@ void PhysicsBackend::step(std::span<const double> torques, double dt) {
       const JointDesc& joint = robot_->joints[j];
       throw SimulationError(where(name(), "step: joint '") + joint.name + "' (child body '" +
                             robot_->bodies[joint.child].name + "') has a non-finite torque " +
-                            std::to_string(torques[j]) + " at t = " + std::to_string(time_) + " s");
+                            format_double(torques[j]) + " at t = " + format_double(time_) + " s");
     }
   }
   DoStep(torques, dt);

@@ -6,6 +6,7 @@
 
 #include "physics/error.h"
 #include "physics/geometry.h"
+#include "util/format.h"
 
 namespace gaitlab {
 
@@ -19,21 +20,20 @@ FootAnchoring::FootAnchoring(const RobotDescription& robot, const AnchoringSetti
   const AnchoringSettings& s = settings_;
   if (!(s.capture_distance >= 0.0) || !std::isfinite(s.capture_distance)) {
     throw SimulationError("foot anchoring: capture_distance must be a finite distance >= 0, not " +
-                          std::to_string(s.capture_distance));
+                          format_double(s.capture_distance));
   }
   if (!(s.release_distance > s.capture_distance) || !std::isfinite(s.release_distance)) {
-    throw SimulationError("foot anchoring: release_distance (" +
-                          std::to_string(s.release_distance) +
+    throw SimulationError("foot anchoring: release_distance (" + format_double(s.release_distance) +
                           ") must be finite and larger than capture_distance (" +
-                          std::to_string(s.capture_distance) + ")");
+                          format_double(s.capture_distance) + ")");
   }
   if (!(s.release_time >= 0.0)) {
     throw SimulationError("foot anchoring: release_time must be >= 0 (infinite: never), not " +
-                          std::to_string(s.release_time));
+                          format_double(s.release_time));
   }
   if (!(s.max_force > 0.0)) {
     throw SimulationError("foot anchoring: max_force must be > 0 (infinite: no limit), not " +
-                          std::to_string(s.max_force));
+                          format_double(s.max_force));
   }
   if (!ground_height_at_) ground_height_at_ = flat_ground(0.0);
   for (BodyRole role : {BodyRole::kLeftFoot, BodyRole::kRightFoot}) {

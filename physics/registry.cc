@@ -10,6 +10,7 @@
 #include "physics/mujoco/mujoco_options.h"
 #include "physics/ode/ode_backend.h"
 #include "physics/ode/ode_options.h"
+#include "util/format.h"
 
 namespace gaitlab {
 
@@ -47,7 +48,8 @@ const Entry& entry(std::string_view name) {
   if (const Entry* e = find(name)) return *e;
   std::string known;
   for (const Entry& e : entries()) known += (known.empty() ? "" : ", ") + e.name;
-  throw std::invalid_argument("unknown backend '" + std::string(name) + "' (known: " + known + ")");
+  throw std::invalid_argument("unknown backend " + quote_for_message(name) + " (known: " + known +
+                              ")");
 }
 }  // namespace
 

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "robots/limits.h"
+#include "util/format.h"
+
 namespace gaitlab {
 
 void EngineOptions::set(Setting option) {
@@ -32,6 +35,7 @@ Schema<WorldSettings> make_world_schema() {
   Schema<W> s("world");
   FieldSpec gravity = spec("gravity", FieldKind::kRealArray, "[gx, gy], m/s^2");
   gravity.min_size = gravity.max_size = 2;
+  gravity.range = Range::between(-kMaxGravity, kMaxGravity);
   s.field(
       gravity,
       [](const W& w) {
@@ -45,16 +49,19 @@ Schema<WorldSettings> make_world_schema() {
          "s, the control period: the controller acts once per control_dt");
   s.integer("substeps", &W::substeps, 1, 10000,
             "physics substeps per control step; the joint springs are re-evaluated at each");
-  s.real("ground_height", &W::ground_height, Range::any(), "m, height of the flat ground");
-  s.real("ground_friction", &W::ground_friction, Range::at_least(0.0).with_infinity(),
+  s.real("ground_height", &W::ground_height,
+         Range::between(kGroundHeightBounds.lo, kGroundHeightBounds.hi),
+         "m, height of the flat ground");
+  s.real("ground_friction", &W::ground_friction, Range::between(0.0, kMaxFriction).with_infinity(),
          "friction coefficient of the ground, mixed with a body's as sqrt(a b)");
   s.real("ground_restitution", &W::ground_restitution, Range::between(0.0, 1.0),
          "restitution of the ground, mixed with a body's as max(a, b)");
-  s.real("restitution_threshold", &W::restitution_threshold, Range::at_least(0.0),
+  s.real("restitution_threshold", &W::restitution_threshold,
+         Range::between(kSpeedThresholdBounds.lo, kSpeedThresholdBounds.hi),
          "m/s, a contact approaching slower than this does not bounce");
-  s.real("spring_damping", &W::spring_damping, Range::at_least(0.0),
+  s.real("spring_damping", &W::spring_damping, Range::between(kDampingBounds.lo, kDampingBounds.hi),
          "N m s/rad, damping c of the joint springs k (r - a) - c w");
-  s.real("slab_depth", &W::slab_depth, Range::positive(),
+  s.real("slab_depth", &W::slab_depth, Range::between(kSlabDepthBounds.lo, kSlabDepthBounds.hi),
          "m, depth along z of the bodies' shapes in the 3D engines");
   s.field(
       spec("anchoring", FieldKind::kFlag, "hold a foot's horizontal motion while it is down"),
@@ -62,13 +69,13 @@ Schema<WorldSettings> make_world_schema() {
       [](W& w, const Value& v) { w.anchoring.enabled = std::get<bool>(v.v); });
   FieldSpec capture = spec("anchor_capture_distance", FieldKind::kReal,
                            "m, a foot this close to the ground is anchored");
-  capture.range = Range::at_least(0.0);
+  capture.range = Range::between(kAnchorDistanceBounds.lo, kAnchorDistanceBounds.hi);
   s.field(
       capture, [](const W& w) { return Value{w.anchoring.capture_distance}; },
       [](W& w, const Value& v) { w.anchoring.capture_distance = std::get<double>(v.v); });
   FieldSpec release = spec("anchor_release_distance", FieldKind::kReal,
                            "m, an anchored foot higher than this is released");
-  release.range = Range::positive();
+  release.range = {0.0, kAnchorDistanceBounds.hi, true};
   s.field(
       release, [](const W& w) { return Value{w.anchoring.release_distance}; },
       [](W& w, const Value& v) { w.anchoring.release_distance = std::get<double>(v.v); });
@@ -81,10 +88,20 @@ Schema<WorldSettings> make_world_schema() {
       [](W& w, const Value& v) { w.anchoring.release_time = std::get<double>(v.v); });
   FieldSpec max_force = spec("anchor_max_force", FieldKind::kReal,
                              "N, the largest horizontal force an anchor holds (inf: no limit)");
-  max_force.range = Range::positive().with_infinity();
+  max_force.range = Range{0.0, kMaxAnchorForce, true}.with_infinity();
   s.field(
       max_force, [](const W& w) { return Value{w.anchoring.max_force}; },
       [](W& w, const Value& v) { w.anchoring.max_force = std::get<double>(v.v); });
+  s.rule({"gravity"}, [](const W& w) {
+    const double g = std::hypot(w.gravity.x, w.gravity.y);
+    return g <= kMaxGravity ? std::string()
+                            : "its length " + format_double(g) + " m/s^2 is more than " +
+                                  format_double(kMaxGravity) + " m/s^2";
+  });
+  s.rule({"control_dt", "substeps"}, [](const W& w) {
+    const std::string why = out_of_bounds(w.physics_dt(), kPhysicsDtBounds);
+    return why.empty() ? why : "control_dt / substeps: " + why;
+  });
   s.rule({"anchor_release_distance", "anchor_capture_distance"}, [](const W& w) {
     return w.anchoring.release_distance > w.anchoring.capture_distance
                ? std::string()

@@ -2,6 +2,7 @@
 
 #include "physics/registry.h"
 #include "robots/loader.h"
+#include "util/format.h"
 #include "util/toml_table.h"
 
 namespace gaitlab {
@@ -18,8 +19,8 @@ void apply_engine_option(WorldSettings& world, const Setting& s, std::string_vie
     std::string known;
     for (const std::string& name : backend_names()) known += (known.empty() ? "" : ", ") + name;
     throw SettingError((s.where.empty() ? "" : s.where + ": ") +
-                       (context.empty() ? "" : std::string(context) + ": ") + s.key +
-                       ": unknown engine " + in_quotes(engine) +
+                       (context.empty() ? "" : std::string(context) + ": ") +
+                       quote_for_message(s.key, '\0') + ": unknown engine " + in_quotes(engine) +
                        (guess.empty() ? "" : " (did you mean " + in_quotes(guess) + "?)") +
                        "; known: " + known);
   }
@@ -63,7 +64,8 @@ Setting engine_option_argument(std::string_view text, std::string_view where) {
   const std::size_t eq = text.find('=');
   const std::string key(text.substr(0, eq));
   if (eq == std::string_view::npos || key.find('.') == std::string::npos) {
-    throw SettingError((where.empty() ? "" : std::string(where) + " ") + std::string(text) +
+    throw SettingError((where.empty() ? "" : std::string(where) + " ") +
+                       quote_for_message(text, '\0') +
                        ": expected ENGINE.KEY=VALUE, e.g. ode.solver=quickstep");
   }
   return {key, parse_value_text(text.substr(eq + 1)), std::string(where)};

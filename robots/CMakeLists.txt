@@ -1,6 +1,7 @@
 add_library(gaitlab_robots
   anthropometry.cc
   description.cc
+  limits.cc
   loader.cc
   mass_properties.cc
 )

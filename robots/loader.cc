@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "robots/anthropometry.h"
+#include "robots/limits.h"
 #include "robots/mass_properties.h"
 #include "util/hash.h"
 #include "util/toml_table.h"
@@ -31,9 +32,6 @@ namespace gaitlab {
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
-// An anchor more than this far from both bodies it joins is almost surely a typo.
-// Polygons with less area than this (m^2) are degenerate: a backend cannot make them.
-constexpr double kMinPolygonArea = 1e-8;
 constexpr int kFormatVersion = 1;
 
 // ---------------------------------------------------------------------------------------------
@@ -54,16 +52,6 @@ std::string join(const std::vector<std::string>& items) {
 
 std::string fmt(Vec2 v) {
   return "[" + fmt(v.x) + ", " + fmt(v.y) + "]";
-}
-
-// ---------------------------------------------------------------------------------------------
-// Geometry helpers.
-
-double cross(Vec2 a, Vec2 b) {
-  return a.x * b.y - a.y * b.x;
-}
-double length(Vec2 v) {
-  return std::hypot(v.x, v.y);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -199,13 +187,16 @@ class Table : public TomlTable {
   }
 
   double friction(const toml::node& n, std::string_view key) const {
-    const std::string expected = "a friction coefficient >= 0 (inf allowed)";
+    const std::string expected =
+        "a friction coefficient from 0 to " + fmt(kMaxFriction) + " or inf";
     if (const auto* text = n.as_string(); text != nullptr && text->get() == "inf") {
       fail_at(n, key,
               "expected " + expected + ", got the string \"inf\"; write inf without quotes");
     }
     const double v = number(n, key, expected);
-    if (v < 0.0) fail_at(n, key, "expected " + expected + ", got " + fmt(v));
+    if (v < 0.0 || (std::isfinite(v) && v > kMaxFriction)) {
+      fail_at(n, key, "expected " + expected + ", got " + fmt(v));
+    }
     return v;
   }
 
@@ -216,6 +207,37 @@ class Table : public TomlTable {
       fail_at(n, key,
               "expected radians, at most 2 pi in size, got " + fmt(v) + "; for degrees write " +
                   std::string(key) + "_deg");
+    }
+    return v;
+  }
+
+  // A finite number within `bounds`.
+  double bounded(const toml::node& n, std::string_view key, const Bounds& bounds) const {
+    const double v =
+        finite(n, key, std::string(bounds.what) + " (" + std::string(bounds.unit) + ")");
+    if (const std::string why = out_of_bounds(v, bounds); !why.empty()) fail_at(n, key, why);
+    return v;
+  }
+
+  // A positive length within kLengthBounds.
+  double length(const toml::node& n, std::string_view key) const {
+    positive(n, key, "m");  // its own message for 0 and negative lengths
+    return bounded(n, key, kLengthBounds);
+  }
+
+  // A position or anchor [x, y] within kMaxDistance of the origin.
+  Vec2 point(const toml::node& n, std::string_view key) const {
+    const Vec2 p = vec2(n, key, "[x, y] (m)");
+    if (const std::string why = distance_problem(p); !why.empty()) fail_at(n, key, why);
+    return p;
+  }
+
+  // An angle in degrees, within a full turn (Box2D keeps angles as float).
+  double degrees(const toml::node& n, std::string_view key) const {
+    const double v = finite(n, key, "an angle in degrees");
+    if (std::abs(v) > kMaxAngleDegrees) {
+      fail_at(n, key,
+              "expected degrees, at most " + fmt(kMaxAngleDegrees) + " in size, got " + fmt(v));
     }
     return v;
   }
@@ -388,11 +410,10 @@ void Loader::read_body(Table t) {
     body.collision_group = t.name(*g, "collision_group");
   }
   read_shape(t, body);
-  body.position = t.vec2(t.required("position", "position = [x, y] (m)"), "position", "[x, y] (m)");
+  body.position = t.point(t.required("position", "position = [x, y] (m)"), "position");
   bool degrees = false;
   if (const toml::node* a = t.either("angle", "angle_deg", &degrees)) {
-    body.angle = degrees ? t.finite(*a, "angle_deg", "an angle in degrees") * kDegree
-                         : t.radians(*a, "angle");
+    body.angle = degrees ? t.degrees(*a, "angle_deg") * kDegree : t.radians(*a, "angle");
   }
   read_mass(t, body);
   if (const toml::node* f = t.get("friction")) body.friction = t.friction(*f, "friction");
@@ -435,38 +456,15 @@ void Loader::read_polygon(const Table& t, Shape& s) {
   for (const toml::node& e : *a) {
     s.vertices.push_back(t.vec2(e, "vertices", "[x, y] (m) for each point"));
   }
-  const std::size_t count = s.vertices.size();
-  double twice_area = 0.0;
-  for (std::size_t i = 0; i < count; ++i) {
-    twice_area += cross(s.vertices[i], s.vertices[(i + 1) % count]);
+  if (const std::string why = polygon_problem(s.vertices); !why.empty()) {
+    t.fail_at(n, "vertices", why);
   }
-  if (std::abs(0.5 * twice_area) < kMinPolygonArea) {
-    t.fail_at(n, "vertices",
-              "the polygon has no area (" + fmt(0.5 * std::abs(twice_area)) +
-                  " m^2); expected a convex polygon");
+  double twice_area = 0.0;
+  for (std::size_t i = 0; i < s.vertices.size(); ++i) {
+    const Vec2 p = s.vertices[i], q = s.vertices[(i + 1) % s.vertices.size()];
+    twice_area += p.x * q.y - p.y * q.x;
   }
   if (twice_area < 0.0) std::reverse(s.vertices.begin(), s.vertices.end());
-  // Strictly convex: every other vertex lies strictly left of every (counter-clockwise)
-  // edge. This also rejects repeated points, straight angles and self-crossing stars.
-  for (std::size_t i = 0; i < count; ++i) {
-    const Vec2 a0 = s.vertices[i];
-    const Vec2 a1 = s.vertices[(i + 1) % count];
-    const double edge = length(a1 - a0);
-    if (edge < 1e-9) {
-      t.fail_at(n, "vertices",
-                "two consecutive points coincide at " + fmt(a0) + "; expected a convex polygon");
-    }
-    for (std::size_t j = 0; j < count; ++j) {
-      if (j == i || j == (i + 1) % count) continue;
-      // Signed distance of vertex j from the edge's line.
-      if (cross(a1 - a0, s.vertices[j] - a0) / edge <= 1e-9) {
-        t.fail_at(n, "vertices",
-                  "the polygon is not convex (point " + fmt(s.vertices[j]) +
-                      " lies on or outside the line of the edge from " + fmt(a0) + " to " +
-                      fmt(a1) + "); expected a convex polygon");
-      }
-    }
-  }
 }
 
 void Loader::read_shape(const Table& t, BodyDesc& body) {
@@ -507,18 +505,23 @@ void Loader::read_shape(const Table& t, BodyDesc& body) {
       if (!(size.x > 0.0 && size.y > 0.0)) {
         t.fail_at(n, "size", "expected a positive width and height (m), got " + fmt(size));
       }
+      for (const double side : {size.x, size.y}) {
+        if (const std::string why = out_of_bounds(side, kLengthBounds); !why.empty()) {
+          t.fail_at(n, "size", why);
+        }
+      }
       s.half_extents = 0.5 * size;
       break;
     }
     case ShapeKind::kCircle:
-      s.radius = t.positive(t.required("radius", "radius = R (m) for a circle"), "radius", "m");
+      s.radius = t.length(t.required("radius", "radius = R (m) for a circle"), "radius");
       break;
     case ShapeKind::kCapsule:
-      s.radius = t.positive(t.required("radius", "radius = R (m) for a capsule"), "radius", "m");
-      s.half_length = 0.5 * t.positive(t.required("length",
-                                                  "length = L (m), the distance between the cap "
-                                                  "centres, for a capsule"),
-                                       "length", "m");
+      s.radius = t.length(t.required("radius", "radius = R (m) for a capsule"), "radius");
+      s.half_length = 0.5 * t.length(t.required("length",
+                                                "length = L (m), the distance between the cap "
+                                                "centres, for a capsule"),
+                                     "length");
       break;
     case ShapeKind::kPolygon:
       read_polygon(t, s);
@@ -546,9 +549,17 @@ void Loader::read_mass(const Table& t, BodyDesc& body) {
                      "mass = M (kg), segment = \"NAME\" (anthropometry) or density = D (kg/m^2)");
     }
   } else if (given_key == "mass") {
-    mass = t.positive(*given, "mass", "kg");
+    t.positive(*given, "mass", "kg");
+    mass = t.bounded(*given, "mass", kMassBounds);
   } else if (given_key == "density") {
-    mass = t.positive(*given, "density", "kg/m^2") * shape_area(body.shape);
+    const double density = t.positive(*given, "density", "kg/m^2");
+    const double area = shape_area(body.shape);
+    mass = density * area;
+    if (const std::string why = out_of_bounds(mass, kMassBounds); !why.empty()) {
+      t.fail_at(*given, "density",
+                "gives a mass of " + fmt(mass) + " kg (" + fmt(density) + " kg/m^2 times " +
+                    fmt(area) + " m^2); " + why.substr(0, why.find(", got")));
+    }
   } else {
     const std::string segment = t.string(*given, "segment");
     if (!robot_mass_ || !robot_height_) {
@@ -568,9 +579,20 @@ void Loader::read_mass(const Table& t, BodyDesc& body) {
                     fmt(*robot_mass_) + " kg and height " + fmt(*robot_height_) +
                     " m; expected an adult's mass and height");
     }
+    if (const std::string why = out_of_bounds(*m, kMassBounds); !why.empty()) {
+      t.fail_at(*given, "segment",
+                "the regression gives " + fmt(*m) + " kg for " + in_quotes(segment) + "; " + why);
+    }
     mass = *m;
   }
   body.mass = compute_mass_properties(body.shape, mass);
+  if (given != nullptr && !body.fixed) {
+    if (const std::string why = mass_properties_problem(body.mass); !why.empty()) {
+      // A centre of mass far from the origin is the polygon's doing.
+      if (body.shape.kind == ShapeKind::kPolygon) t.fail_at(*t.get("vertices"), "vertices", why);
+      t.fail_at(*given, given_key, why);
+    }
+  }
 }
 
 // parent and child: the messages read `joint 'knee_l': parent 'thigh_x' is not a body`.
@@ -615,8 +637,7 @@ void Loader::read_joint_bodies(const Table& t, JointDesc& joint) {
 // The anchor may lie anywhere: no engine needs it on or near the bodies it joins, and a bob on a
 // long light link (a pendulum, a double pendulum of point masses) has it far from both.
 void Loader::read_joint_anchor(const Table& t, JointDesc& joint) {
-  const toml::node& anchor_node = t.required("anchor", "anchor = [x, y] (m)");
-  joint.anchor = t.vec2(anchor_node, "anchor", "[x, y] (m)");
+  joint.anchor = t.point(t.required("anchor", "anchor = [x, y] (m)"), "anchor");
 }
 
 // limits (radians) or limits_deg, relative to the initial pose: lower <= 0 <= upper.
@@ -680,10 +701,12 @@ void Loader::read_joint(Table t, std::size_t index) {
   read_joint_anchor(t, joint);
   read_joint_limits(t, joint);
   if (const toml::node* n = t.get("max_stiffness")) {
-    joint.max_stiffness = t.non_negative(*n, "max_stiffness", "N m/rad");
+    t.non_negative(*n, "max_stiffness", "N m/rad");
+    joint.max_stiffness = t.bounded(*n, "max_stiffness", kStiffnessBounds);
   }
   if (const toml::node* n = t.get("max_torque")) {
-    joint.max_torque = t.non_negative(*n, "max_torque", "N m");
+    t.non_negative(*n, "max_torque", "N m");
+    joint.max_torque = t.bounded(*n, "max_torque", kTorqueBounds);
   }
   std::string mirror;
   if (const toml::node* n = t.get("mirror")) mirror = t.name(*n, "mirror");

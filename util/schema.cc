@@ -49,9 +49,9 @@ std::string size_text(const FieldSpec& s) {
 
 bool in_range(double v, const Range& r) {
   if (std::isnan(v)) return false;
+  // inf, when allowed, stands beyond any finite upper end (friction "inf" beside a finite limit).
   if (std::isinf(v))
-    return r.infinite && (v > 0 ? r.hi == std::numeric_limits<double>::infinity()
-                                : r.lo == -std::numeric_limits<double>::infinity());
+    return r.infinite && (v > 0 || r.lo == -std::numeric_limits<double>::infinity());
   if (r.lo_open ? !(v > r.lo) : !(v >= r.lo)) return false;
   if (r.hi_open ? !(v < r.hi) : !(v <= r.hi)) return false;
   return true;
@@ -73,7 +73,7 @@ bool as_real(const Value& v, double& out) {
 std::string got(const Value& v) {
   if (const auto* d = std::get_if<double>(&v.v)) return format_toml_double(*d);
   if (const auto* i = std::get_if<std::int64_t>(&v.v)) return std::to_string(*i);
-  if (const auto* s = std::get_if<std::string>(&v.v)) return "\"" + *s + "\"";
+  if (const auto* s = std::get_if<std::string>(&v.v)) return quote_for_message(*s, '"');
   return std::string(kind_name(v));
 }
 
@@ -153,7 +153,8 @@ void SchemaBase::fail(std::string_view where, std::string_view context, std::str
   std::string line;
   if (!where.empty()) line += std::string(where) + ": ";
   if (!context.empty()) line += std::string(context) + ": ";
-  line += std::string(key) + ": " + message;
+  // The key may be a file's unknown one: echoed safely.
+  line += quote_for_message(key, '\0') + ": " + message;
   throw SettingError(line);
 }
 

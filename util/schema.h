@@ -52,7 +52,7 @@ struct Range {
   double hi = std::numeric_limits<double>::infinity();
   bool lo_open = false;
   bool hi_open = false;
-  bool infinite = false;  // inf allowed (e.g. "infinite" friction)
+  bool infinite = false;  // +inf allowed beyond hi (e.g. "infinite" friction); -inf if lo is
 
   static Range any() { return {}; }
   static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true}; }

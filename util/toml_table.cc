@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "util/format.h"
+
 namespace gaitlab {
 
 namespace {
@@ -127,22 +129,11 @@ std::vector<Setting> settings_of(const toml::table& table, std::string_view sour
 }
 
 std::string message_number(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
+  return format_double(v);
 }
 
 std::string in_quotes(std::string_view s) {
-  // Appended piece by piece: `"'" + std::string(s) + "'"` trips GCC 12's false -Wrestrict.
-  std::string out;
-  out.reserve(s.size() + 2);
-  out.push_back('\'');
-  out.append(s);
-  out.push_back('\'');
-  return out;
+  return quote_for_message(s);
 }
 
 std::string closest(std::string_view word, std::span<const std::string> candidates) {
@@ -232,7 +223,8 @@ std::vector<const toml::table*> TomlTable::array_of_tables(std::string_view key,
 }
 
 std::string TomlTable::key_prefix(std::string_view key) const {
-  return (context_.empty() ? std::string() : context_ + ": ") + std::string(key) + ": ";
+  // The key may come from the file (an unknown one): echoed safely.
+  return (context_.empty() ? std::string() : context_ + ": ") + quote_for_message(key, '\0') + ": ";
 }
 
 void TomlTable::fail_at(const toml::node& node, std::string_view key,
@@ -260,8 +252,8 @@ std::string TomlTable::name(const toml::node& n, std::string_view key) const {
   if (s.empty()) fail_at(n, key, "expected a non-empty name");
   if (!is_plain_name(s)) {
     fail_at(n, key,
-            "name \"" + s +
-                "\" has a character other than letters, digits, '_', "
+            "name " + quote_for_message(s, '"') +
+                " has a character other than letters, digits, '_', "
                 "'-' and '.'; expected a plain name like \"knee_l\"");
   }
   return s;

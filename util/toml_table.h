@@ -40,9 +40,10 @@ std::string position(std::string_view source, const toml::source_region& region)
 std::string type_name(const toml::node& n);
 // A node as a Value (tables become empty arrays: callers read tables as tables).
 Value to_value(const toml::node& node);
-// Short text of a number for messages (10 significant digits, inf, nan).
+// A number for messages: format_double's shortest round-trip text ("0.1",
+// "1.7976931348623157e+308").
 std::string message_number(double v);
-// 'text', in quotes for messages.
+// 'text', in quotes for messages, escaped and cut by quote_for_message (util/format.h).
 std::string in_quotes(std::string_view s);
 // The candidate within two edits of `word`, or empty: for "did you mean".
 std::string closest(std::string_view word, std::span<const std::string> candidates);

@@ -78,7 +78,7 @@ class Reader {
     double v = 0.0;
     const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
     if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size()) {
-      fail_at(line, std::string(what) + ": '" + std::string(text) + "' is not a number");
+      fail_at(line, std::string(what) + ": " + quote_for_message(text) + " is not a number");
     }
     return v;
   }
@@ -94,7 +94,7 @@ class Reader {
     const std::string_view v = tokens[0];
     if (std::from_chars(v.data(), v.data() + v.size(), version).ptr != v.data() + v.size() ||
         v.empty()) {
-      fail("not a gaitlab trajectory: format version '" + std::string(v) + "' is not a number");
+      fail("not a gaitlab trajectory: format version " + quote_for_message(v) + " is not a number");
     }
     if (version != kTrajectoryFormatVersion) {
       fail("trajectory format version " + std::to_string(version) +
@@ -108,7 +108,8 @@ class Reader {
       const std::string_view t = tokens[i];
       if (t.empty()) continue;
       const std::size_t eq = t.find('=');
-      if (eq == std::string_view::npos) fail("header: '" + std::string(t) + "' is not key=value");
+      if (eq == std::string_view::npos)
+        fail("header: " + quote_for_message(t) + " is not key=value");
       const std::string_view key = t.substr(0, eq);
       const std::string value = decode(t.substr(eq + 1));
       if (key == "robot") {
@@ -120,7 +121,7 @@ class Reader {
             std::string_view(value).substr(value.rfind("0x", 0) == 0 ? 2 : 0);
         if (hex.empty() || std::from_chars(hex.data(), hex.data() + hex.size(), h, 16).ptr !=
                                hex.data() + hex.size()) {
-          fail("header: hash '" + value + "' is not a hexadecimal number");
+          fail("header: hash " + quote_for_message(value) + " is not a hexadecimal number");
         }
         info.robot_hash = h;
         has_hash = true;
@@ -139,7 +140,7 @@ class Reader {
         const std::string_view digits = value;
         const char* end = digits.data() + digits.size();
         if (digits.empty() || std::from_chars(digits.data(), end, info.terrain.seed).ptr != end) {
-          fail("header: terrain_seed '" + value + "' is not a whole number");
+          fail("header: terrain_seed " + quote_for_message(value) + " is not a whole number");
         }
       } else if (key.starts_with("terrain_")) {
         double* field = key == "terrain_amplitude"    ? &info.terrain.amplitude
@@ -164,7 +165,8 @@ class Reader {
   RobotDescription load_checked_robot(const TrajectoryInfo& info) const {
     std::error_code ec;
     if (!fs::is_regular_file(info.robot, ec)) {
-      fail("robot file " + info.robot.string() + " (recorded in the trajectory) does not exist");
+      fail("robot file " + quote_for_message(info.robot.string(), '\'', kMessagePathLimit) +
+           " (recorded in the trajectory) does not exist");
     }
     RobotDescription robot;
     try {
@@ -173,7 +175,7 @@ class Reader {
       fail(std::string("cannot load the robot it names: ") + e.what());
     }
     if (robot.hash != info.robot_hash) {
-      fail("robot file " + info.robot.string() +
+      fail("robot file " + quote_for_message(info.robot.string(), '\'', kMessagePathLimit) +
            " has changed since the trajectory was recorded "
            "(hash " +
            format_hex64(robot.hash) + ", trajectory says " + format_hex64(info.robot_hash) + ")");
@@ -191,8 +193,8 @@ class Reader {
     const std::vector<std::string_view> got = split(line, ',');
     for (std::size_t i = 0; i < expected.size(); ++i) {
       if (i >= got.size() || got[i] != expected[i]) {
-        fail_at(2, "column " + std::to_string(i + 1) + ": expected '" + expected[i] + "', found '" +
-                       (i < got.size() ? std::string(got[i]) : std::string()) + "'");
+        fail_at(2, "column " + std::to_string(i + 1) + ": expected '" + expected[i] + "', found " +
+                       quote_for_message(i < got.size() ? got[i] : std::string_view()));
       }
     }
     if (got.size() > expected.size()) {
@@ -221,10 +223,10 @@ class Reader {
       for (std::string_view item : split(cells[c], ';')) {
         const std::vector<std::string_view> parts = split(item, ':');
         if (parts.size() != 4)
-          fail_at(n, "contact '" + std::string(item) + "' is not body:x:y:force");
+          fail_at(n, "contact " + quote_for_message(item) + " is not body:x:y:force");
         ContactPoint p;
         p.body = robot.find_body(parts[0]);
-        if (p.body < 0) fail_at(n, "contact: '" + std::string(parts[0]) + "' is not a body");
+        if (p.body < 0) fail_at(n, "contact: " + quote_for_message(parts[0]) + " is not a body");
         p.point = {parse_double(parts[1], n, "contact x"), parse_double(parts[2], n, "contact y")};
         p.normal_force = parse_double(parts[3], n, "contact force");
         s.contacts.push_back(p);
@@ -235,7 +237,7 @@ class Reader {
       for (std::string_view item : split(cells[c], ';')) {
         const std::vector<std::string_view> parts = split(item, ':');
         if (parts.size() != 2 && parts.size() != 3) {
-          fail_at(n, "anchor '" + std::string(item) + "' is not x:y:force");
+          fail_at(n, "anchor " + quote_for_message(item) + " is not x:y:force");
         }
         s.anchors.push_back(
             {parse_double(parts[0], n, "anchor x"), parse_double(parts[1], n, "anchor y")});
@@ -295,9 +297,13 @@ void write_trajectory_row(std::ostream& out, const RobotDescription& robot, cons
 }
 
 Trajectory read_trajectory(const fs::path& path) {
-  const Reader reader(path);
   std::ifstream in(path);
-  if (!in) reader.fail("cannot read the trajectory file");
+  if (!in) Reader(path).fail("cannot read the trajectory file");
+  return read_trajectory(in, path);
+}
+
+Trajectory read_trajectory(std::istream& in, const fs::path& path) {
+  const Reader reader(path);
   std::string line;
   if (!std::getline(in, line)) reader.fail("empty file, not a gaitlab trajectory");
   Trajectory t;

@@ -59,5 +59,7 @@ void write_trajectory_row(std::ostream& out, const RobotDescription& robot, cons
 // that does not exist or whose hash differs from the one recorded, or has a malformed row
 // (the message then gives the line number).
 Trajectory read_trajectory(const std::filesystem::path& path);
+// The same from a stream; `path` names it in messages.
+Trajectory read_trajectory(std::istream& in, const std::filesystem::path& path);
 
 }  // namespace gaitlab

@@ -131,7 +131,7 @@ TEST(Config, WrongTypesAndValuesNameTheKey) {
   EXPECT_EQ(error_of("[algorithm]\nelite = 40\n"),
             "run.toml:2:9: algorithm: elite: must be at most pool / 2");
   EXPECT_EQ(error_of("[episode]\nseconds = -1.0\n"),
-            "run.toml:2:11: episode: seconds: expected a number > 0 and <= 1000000, got -1.0");
+            "run.toml:2:11: episode: seconds: expected a number > 0 and <= 1e+06, got -1.0");
   EXPECT_EQ(
       error_of("[episode]\naggregate = \"max\"\n"),
       "run.toml:2:13: episode: aggregate: expected one of \"mean\" or \"worst\", got \"max\"");

@@ -4,6 +4,7 @@ add_executable(physics_test
   conformance_test.cc
   engine_rules_test.cc
   foot_anchoring_test.cc
+  input_limits_test.cc
   probes_test.cc
   terrain_test.cc
   world_test.cc

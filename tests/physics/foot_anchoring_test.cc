@@ -287,22 +287,21 @@ TEST(FootAnchoring, NonsenseSettingsAreAnError) {
   AnchoringSettings s = defaults();
   s.release_distance = s.capture_distance;
   EXPECT_THROW_MESSAGE(FootAnchoring(r, s, FootAnchoring::flat_ground(0.0)), SimulationError,
-                       "foot anchoring: release_distance (0.005000) must be finite and larger than "
-                       "capture_distance (0.005000)");
+                       "foot anchoring: release_distance (0.005) must be finite and larger than "
+                       "capture_distance (0.005)");
   s = defaults();
   s.capture_distance = -0.001;
   EXPECT_THROW_MESSAGE(
       FootAnchoring(r, s, FootAnchoring::flat_ground(0.0)), SimulationError,
-      "foot anchoring: capture_distance must be a finite distance >= 0, not -0.001000");
+      "foot anchoring: capture_distance must be a finite distance >= 0, not -0.001");
   s = defaults();
   s.release_time = -1.0;
-  EXPECT_THROW_MESSAGE(
-      FootAnchoring(r, s, FootAnchoring::flat_ground(0.0)), SimulationError,
-      "foot anchoring: release_time must be >= 0 (infinite: never), not -1.000000");
+  EXPECT_THROW_MESSAGE(FootAnchoring(r, s, FootAnchoring::flat_ground(0.0)), SimulationError,
+                       "foot anchoring: release_time must be >= 0 (infinite: never), not -1");
   s = defaults();
   s.max_force = 0.0;
   EXPECT_THROW_MESSAGE(FootAnchoring(r, s, FootAnchoring::flat_ground(0.0)), SimulationError,
-                       "foot anchoring: max_force must be > 0 (infinite: no limit), not 0.000000");
+                       "foot anchoring: max_force must be > 0 (infinite: no limit), not 0");
 }
 
 }  // namespace

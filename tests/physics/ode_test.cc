@@ -566,8 +566,8 @@ TEST(OdeBackend, MasslessBodyIsRefusedByName) {
     FAIL() << "no error";
   } catch (const SimulationError& e) {
     EXPECT_STREQ(e.what(),
-                 "backend ode: reset: body 'ghost' needs a positive, finite mass and moment of "
-                 "inertia");
+                 "backend ode: reset: body 'ghost': mass: expected a mass from 1e-06 to 1e+06 kg, "
+                 "got 0");
   }
   EXPECT_THROW_MESSAGE(run(*b, {}, 1), SimulationError,
                        "backend ode: step: no world (call reset first)");

@@ -78,7 +78,8 @@ TEST(World, BadWorldValuesNameFileLineAndKey) {
             "t.toml:12:27: world: anchor_release_distance: must be greater than "
             "anchor_capture_distance, so that an anchor cannot flicker on and off");
   EXPECT_EQ(error("[world]\nground_friction = -1\n"),
-            "t.toml:12:19: world: ground_friction: expected a number >= 0 (inf allowed), got -1");
+            "t.toml:12:19: world: ground_friction: expected a number from 0 to 1000 (inf allowed), "
+            "got -1");
 }
 
 // The hash of a robot file covers its [world], engine options included; the five keys [world]

@@ -591,7 +591,7 @@ TEST_F(RenderTest, TrajectoryWhoseRobotFileIsGoneIsOneLine) {
   record(file("box.toml").string(), "t.csv", "0.1");
   fs::remove(file("box.toml"));
   expect_clean_failure({"--trajectory", file("t.csv").string(), "--out", file("x.gif").string()},
-                       "box.toml (recorded in the trajectory) does not exist", {"t.csv"});
+                       "box.toml' (recorded in the trajectory) does not exist", {"t.csv"});
 }
 
 TEST_F(RenderTest, TrajectoryWhoseRobotChangedIsOneLine) {

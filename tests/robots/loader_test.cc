@@ -372,7 +372,8 @@ mass = 1.0
 }
 
 TEST(LoadErrors, FrictionNegative) {
-  EXPECT_EQ(error_of(R"([robot]
+  EXPECT_EQ(
+      error_of(R"([robot]
 name = "r"
 
 [[body]]
@@ -390,8 +391,8 @@ position = [0, 1]
 mass = 1
 friction = -0.1
 )"),
-            "t.toml:17:12: body 'b': friction: expected a friction coefficient >= 0 (inf allowed), "
-            "got -0.1");
+      "t.toml:17:12: body 'b': friction: expected a friction coefficient from 0 to 1000 or inf, "
+      "got -0.1");
 }
 
 TEST(LoadErrors, GravityNotNumbers) {
@@ -406,7 +407,8 @@ size = [0.2, 0.2]
 position = [0.0, 0.1]
 mass = 1.0
 )"),
-            "t.toml:4:11: world: gravity: expected an array of 2 numbers, got \"down\" as "
+            "t.toml:4:11: world: gravity: expected an array of 2 numbers from -1000 to 1000, got "
+            "\"down\" as "
             "element 2");
 }
 
@@ -647,7 +649,8 @@ name = 7
 }
 
 TEST(LoadErrors, NanFriction) {
-  EXPECT_EQ(error_of(R"([robot]
+  EXPECT_EQ(
+      error_of(R"([robot]
 name = "r"
 
 [[body]]
@@ -659,8 +662,8 @@ mass = 1.0
 
 friction = nan
 )"),
-            "t.toml:11:12: body 'a': friction: expected a friction coefficient >= 0 (inf allowed), "
-            "got nan");
+      "t.toml:11:12: body 'a': friction: expected a friction coefficient from 0 to 1000 or inf, "
+      "got nan");
 }
 
 TEST(LoadErrors, NoBodies) {
@@ -693,8 +696,8 @@ name = "p"
 shape = "polygon"
 vertices = [[0, 0], [1, 0], [2, 0]]
 )"),
-            "t.toml:14:12: body 'p': vertices: the polygon has no area (0 m^2); expected a convex "
-            "polygon");
+            "t.toml:14:12: body 'p': vertices: the polygon has an area of 0 m^2, less than 1e-06 "
+            "m^2; expected a convex polygon");
 }
 
 TEST(LoadErrors, PolygonSelfCrossingStar) {
@@ -1150,7 +1153,8 @@ height = 175
 }
 
 TEST(LoadErrors, QuotedInf) {
-  EXPECT_EQ(error_of(R"([robot]
+  EXPECT_EQ(
+      error_of(R"([robot]
 name = "r"
 
 [[body]]
@@ -1162,8 +1166,8 @@ mass = 1.0
 
 friction = "inf"
 )"),
-            "t.toml:11:12: body 'a': friction: expected a friction coefficient >= 0 (inf allowed), "
-            "got the string \"inf\"; write inf without quotes");
+      "t.toml:11:12: body 'a': friction: expected a friction coefficient from 0 to 1000 or inf, "
+      "got the string \"inf\"; write inf without quotes");
 }
 
 TEST(LoadErrors, NameWithASpace) {
@@ -1222,7 +1226,7 @@ TEST(LoadErrors, AreOneLineWithAPosition) {
   const std::string message = error_of(text, "multi.toml");
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
   EXPECT_EQ(message,
-            "multi.toml:4:8: body #1: name: name \"a b\" has a character other than letters, "
+            "multi.toml:4:8: body #1: name: name \"a\\nb\" has a character other than letters, "
             "digits, '_', '-' and '.'; expected a plain name like \"knee_l\"");
 }
 
