@@ -25,6 +25,7 @@
 #include "robots/anthropometry.h"
 #include "robots/limits.h"
 #include "robots/mass_properties.h"
+#include "util/format.h"
 #include "util/hash.h"
 #include "util/toml_table.h"
 
@@ -738,7 +739,8 @@ void Loader::check_mirrors() {
     if (back.empty()) {
       t.fail_at(n, "mirror",
                 "joint " + in_quotes(partner) + " does not name " + in_quotes(self) +
-                    " back; expected mirror = \"" + self + "\" in joint " + in_quotes(partner));
+                    " back; expected mirror = " + quote_for_message(self, '"') + " in joint " +
+                    in_quotes(partner));
     }
     if (back != self) {
       t.fail_at(n, "mirror",

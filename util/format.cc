@@ -41,9 +41,6 @@ std::string quote_for_message(std::string_view text, char quote, std::size_t lim
       case '\r':
         out += "\\r";
         break;
-      case '\\':
-        out += "\\\\";
-        break;
       default:
         if (byte < 0x20 || byte >= 0x7f) {
           out += "\\x";

@@ -19,7 +19,7 @@ std::string format_json_double(double value);
 std::string format_hex64(std::uint64_t value);
 
 // Text from a file or the command line (a name, a key, a string value) as a message may echo
-// it: every byte that is not printable ASCII is escaped (\x1b, \n, \t, \r, \\; an ESC
+// it: every byte that is not printable ASCII is escaped (\x1b, \n, \t, \r; an ESC
 // sequence in a robot file must not recolour the user's terminal), and text longer than
 // kMessageTextLimit characters is cut there with "..." and its full length said, so that one
 // line stays one readable line whatever the file holds:

@@ -53,7 +53,9 @@ toml::table parse_toml(std::string_view text, std::string_view source) {
   try {
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw_at(source, e.source(), "TOML syntax error: " + std::string(e.description()));
+    // toml++ quotes the characters it saw, raw: escaped like any text from the file.
+    throw_at(source, e.source(),
+             "TOML syntax error: " + quote_for_message(e.description(), '\0', kMessagePathLimit));
   }
 }
 

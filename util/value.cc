@@ -13,6 +13,9 @@ template <class... F>
 struct Overloaded : F... {
   using F::operator()...;
 };
+// C++20 deduces this for an aggregate; clang 14 (the fuzz build, scripts/fuzz) does not yet.
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
 
 std::string quoted(std::string_view s) {
   std::string out = "\"";

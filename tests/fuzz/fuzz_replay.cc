@@ -5,7 +5,11 @@
 // bytes flipped, inserted and cut), so that ctest checks each reader quickly and always the
 // same way. Long runs are libFuzzer's (scripts/fuzz).
 //   fuzz_NAME [-runs=N] [-seed=S] CORPUS_DIR_OR_FILE...
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -126,8 +130,26 @@ std::string read(const fs::path& p) {
   return text.str();
 }
 
+// The input being run, written to fuzz-crash.input (in the working folder) when the target
+// ends the process, so that a finding can be replayed and become a regression seed.
+const std::string* running = nullptr;
+
+extern "C" void save_running_input(int signal) {
+  if (running != nullptr) {
+    const int fd = ::open("fuzz-crash.input", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      [[maybe_unused]] const auto written = ::write(fd, running->data(), running->size());
+      ::close(fd);
+    }
+  }
+  std::signal(signal, SIG_DFL);
+  std::raise(signal);
+}
+
 void run(const std::string& input) {
+  running = &input;
   LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(input.data()), input.size());
+  running = nullptr;
 }
 
 }  // namespace
@@ -157,6 +179,9 @@ int main(int argc, char** argv) {
   if (files.empty()) {
     std::fprintf(stderr, "usage: %s [-runs=N] [-seed=S] CORPUS_DIR_OR_FILE...\n", argv[0]);
     return 2;
+  }
+  for (const int signal : {SIGABRT, SIGSEGV, SIGFPE, SIGILL, SIGBUS}) {
+    std::signal(signal, save_running_input);
   }
   std::sort(files.begin(), files.end());  // the directory's order is the file system's
   std::vector<std::string> corpus;

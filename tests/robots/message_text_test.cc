@@ -29,7 +29,7 @@ const std::string kBody =
 TEST(QuoteForMessage, EscapesWhatIsNotPrintableAscii) {
   EXPECT_EQ(quote_for_message("knee_l"), "'knee_l'");
   EXPECT_EQ(quote_for_message("\x1b[31mred\x1b[0m"), "'\\x1b[31mred\\x1b[0m'");
-  EXPECT_EQ(quote_for_message("a\nb\tc\rd\\e\x7f\xff"), "'a\\nb\\tc\\rd\\\\e\\x7f\\xff'");
+  EXPECT_EQ(quote_for_message("a\nb\tc\rd\x7f\xff"), "'a\\nb\\tc\\rd\\x7f\\xff'");
   EXPECT_EQ(quote_for_message("plain", '"'), "\"plain\"");
   EXPECT_EQ(quote_for_message("key", '\0'), "key");
 }
@@ -79,6 +79,32 @@ TEST(SafeMessages, AStringValueIsCut) {
                                   std::string(60, 'c') +
                                   "...' (300 characters); expected box, polygon, circle or "
                                   "capsule");
+}
+
+// Found by fuzz_robot_loader: toml++'s own description quotes what it saw, raw.
+TEST(SafeMessages, ATomlSyntaxErrorIsEchoedEscaped) {
+  std::string text = kBody;
+  text.replace(text.find("mass = 1.0"), 10, "mass = na\x7fn");
+  EXPECT_EQ(load_error(text),
+            "t.toml:9:10: TOML syntax error: Error while parsing floating-point: expected 'nan', "
+            "saw 'na\\x7f'");
+}
+
+// Found by fuzz_robot_loader: a long (plain) joint name echoed whole where a mirror does not
+// name it back.
+TEST(SafeMessages, AMirrorOfALongNameIsCut) {
+  const std::string name(2000, 'h');
+  const std::string joint = "[[joint]]\nparent = \"ground\"\nanchor = [0.0, 1.0]\n";
+  const std::string text = kBody + joint + "name = \"" + name + "\"\nchild = \"b\"\n" +
+                           "mirror = \"other\"\n" +
+                           "[[body]]\nname = \"c\"\nshape = \"circle\"\nradius = 0.1\n"
+                           "position = [1.0, 1.0]\nmass = 1.0\n" +
+                           joint + "name = \"other\"\nchild = \"c\"\n";
+  const std::string cut = "'" + std::string(60, 'h') + "...' (2000 characters)";
+  const std::string cut_double = "\"" + std::string(60, 'h') + "...\" (2000 characters)";
+  EXPECT_EQ(load_error(text), "t.toml:15:10: joint " + cut +
+                                  ": mirror: joint 'other' does not name " + cut +
+                                  " back; expected mirror = " + cut_double + " in joint 'other'");
 }
 
 }  // namespace
