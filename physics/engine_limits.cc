@@ -109,6 +109,11 @@ void check_world(const WorldSettings& w) {
 
 void validate_for_engines(const RobotDescription& robot, const WorldSettings& settings) {
   check_world(settings);
+  if (robot.bodies.size() > kMaxBodies) {
+    fail("robot " + quote_for_message(robot.name), std::to_string(robot.bodies.size()) +
+                                                       " bodies; expected at most " +
+                                                       std::to_string(kMaxBodies));
+  }
   for (const BodyDesc& b : robot.bodies) check_body(b);
   for (const JointDesc& j : robot.joints) check_joint(robot, j);
 }

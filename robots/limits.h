@@ -5,6 +5,7 @@
 // engines need; robots/FORMAT.md gives the engine reason of each in one line.
 #pragma once
 
+#include <cstddef>
 #include <span>
 #include <string>
 
@@ -37,6 +38,8 @@ inline constexpr double kMaxCenterOffset = 100.0;
 // its b2PolygonShape::ComputeCentroid asserts an area above float epsilon (1.2e-7 m^2).
 inline constexpr double kMinPolygonEdge = 0.005;  // m
 inline constexpr double kMinPolygonArea = 1e-6;   // m^2
+// MuJoCo is given every pair of bodies that collide (up to n^2 / 2) and room for their contacts.
+inline constexpr std::size_t kMaxBodies = 64;
 // Friction beyond this is given as inf (each engine's largest); a finite 1e300 overflows float.
 inline constexpr double kMaxFriction = 1e3;
 inline constexpr Bounds kStiffnessBounds{0.0, 1e7, "a spring constant", "N m/rad"};

@@ -324,6 +324,11 @@ RobotDescription Loader::load(std::string_view text) {
   read_world(root);
 
   const std::vector<const toml::table*> bodies = root.array_of_tables("body", true);
+  if (bodies.size() > kMaxBodies) {
+    root.fail_at(
+        *root.get("body"), "body",
+        std::to_string(bodies.size()) + " bodies; expected at most " + std::to_string(kMaxBodies));
+  }
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     read_body(table(*bodies[i], "body #" + std::to_string(i + 1)));
   }

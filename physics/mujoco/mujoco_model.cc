@@ -198,9 +198,12 @@ std::string mujoco_xml(const RobotDescription& robot, const WorldSettings& setti
     << "\" iterations=\"" << o.iterations << "\" tolerance=\"" << num(o.tolerance)
     << "\" noslip_iterations=\"" << o.noslip_iterations << "\" impratio=\"" << num(o.impratio)
     << "\"/>\n"
-    // Room for every contact of a robot on a height field (up to 50 per pair) and its rows.
-    << "<size nconmax=\"" << 16 * (robot.bodies.size() + body_pairs) + 100 << "\" njmax=\""
-    << 64 * (robot.bodies.size() + body_pairs) + 200 << "\"/>\n";
+    // Room for every contact of a robot on a height field (up to 50 per pair) and its rows,
+    // capped: MuJoCo 2.2 allocates njmax^2 doubles (efc_AR), so 16 free bodies (120 pairs) asked
+    // for 2.5 GB. A step that needs more warns (mjWARN_CNSTRFULL): a SimulationError.
+    << "<size nconmax=\""
+    << std::min<std::size_t>(16 * (robot.bodies.size() + body_pairs) + 100, 600) << "\" njmax=\""
+    << std::min<std::size_t>(64 * (robot.bodies.size() + body_pairs) + 200, 2400) << "\"/>\n";
 
   x << "<asset>\n";
   for (std::size_t b = 0; b < robot.bodies.size(); ++b) {

@@ -182,6 +182,16 @@ TEST_P(InputLimits, WorldSettingsBuiltInCodeAreRefusedBeforeTheEngine) {
   }
 }
 
+// MuJoCo is given every colliding pair: a file of thousands of bodies would take gigabytes.
+TEST(InputLimitsOfAFile, AtMost64Bodies) {
+  std::string text = "[robot]\nname = \"many\"\n";
+  for (int i = 0; i < 65; ++i) {
+    text += "[[body]]\nname = \"b" + std::to_string(i) +
+            "\"\nshape = \"circle\"\nradius = 0.1\nposition = [0.0, 1.0]\nmass = 1.0\n";
+  }
+  EXPECT_EQ(load_error(text), "t.toml:3:1: body: 65 bodies; expected at most 64");
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, InputLimits, ::testing::ValuesIn(backend_names()),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 

@@ -13,6 +13,7 @@
 
 #include "physics/error.h"
 #include "physics/mujoco/mujoco_backend.h"
+#include "physics/mujoco/mujoco_model.h"
 #include "physics/registry.h"
 #include "physics/world.h"
 #include "tests/physics/scenes.h"
@@ -184,6 +185,24 @@ TEST(MujocoOptions, EveryOptionChangesTheRun) {
   set_engine_option(settings, "mujoco.restitution_timeconst", Value{0.03});
   const BodyState s = run(settings);
   EXPECT_TRUE(s.x != bouncing.x || s.y != bouncing.y) << "restitution_timeconst changed nothing";
+}
+
+// Found by fuzz_engine_step: 16 free bodies (120 colliding pairs) asked MuJoCo 2.2 for room
+// for 7880 constraint rows, and it allocates njmax^2 doubles (2.5 GB); the room is capped, and
+// such a scene still builds and steps.
+TEST(MujocoBackend, ManyFreeBodiesAskForBoundedMemory) {
+  RobotDescription r;
+  r.name = "sixteen_boxes";
+  for (int i = 0; i < 16; ++i) {
+    scenes::add_body(r, "box" + std::to_string(i), scenes::box(0.2, 0.2), 1.0,
+                     {0.3 * i, 0.1 + 0.3 * i});
+  }
+  const std::string xml = mujoco_xml(r, WorldSettings{}, MujocoOptions{});
+  EXPECT_NE(xml.find("<size nconmax=\"600\" njmax=\"2400\"/>"), std::string::npos);
+  auto b = make_backend("mujoco");
+  b->reset(r, WorldSettings{});
+  const std::vector<double> none;
+  for (int i = 0; i < 8; ++i) b->step(none, 1.0 / 480.0);
 }
 
 }  // namespace
