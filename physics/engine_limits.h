@@ -10,6 +10,12 @@
 
 namespace gaitlab {
 
+// A joint turning faster than this (rad/s, 1600 turns a second) has blown up: a body too light
+// for its joint's strength or damping at this timestep (an explicit spring on a light segment,
+// docs/design.md). Simulation stops there, at the substep, with a SimulationError: ODE would
+// go on to assert (dxLDLTRemove) once the numbers lose all precision, and abort the process.
+inline constexpr double kMaxJointRate = 1e4;
+
 // Throws SimulationError "body 'NAME': mass: expected a mass from 1e-06 to 1e+06 kg, got 1e-08"
 // (or joint 'NAME': ..., world: KEY: ...) for the first value out of robots/limits.h's bounds.
 void validate_for_engines(const RobotDescription& robot, const WorldSettings& settings);

@@ -5,7 +5,9 @@
 #include <sstream>
 #include <string>
 
+#include "physics/engine_limits.h"
 #include "physics/error.h"
+#include "util/format.h"
 
 namespace gaitlab {
 
@@ -61,6 +63,7 @@ void Simulation::substep(double dt) {
   const std::vector<JointDesc>& descs = robot_->joints;
   double power = 0.0;  // W: the actuators' |torque x rate|, summed over the joints
   for (std::size_t j = 0; j < descs.size(); ++j) {
+    if (!(std::abs(joints_[j].rate) <= kMaxJointRate)) blown_up(static_cast<int>(j));
     const SpringCommand& s = springs_[j];
     const double spring =
         s.stiffness * (s.rest - joints_[j].angle) - settings_.spring_damping * joints_[j].rate;
@@ -81,6 +84,16 @@ void Simulation::step() {
   backend_->read_state(state_);
   check_finite();
   update_anchors();
+}
+
+void Simulation::blown_up(int joint) const {
+  const JointDesc& j = robot_->joints[static_cast<std::size_t>(joint)];
+  throw SimulationError("backend " + std::string(backend_->name()) + ": joint " +
+                        quote_for_message(j.name) + " turns at " +
+                        format_double(joints_[static_cast<std::size_t>(joint)].rate) +
+                        " rad/s at t = " + format_double(backend_->time()) +
+                        " s: the simulation has blown up (a body too light for the joint's "
+                        "strength or damping at this timestep?)");
 }
 
 void Simulation::check_finite() const {

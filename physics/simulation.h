@@ -41,7 +41,8 @@ class Simulation {
   // one), and State::anchors lists the anchors in force for the next control step. reset()
   // does the same after reading the initial State; as no engine has reported a contact before
   // its first step, a robot that starts standing has its feet anchored after the first
-  // control step, the first State whose contacts press them.
+  // control step, the first State whose contacts press them. A joint turning faster than
+  // kMaxJointRate at a substep, or a non-finite state, throws SimulationError (blown up).
   void step();
 
   const State& state() const { return state_; }
@@ -57,6 +58,8 @@ class Simulation {
  private:
   void substep(double dt);
   void check_finite() const;
+  // Throws the SimulationError of a joint turning faster than kMaxJointRate.
+  [[noreturn]] void blown_up(int joint) const;
   void update_anchors();
 
   std::unique_ptr<PhysicsBackend> backend_;

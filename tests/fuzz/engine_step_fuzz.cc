@@ -1,9 +1,9 @@
-// A robot file through the loader and one control step on every engine: whatever loads must
-// build and step on each (a non-finite result is a SimulationError, never an engine's abort).
-#include <vector>
-
+// A robot file through the loader and one control step on every engine, as every program steps
+// (Simulation: the joint springs, the blow-up check): whatever loads must build and step on each
+// (a non-finite or blown-up result is a SimulationError, never an engine's abort).
 #include "physics/error.h"
 #include "physics/registry.h"
+#include "physics/simulation.h"
 #include "physics/world.h"
 #include "robots/loader.h"
 #include "tests/fuzz/fuzz_target.h"
@@ -19,14 +19,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::check_message(e);
     return 0;
   }
-  const std::vector<double> torques(robot.joints.size(), 0.0);
-  State state;
   for (const std::string& name : backend_names()) {
-    const auto backend = make_backend(name);
+    Simulation sim(make_backend(name));
     try {
-      backend->reset(robot, world);
-      for (int s = 0; s < world.substeps; ++s) backend->step(torques, world.physics_dt());
-      backend->read_state(state);
+      sim.reset(robot, world);
+      sim.step();
     } catch (const SimulationError& e) {
       fuzz::check_message(e);
     }

@@ -5,13 +5,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "physics/error.h"
 #include "physics/registry.h"
+#include "physics/simulation.h"
 #include "physics/world.h"
 #include "robots/loader.h"
 #include "robots/mass_properties.h"
@@ -178,6 +181,40 @@ TEST_P(InputLimits, WorldSettingsBuiltInCodeAreRefusedBeforeTheEngine) {
       ADD_FAILURE() << "no error for " << message;
     } catch (const SimulationError& e) {
       EXPECT_EQ(e.what(), prefix + message);
+    }
+  }
+}
+
+// Found probing the limits: the humanoid with every part at the lightest mass allowed (1e-6 kg)
+// blows up under its own joint damping in the first control step (an explicit damper on a light
+// segment), and ODE then aborted in dxLDLTRemove. Simulation stops at the substep where a joint
+// passes kMaxJointRate; each engine either holds together or says so.
+TEST_P(InputLimits, ALightHumanoidBlowsUpWithAnErrorNotAnAbort) {
+  std::string text;
+  {
+    std::ifstream in(std::string(GAITLAB_SOURCE_DIR) + "/robots/models/humanoid.toml");
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  for (std::size_t at = text.find("segment = \""); at != std::string::npos;
+       at = text.find("segment = \"", at)) {
+    text.replace(at, text.find('\n', at) - at, "mass = 1e-6");
+  }
+  const RobotDescription robot = parse_robot(text, "light.toml");
+  Simulation sim(make_backend(GetParam()));
+  sim.reset(robot, world_for(robot));
+  try {
+    for (int i = 0; i < 120; ++i) sim.step();
+    EXPECT_NE(GetParam(), "ode") << "ODE held together: the check is not tested";
+  } catch (const SimulationError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(": the simulation has blown up (a body too light for the joint's "
+                           "strength or damping at this timestep?)"),
+              std::string::npos)
+        << message;
+    if (GetParam() == "ode") {
+      EXPECT_EQ(message.substr(0, message.find(": the simulation")),
+                "backend ode: joint 'neck_base' turns at -31721.16171686485 rad/s at t = "
+                "0.004166666666666667 s");
     }
   }
 }
