@@ -25,35 +25,39 @@ std::string format_json_double(double value) {
 
 std::string quote_for_message(std::string_view text, char quote, std::size_t limit) {
   static constexpr char kHex[] = "0123456789abcdef";
-  const std::string_view shown = text.substr(0, limit);
-  std::string out;
-  out.reserve(shown.size() + 16);
-  if (quote != '\0') out.push_back(quote);
-  for (const char c : shown) {
+  std::string shown;     // escaped, at most `limit` characters
+  std::size_t used = 0;  // of `text`
+  for (; used < text.size(); ++used) {
+    const char c = text[used];
     const auto byte = static_cast<unsigned char>(c);
-    switch (c) {
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      default:
-        if (byte < 0x20 || byte >= 0x7f) {
-          out += "\\x";
-          out.push_back(kHex[byte >> 4]);
-          out.push_back(kHex[byte & 0xf]);
-        } else {
-          out.push_back(c);
-        }
+    char escaped[4] = {'\\', c, 0, 0};
+    std::size_t length = 2;
+    if (c == '\n') {
+      escaped[1] = 'n';
+    } else if (c == '\t') {
+      escaped[1] = 't';
+    } else if (c == '\r') {
+      escaped[1] = 'r';
+    } else if (byte < 0x20 || byte >= 0x7f) {
+      escaped[1] = 'x';
+      escaped[2] = kHex[byte >> 4];
+      escaped[3] = kHex[byte & 0xf];
+      length = 4;
+    } else {
+      escaped[0] = c;
+      length = 1;
     }
+    if (shown.size() + length > limit) break;
+    shown.append(escaped, length);
   }
-  if (shown.size() < text.size()) out += "...";
+  const bool cut = used < text.size();
+  std::string out;
+  out.reserve(shown.size() + 32);
   if (quote != '\0') out.push_back(quote);
-  if (shown.size() < text.size()) out += " (" + std::to_string(text.size()) + " characters)";
+  out += shown;
+  if (cut) out += "...";
+  if (quote != '\0') out.push_back(quote);
+  if (cut) out += " (" + std::to_string(text.size()) + " characters)";
   return out;
 }
 

@@ -20,9 +20,9 @@ std::string format_hex64(std::uint64_t value);
 
 // Text from a file or the command line (a name, a key, a string value) as a message may echo
 // it: every byte that is not printable ASCII is escaped (\x1b, \n, \t, \r; an ESC
-// sequence in a robot file must not recolour the user's terminal), and text longer than
-// kMessageTextLimit characters is cut there with "..." and its full length said, so that one
-// line stays one readable line whatever the file holds:
+// sequence in a robot file must not recolour the user's terminal), and what is shown is cut at
+// `limit` characters (escapes counted as shown) with "..." and the text's full length said, so
+// that one line stays one readable line whatever the file holds:
 //   quote_for_message("knee_l") == "'knee_l'"
 //   quote_for_message("\x1b[31mred") == "'\\x1b[31mred'"
 //   a 5000-character key: its first 60 characters, then "...' (5000 characters)"

@@ -41,6 +41,14 @@ TEST(QuoteForMessage, CutsLongTextAndSaysItsLength) {
   EXPECT_EQ(quote_for_message(std::string(61, 'x'), '\0'), sixty + "... (61 characters)");
 }
 
+// Found by fuzz_trajectory: 240 bytes of a path, each escaped to 4 characters, made a line of
+// over 1000; escapes count as what they show.
+TEST(QuoteForMessage, EscapesCountTowardsTheCut) {
+  std::string fifteen;
+  for (int i = 0; i < 15; ++i) fifteen += "\\x82";
+  EXPECT_EQ(quote_for_message(std::string(100, '\x82')), "'" + fifteen + "...' (100 characters)");
+}
+
 TEST(QuoteForMessage, NumbersAreShortestRoundTrip) {
   EXPECT_EQ(format_double(std::numeric_limits<double>::max()), "1.7976931348623157e+308");
 }
@@ -67,7 +75,7 @@ TEST(SafeMessages, AnUnknownWorldKeyIsCutAndEscaped) {
   const std::string key = "\\u001b" + std::string(100, 'w');
   // The position is the value's (settings keep their value's), after the 112-byte key.
   const std::string expected =
-      "t.toml:11:112: world: \\x1b" + std::string(59, 'w') + "... (101 characters): unknown key";
+      "t.toml:11:112: world: \\x1b" + std::string(56, 'w') + "... (101 characters): unknown key";
   EXPECT_EQ(load_error(kBody + "[world]\n\"" + key + "\" = 1\n").substr(0, expected.size()),
             expected);
 }
