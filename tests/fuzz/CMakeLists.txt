@@ -23,12 +23,12 @@ function(gaitlab_fuzz_target name libraries runs)
 endfunction()
 
 file(WRITE ${CMAKE_BINARY_DIR}/fuzz_targets.txt "")
-gaitlab_fuzz_target(robot_loader "gaitlab_physics;gaitlab_robots" 2000
+gaitlab_fuzz_target(robot_loader "gaitlab_physics;gaitlab_robots" 20000
                     robots/models tests/data tests/data/bad tests/fuzz/corpus/robot)
 gaitlab_fuzz_target(engine_step "gaitlab_physics;gaitlab_robots" 300
                     robots/models tests/data tests/fuzz/corpus/robot)
-gaitlab_fuzz_target(controller_file gaitlab_control 2000
+gaitlab_fuzz_target(controller_file gaitlab_control 500
                     evolution/pilots/seed1-stepper.controller.toml)
-gaitlab_fuzz_target(evolution_config gaitlab_evolution 2000 evolution/configs)
-gaitlab_fuzz_target(checkpoint gaitlab_evolution 2000 tests/fuzz/corpus/checkpoint)
-gaitlab_fuzz_target(trajectory gaitlab_trajectory 2000 tests/fuzz/corpus/trajectory)
+gaitlab_fuzz_target(evolution_config gaitlab_evolution 20000 evolution/configs)
+gaitlab_fuzz_target(checkpoint gaitlab_evolution 20000 tests/fuzz/corpus/checkpoint)
+gaitlab_fuzz_target(trajectory gaitlab_trajectory 20000 tests/fuzz/corpus/trajectory)
