@@ -270,6 +270,23 @@ TEST(DrawFrame, TerrainIsDrawnAsTheGroundsProfile) {
   EXPECT_TRUE(near(image.at(cam.to_pixel({1.0, 0.1})), kSkyColour, 0.01));       // flat beyond it
 }
 
+// Found by fuzz_trajectory: the robot path of a trajectory is the file's text, echoed escaped
+// and cut (300 bytes of 0x82, each shown as 4 characters, cut at 240 shown characters).
+TEST(TrajectoryErrors, ARobotPathOfRawBytesIsEscapedAndCut) {
+  std::istringstream in("# gaitlab trajectory 1 robot=tests/" + std::string(300, '\x82') +
+                        " hash=0x1 backend=box2d\n");
+  std::string shown = "tests/";  // 6 + 58 x 4 = 238 characters: the next escape would pass 240
+  for (int i = 0; i < 58; ++i) shown += "\\x82";
+  try {
+    read_trajectory(in, "t.csv");
+    FAIL() << "no error";
+  } catch (const TrajectoryError& e) {
+    EXPECT_STREQ(e.what(), ("t.csv: robot file '" + shown +
+                            "...' (306 characters) (recorded in the trajectory) does not exist")
+                               .c_str());
+  }
+}
+
 TEST(Camera, FollowsTheCentreOfMass) {
   const RobotDescription box = load_robot(kBox);
   State state = initial_state(box);
