@@ -28,7 +28,7 @@ gaitlab_fuzz_target(robot_loader "gaitlab_physics;gaitlab_robots" 20000
 gaitlab_fuzz_target(engine_step "gaitlab_physics;gaitlab_robots" 300
                     robots/models tests/data tests/fuzz/corpus/robot)
 gaitlab_fuzz_target(controller_file gaitlab_control 500
-                    evolution/pilots/seed1-stepper.controller.toml)
+                    evolution/pilots/seed1-stepper.controller.toml tests/fuzz/corpus/controller)
 gaitlab_fuzz_target(evolution_config gaitlab_evolution 20000 evolution/configs)
 gaitlab_fuzz_target(checkpoint gaitlab_evolution 20000 tests/fuzz/corpus/checkpoint)
 gaitlab_fuzz_target(trajectory gaitlab_trajectory 20000 tests/fuzz/corpus/trajectory)
