@@ -640,8 +640,9 @@ void Loader::read_joint_bodies(const Table& t, JointDesc& joint) {
   }
 }
 
-// The anchor may lie anywhere: no engine needs it on or near the bodies it joins, and a bob on a
-// long light link (a pendulum, a double pendulum of point masses) has it far from both.
+// The anchor may lie anywhere within kMaxDistance of the origin: no engine needs it on or near
+// the bodies it joins, and a bob on a long light link (a pendulum, a double pendulum of point
+// masses) has it far from both.
 void Loader::read_joint_anchor(const Table& t, JointDesc& joint) {
   joint.anchor = t.point(t.required("anchor", "anchor = [x, y] (m)"), "anchor");
 }
