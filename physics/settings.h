@@ -41,7 +41,9 @@ struct AnchoringSettings {
 // SimulationError naming the body and the time (Simulation::step); inf turns a bound off.
 struct ExplosionLimits {
   double speed = 1000.0;         // m/s, of a body's centre of mass
-  double angular_speed = 1.0e5;  // rad/s, of a body
+  // rad/s (1600 turns a second), of a body (each control step) and of a joint (each substep,
+  // where an explicit spring on a body too light for it blows up first)
+  double angular_speed = 1.0e4;
   double distance = 1.0e5;       // m, of a body's centre of mass from the world's origin
   // J/kg of the moving bodies' mass: in a passive scene (no spring stiffness, extra torque or
   // external force), how far the mechanical energy may rise above its value when the scene

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <string>
 
+#include "physics/engine_limits.h"
 #include "physics/error.h"
 #include "physics/geometry.h"
 #include "util/format.h"
@@ -66,6 +67,10 @@ void Simulation::substep(double dt) {
   const std::vector<JointDesc>& descs = robot_->joints;
   double power = 0.0;  // W: the actuators' |torque x rate|, summed over the joints
   for (std::size_t j = 0; j < descs.size(); ++j) {
+    // Here, at the substep: an explicit spring on a body too light for it at this timestep
+    // blows up within a control step, and ODE would go on to abort (dxLDLTRemove) once its
+    // numbers lose all precision.
+    if (!(std::abs(joints_[j].rate) <= settings_.explosion.angular_speed)) joint_blown_up(j);
     const SpringCommand& s = springs_[j];
     const double spring =
         s.stiffness * (s.rest - joints_[j].angle) - settings_.spring_damping * joints_[j].rate;
@@ -151,6 +156,15 @@ void Simulation::blown_up(std::size_t body, const std::string& why) const {
   throw SimulationError("backend " + std::string(backend_->name()) + ": body '" +
                         robot_->bodies[body].name + "' " + why +
                         " at t = " + format_double(state_.time) + " s: the simulation blew up");
+}
+
+void Simulation::joint_blown_up(std::size_t joint) const {
+  throw SimulationError("backend " + std::string(backend_->name()) + ": joint " +
+                        quote_for_message(robot_->joints[joint].name) + " turns at " +
+                        format_double(joints_[joint].rate) +
+                        " rad/s, beyond explosion_angular_speed (" +
+                        format_double(settings_.explosion.angular_speed) + " rad/s) at t = " +
+                        format_double(backend_->time()) + " s: the simulation blew up");
 }
 
 void Simulation::check_finite() const {

@@ -44,7 +44,8 @@ class Simulation {
   // one), and State::anchors lists the anchors in force for the next control step. reset()
   // does the same after reading the initial State; as no engine has reported a contact before
   // its first step, a robot that starts standing has its feet anchored after the first
-  // control step, the first State whose contacts press them.
+  // control step, the first State whose contacts press them. A joint turning faster than
+  // settings.explosion.angular_speed at a substep throws SimulationError (blown up) there.
   void step();
 
   const State& state() const { return state_; }
@@ -63,6 +64,8 @@ class Simulation {
   void check_explosion() const;
   bool passive() const;
   [[noreturn]] void blown_up(std::size_t body, const std::string& why) const;
+  // Throws the SimulationError of a joint turning faster than explosion.angular_speed.
+  [[noreturn]] void joint_blown_up(std::size_t joint) const;
   void update_anchors();
 
   std::unique_ptr<PhysicsBackend> backend_;

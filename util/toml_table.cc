@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "util/format.h"
 #include "util/read_file.h"
 
 namespace gaitlab {
@@ -53,7 +54,9 @@ toml::table parse_toml(std::string_view text, std::string_view source) {
   try {
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw_at(source, e.source(), "TOML syntax error: " + std::string(e.description()));
+    // toml++ quotes the characters it saw, raw: escaped like any text from the file.
+    throw_at(source, e.source(),
+             "TOML syntax error: " + quote_for_message(e.description(), '\0', kMessagePathLimit));
   }
 }
 
@@ -121,22 +124,11 @@ std::vector<Setting> settings_of(const toml::table& table, std::string_view sour
 }
 
 std::string message_number(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
+  return format_double(v);
 }
 
 std::string in_quotes(std::string_view s) {
-  // Appended piece by piece: `"'" + std::string(s) + "'"` trips GCC 12's false -Wrestrict.
-  std::string out;
-  out.reserve(s.size() + 2);
-  out.push_back('\'');
-  out.append(s);
-  out.push_back('\'');
-  return out;
+  return quote_for_message(s);
 }
 
 std::string closest(std::string_view word, std::span<const std::string> candidates) {
@@ -226,7 +218,8 @@ std::vector<const toml::table*> TomlTable::array_of_tables(std::string_view key,
 }
 
 std::string TomlTable::key_prefix(std::string_view key) const {
-  return (context_.empty() ? std::string() : context_ + ": ") + std::string(key) + ": ";
+  // The key may come from the file (an unknown one): echoed safely.
+  return (context_.empty() ? std::string() : context_ + ": ") + quote_for_message(key, '\0') + ": ";
 }
 
 void TomlTable::fail_at(const toml::node& node, std::string_view key,
@@ -254,8 +247,8 @@ std::string TomlTable::name(const toml::node& n, std::string_view key) const {
   if (s.empty()) fail_at(n, key, "expected a non-empty name");
   if (!is_plain_name(s)) {
     fail_at(n, key,
-            "name \"" + s +
-                "\" has a character other than letters, digits, '_', "
+            "name " + quote_for_message(s, '"') +
+                " has a character other than letters, digits, '_', "
                 "'-' and '.'; expected a plain name like \"knee_l\"");
   }
   return s;
