@@ -158,7 +158,7 @@ TEST_F(EvaluateProgram, NaNFlagsAreUsageErrors) {
 // for longer than the episode; now it is refused.
 TEST_F(EvaluateProgram, AnEpisodeShorterThanAControlStepIsRefused) {
   const fs::path config = dir_ / "slow.toml";
-  std::ofstream(config) << "[physics]\ncontrol_dt = 1.0\n";
+  std::ofstream(config) << "[physics]\ncontrol_dt = 1.0\nsubsteps = 10\n";
   const auto r = run_program({kEvaluate, "--robot", kHumanoid, "--backend", "box2d", "--controller",
                               controller_path(), "--config", config.string(), "--seconds", "0.5"});
   EXPECT_EQ(r.exit_code, 1);

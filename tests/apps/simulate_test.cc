@@ -221,7 +221,7 @@ TEST(Simulate, AnEpisodeShorterThanAControlStepIsRefused) {
   const fs::path robot =
       fs::temp_directory_path() / ("gaitlab_slow_box_" + std::to_string(::getpid()) + ".toml");
   std::ofstream(robot) << testing::read(std::string(GAITLAB_SOURCE_DIR) + "/tests/data/box.toml")
-                       << "\n[world]\ncontrol_dt = 1.0\n";
+                       << "\n[world]\ncontrol_dt = 1.0\nsubsteps = 10\n";
   auto r =
       run_program({kSimulate, "--robot", robot.string(), "--backend", "box2d", "--seconds", "0.5"});
   EXPECT_EQ(r.exit_code, 1);
