@@ -19,21 +19,22 @@
 #include <string>
 #include <vector>
 
+#include "util/random.h"
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 
 namespace {
 
 namespace fs = std::filesystem;
 
-// splitmix64: the same sequence on every platform.
+// SplitMix64 (util/random.h) as a generator: the same sequence on every platform.
 class Random {
  public:
   explicit Random(std::uint64_t seed) : state_(seed) {}
   std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
+    const std::uint64_t out = gaitlab::splitmix64(state_);
+    state_ += 0x9E3779B97F4A7C15ULL;
+    return out;
   }
   std::size_t below(std::size_t n) { return n == 0 ? 0 : static_cast<std::size_t>(next() % n); }
 
