@@ -122,7 +122,8 @@ TEST_P(Explosion, ADrivenSceneMayGainEnergy) {
   sim.springs()[0] = {50.0, 1.0};
   for (int i = 0; i < 60; ++i) ASSERT_NO_THROW(sim.step());
   // So does the sunk box while a force (a feather's weight) acts on it.
-  sim.reset(sunk_box(), settings);
+  const RobotDescription box = sunk_box();  // outlives the episode, as reset() requires
+  sim.reset(box, settings);
   sim.backend().set_external_force(0, {0.0, 1e-3});
   for (int i = 0; i < 120; ++i) ASSERT_NO_THROW(sim.step());
 }

@@ -192,7 +192,8 @@ TEST(MujocoOptions, EveryOptionChangesTheRun) {
 // in the episode's engine messages instead.
 TEST(MujocoMessages, AreCountedNotPrinted) {
   auto backend = make_backend("mujoco");
-  backend->reset(scenes::box_scene(0.2, 0.2, 1.0, 0.5), WorldSettings{});  // installs the handlers
+  const RobotDescription box = scenes::box_scene(0.2, 0.2, 1.0, 0.5);
+  backend->reset(box, WorldSettings{});  // installs the handlers
   EngineMessages log;
   testing::internal::CaptureStdout();
   {

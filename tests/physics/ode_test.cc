@@ -586,7 +586,8 @@ TEST(OdeBackend, MasslessBodyIsRefusedByName) {
 // process once their handler returns, throw SimulationError instead.
 TEST(OdeMessages, AreCountedNotPrinted) {
   auto backend = make_backend("ode");
-  backend->reset(scenes::box_scene(0.2, 0.2, 1.0, 0.5), WorldSettings{});  // installs the handlers
+  const RobotDescription box = scenes::box_scene(0.2, 0.2, 1.0, 0.5);
+  backend->reset(box, WorldSettings{});  // installs the handlers
   EngineMessages log;
   testing::internal::CaptureStderr();
   testing::internal::CaptureStdout();
@@ -605,7 +606,8 @@ TEST(OdeMessages, AreCountedNotPrinted) {
 
 TEST(OdeMessages, ErrorsThrowInsteadOfEndingTheProcess) {
   auto backend = make_backend("ode");
-  backend->reset(scenes::box_scene(0.2, 0.2, 1.0, 0.5), WorldSettings{});
+  const RobotDescription box = scenes::box_scene(0.2, 0.2, 1.0, 0.5);
+  backend->reset(box, WorldSettings{});
   EXPECT_THROW_MESSAGE(dError(2, "bad %s", "argument"), SimulationError,
                        "backend ode: ODE error 2: bad argument");
   EXPECT_THROW_MESSAGE(dDebug(1, "assertion \"%s\" failed", "x > 0"), SimulationError,
