@@ -18,13 +18,6 @@ void check(const std::string& context, const char* key, const std::string& why) 
   if (!why.empty()) fail(context, std::string(key) + ": " + why);
 }
 
-// A friction coefficient: >= 0, at most kMaxFriction or +inf (never nan).
-std::string friction_problem(double f) {
-  if (f >= 0.0 && (f <= kMaxFriction || std::isinf(f))) return "";
-  return "expected a friction coefficient from 0 to " + format_double(kMaxFriction) +
-         " or inf, got " + format_double(f);
-}
-
 std::string angle_problem(double a, double max) {
   if (std::abs(a) <= max) return "";
   return "expected an angle within " + format_double(max) + " rad in size, got " + format_double(a);

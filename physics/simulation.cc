@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
 
 #include "physics/engine_limits.h"
@@ -94,8 +93,7 @@ void Simulation::step() {
   energy_ = 0.0;
   for (int i = 0; i < settings_.substeps; ++i) substep(dt);
   backend_->read_state(state_);
-  check_finite();
-  check_explosion();
+  check_state();
   update_anchors();
 }
 
@@ -109,12 +107,15 @@ bool Simulation::passive() const {
   return !backend_->has_external_forces();
 }
 
-void Simulation::check_explosion() const {
+void Simulation::check_state() const {
   const ExplosionLimits& limit = settings_.explosion;
   for (std::size_t b = 0; b < state_.bodies.size(); ++b) {
     const BodyDesc& body = robot_->bodies[b];
-    if (body.fixed) continue;
     const BodyState& s = state_.bodies[b];
+    for (double v : {s.x, s.y, s.angle, s.vx, s.vy, s.omega}) {
+      if (!std::isfinite(v)) blown_up(b, "has a non-finite state");
+    }
+    if (body.fixed) continue;
     const Vec2 c = center_of_mass(body, s), v = center_of_mass_velocity(body, s);
     // Squares first: the per-step path takes no square root unless a bound is passed.
     if (v.x * v.x + v.y * v.y > limit.speed * limit.speed) {
@@ -153,32 +154,18 @@ void Simulation::check_explosion() const {
 }
 
 void Simulation::blown_up(std::size_t body, const std::string& why) const {
-  throw SimulationError("backend " + std::string(backend_->name()) + ": body '" +
-                        robot_->bodies[body].name + "' " + why +
+  throw SimulationError("backend " + std::string(backend_->name()) + ": body " +
+                        quote_for_message(robot_->bodies[body].name) + " " + why +
                         " at t = " + format_double(state_.time) + " s: the simulation blew up");
 }
 
 void Simulation::joint_blown_up(std::size_t joint) const {
-  throw SimulationError("backend " + std::string(backend_->name()) + ": joint " +
-                        quote_for_message(robot_->joints[joint].name) + " turns at " +
-                        format_double(joints_[joint].rate) +
-                        " rad/s, beyond explosion_angular_speed (" +
-                        format_double(settings_.explosion.angular_speed) + " rad/s) at t = " +
-                        format_double(backend_->time()) + " s: the simulation blew up");
-}
-
-void Simulation::check_finite() const {
-  for (std::size_t b = 0; b < state_.bodies.size(); ++b) {
-    const BodyState& s = state_.bodies[b];
-    for (double v : {s.x, s.y, s.angle, s.vx, s.vy, s.omega}) {
-      if (!std::isfinite(v)) {
-        std::ostringstream msg;
-        msg << "backend " << backend_->name() << ": body '" << robot_->bodies[b].name
-            << "' has a non-finite state at t = " << state_.time << " s";
-        throw SimulationError(msg.str());
-      }
-    }
-  }
+  throw SimulationError(
+      "backend " + std::string(backend_->name()) + ": joint " +
+      quote_for_message(robot_->joints[joint].name) + " turns at " +
+      format_double(joints_[joint].rate) + " rad/s, beyond explosion_angular_speed (" +
+      format_double(settings_.explosion.angular_speed) +
+      " rad/s) at t = " + format_double(backend_->time()) + " s: the simulation blew up");
 }
 
 }  // namespace gaitlab

@@ -60,8 +60,8 @@ class Simulation {
 
  private:
   void substep(double dt);
-  void check_finite() const;
-  void check_explosion() const;
+  // A non-finite value or a body past settings.explosion's bounds throws (blown_up).
+  void check_state() const;
   bool passive() const;
   [[noreturn]] void blown_up(std::size_t body, const std::string& why) const;
   // Throws the SimulationError of a joint turning faster than explosion.angular_speed.

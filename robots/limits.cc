@@ -33,6 +33,12 @@ std::string out_of_bounds(double v, const Bounds& b) {
          b.unit + ", got " + fmt(v);
 }
 
+std::string friction_problem(double f) {
+  if (f >= 0.0 && (f <= kMaxFriction || std::isinf(f))) return "";
+  return "expected a friction coefficient from 0 to " + fmt(kMaxFriction) + " or inf, got " +
+         fmt(f);
+}
+
 std::string distance_problem(Vec2 p) {
   const double d = std::hypot(p.x, p.y);
   if (d <= kMaxDistance) return "";

@@ -66,6 +66,8 @@ inline constexpr double kMaxAnchorForce = 1e9;  // N; inf: no limit
 std::string out_of_bounds(double v, const Bounds& bounds);
 // "" when the point is within kMaxDistance of the origin, else why not.
 std::string distance_problem(Vec2 point);
+// A friction coefficient: from 0 to kMaxFriction, or inf ("infinite" friction); never nan.
+std::string friction_problem(double friction);
 // "" when `vertices` (either winding) are 3 to 8 points of a strictly convex polygon with edges
 // of at least kMinPolygonEdge, an area of at least kMinPolygonArea and every point within
 // kLengthBounds.hi of the body origin; else what is wrong.

@@ -195,9 +195,7 @@ class Table : public TomlTable {
               "expected " + expected + ", got the string \"inf\"; write inf without quotes");
     }
     const double v = number(n, key, expected);
-    if (v < 0.0 || (std::isfinite(v) && v > kMaxFriction)) {
-      fail_at(n, key, "expected " + expected + ", got " + fmt(v));
-    }
+    if (const std::string why = friction_problem(v); !why.empty()) fail_at(n, key, why);
     return v;
   }
 
