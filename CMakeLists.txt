@@ -54,6 +54,18 @@ find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)  # the programs write JSON with it, the tests read it
+# MPI: `mpirun -np N evolve` spreads one evolution over N processes (evolution/mpi/). Without
+# an MPI the option is off and evolve is the single-process program.
+# Only MPI's C interface is used (from C++: the project enables no C), without its deprecated
+# C++ bindings.
+set(MPI_CXX_SKIP_MPICXX TRUE)
+find_package(MPI COMPONENTS CXX QUIET)
+option(GAITLAB_MPI "Build evolve for mpirun (evolution/mpi/); needs MPI (libopenmpi-dev)"
+       ${MPI_CXX_FOUND})
+if(GAITLAB_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "GAITLAB_MPI is ON but no MPI was found (Debian: libopenmpi-dev)")
+endif()
+find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec)  # the MPI tests and benchmark run it
 
 include_directories(${CMAKE_SOURCE_DIR})
 

@@ -12,6 +12,9 @@ target_link_libraries(simulate PRIVATE gaitlab_cli gaitlab_control gaitlab_traje
 add_executable(evolve evolve.cc)
 target_link_libraries(evolve PRIVATE gaitlab_cli gaitlab_evolution gaitlab_evolve_report
                       gaitlab_viz)
+if(GAITLAB_MPI)
+  target_link_libraries(evolve PRIVATE gaitlab_evolution_mpi)
+endif()
 
 add_executable(render render.cc)
 target_link_libraries(render PRIVATE gaitlab_cli gaitlab_viz)

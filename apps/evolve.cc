@@ -3,6 +3,7 @@
 //          [--threads N] [--seed S] [--terrain-amplitude M] [--terrain-seed S]
 //          [--plot-every N] [--gif-seconds T] [--no-report]
 //   evolve --resume DIR [--generations N] [--threads N] [...]   (or --out DIR --resume)
+//   mpirun -np N evolve ...   (the same run spread over N processes: evolution/mpi/)
 // Besides the run's files it shows its work (apps/report/evolve_report.h): a fitness plot
 // refreshed every few generations, a GIF of the best controller and report.html.
 #include <semaphore.h>
@@ -10,6 +11,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <iostream>
 #include <optional>
@@ -20,6 +22,9 @@
 #include "apps/report/evolve_report.h"
 #include "apps/viz/frame.h"
 #include "evolution/config.h"
+#ifdef GAITLAB_MPI
+#include "evolution/mpi/mpi_evaluator.h"
+#endif
 #include "evolution/run.h"
 #include "physics/world.h"
 #include "util/thread_pool.h"
@@ -31,26 +36,31 @@ namespace {
 // is not one, so the handler posts a POSIX semaphore (sem_post is one) and a thread of the
 // program's own makes the request. The handler also puts both signals back to their default
 // action, so that a second one ends the process at once, as if there were no handler.
+// Under mpirun SIGUSR1 does the same: mpirun passes it on to every process, while it answers
+// SIGINT and SIGTERM by ending them all a second later (the other ranks ignore SIGUSR1).
 sem_t g_stop_signalled;  // never destroyed: a late handler may still post it
 
 extern "C" void on_stop_signal(int) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+  std::signal(SIGUSR1, SIG_DFL);
   ::sem_post(&g_stop_signalled);
 }
 
 // One per process, while the run goes on.
 class StopOnSignal {
  public:
-  StopOnSignal() {
+  explicit StopOnSignal(bool under_mpirun) : under_mpirun_(under_mpirun) {
     ::sem_init(&g_stop_signalled, 0, 0);
     watcher_ = std::thread([this] { watch(); });
     std::signal(SIGINT, on_stop_signal);
     std::signal(SIGTERM, on_stop_signal);
+    if (under_mpirun_) std::signal(SIGUSR1, on_stop_signal);
   }
   ~StopOnSignal() {
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
+    if (under_mpirun_) std::signal(SIGUSR1, SIG_DFL);
     ended_ = true;
     ::sem_post(&g_stop_signalled);
     watcher_.join();
@@ -67,6 +77,7 @@ class StopOnSignal {
     if (!ended_) source_.request_stop();
   }
 
+  const bool under_mpirun_;
   std::stop_source source_;
   std::atomic<bool> ended_{false};
   std::thread watcher_;
@@ -76,6 +87,7 @@ class StopOnSignal {
 struct Flags {
   std::string robot, backend, config, out, resume_dir;
   int generations = -1, threads = -1;
+  double rank_timeout_s = 600.0;
   std::uint64_t seed = 0;
   gaitlab::TerrainParams terrain;
   std::vector<std::string> engine_options;
@@ -105,6 +117,10 @@ void add_run_options(CLI::App& app, Flags& f) {
                                  "config)")
                       ->check(gaitlab::number_in(0, gaitlab::kMaxThreads));
   f.seed_opt = app.add_option("--seed", f.seed, "Run seed (overrides the config)");
+  app.add_option("--rank-timeout", f.rank_timeout_s,
+                 "Under mpirun: seconds rank 0 waits for a generation's results from the other "
+                 "ranks before it ends the run, naming them (default 600)")
+      ->check(gaitlab::number_in(1.0, 1e6));
   gaitlab::add_terrain_options(app, f.terrain);
   gaitlab::add_engine_options(app, f.engine_options);
   f.resume_opt = app.add_option("--resume", f.resume_dir,
@@ -150,7 +166,9 @@ void check_required(Flags& f) {
   if (!resume && !*f.out_opt) throw CLI::RequiredError("--out");
 }
 
-gaitlab::RunOptions run_options(const CLI::App& app, const Flags& f) {
+// Under mpirun rank 0's stdout is a pseudo-terminal of Open MPI's, whatever mpirun's own is (a
+// file, a pipe), so the progress line is never updated in place there.
+gaitlab::RunOptions run_options(const CLI::App& app, const Flags& f, bool under_mpirun) {
   gaitlab::RunOptions options;
   if (*f.robot_opt) options.robot = f.robot;
   if (*f.backend_opt) options.backend = f.backend;
@@ -165,13 +183,37 @@ gaitlab::RunOptions run_options(const CLI::App& app, const Flags& f) {
     options.engine_options.push_back(gaitlab::engine_option_argument(text, "--engine-option"));
   }
   options.resume = f.resume_opt->count() > 0;
-  options.live = ::isatty(STDOUT_FILENO) != 0;
+  options.live = !under_mpirun && ::isatty(STDOUT_FILENO) != 0;
   return options;
 }
+
+#ifdef GAITLAB_MPI
+// A rank other than 0 of an mpirun job: it serves rank 0 until the run is over. It reads no
+// flag (rank 0 sends what the run needs) and prints nothing (rank 0 reports its errors).
+// The signals that stop a run go to every rank (mpirun passes SIGUSR1 on, and answers SIGINT and
+// SIGTERM by sending SIGTERM to all, SIGKILL a second later): they are rank 0's to act on, which
+// ends the run after its generation, and then the others.
+int serve_rank_zero(gaitlab::mpi::Session& mpi) {
+  std::signal(SIGUSR1, SIG_IGN);
+  std::signal(SIGTERM, SIG_IGN);
+  return mpi.end(gaitlab::mpi::serve(mpi));
+}
+#endif
 
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef GAITLAB_MPI
+  // Without mpirun evolve never starts MPI: it is the single-process program.
+  std::optional<gaitlab::mpi::Session> mpi;
+  if (gaitlab::mpi::Session::launched()) {
+    mpi.emplace(argc, argv);
+    if (mpi->rank() != 0) return serve_rank_zero(*mpi);
+  }
+  const bool under_mpirun = mpi.has_value();
+#else
+  const bool under_mpirun = false;
+#endif
   CLI::App app(
       "Evolves a neural-network controller for a robot (the seed paper's staged "
       "evolution), writing config, log, controllers and checkpoints into --out.",
@@ -185,7 +227,10 @@ int main(int argc, char** argv) {
       "[physics]. Every config key with its default: evolve --help-config. A folder made before "
       "run folders kept robot.toml resumes with --robot given. A folder with no checkpoint yet "
       "(killed in its first generation), or none at all, starts the run: give --backend (and "
-      "--robot and --config when the folder lacks them).");
+      "--robot and --config when the folder lacks them). mpirun -np N evolve ... spreads the "
+      "episodes over N processes and machines with the same flags, folder and results; rank 0 "
+      "writes the folder, --threads is per process. Stop it after a generation with kill -USR1 "
+      "on mpirun (Ctrl-C on mpirun ends every process at once: resume from the checkpoint).");
   Flags flags;
   add_run_options(app, flags);
   add_report_options(app, flags);
@@ -197,9 +242,16 @@ int main(int argc, char** argv) {
       std::cout << gaitlab::describe_config();
       return;
     }
-    gaitlab::RunOptions options = run_options(app, flags);
-    const StopOnSignal stop_on_signal;
+    gaitlab::RunOptions options = run_options(app, flags, under_mpirun);
+    const StopOnSignal stop_on_signal(under_mpirun);
     options.stop = stop_on_signal.token();
+#ifdef GAITLAB_MPI
+    std::optional<gaitlab::mpi::MpiEvaluatorFactory> ranks;
+    if (mpi) {
+      ranks.emplace(*mpi, std::chrono::duration<double>(flags.rank_timeout_s));
+      options.evaluators = &*ranks;
+    }
+#endif
     std::optional<gaitlab::report::EvolveReporter> reporter;
     if (!flags.no_report) {
       reporter.emplace(flags.report, std::cerr);
@@ -208,5 +260,9 @@ int main(int argc, char** argv) {
     code = gaitlab::run_evolve(options, std::cout);
   });
   gaitlab::release_drawing_caches();
-  return rc != 0 ? rc : code;
+  const int result = rc != 0 ? rc : code;
+#ifdef GAITLAB_MPI
+  if (mpi) return mpi->end(result);
+#endif
+  return result;
 }

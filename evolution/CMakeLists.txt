@@ -19,3 +19,7 @@ add_library(gaitlab_evolution
 target_link_libraries(gaitlab_evolution
   PUBLIC gaitlab_control gaitlab_physics gaitlab_util
   PRIVATE tomlplusplus::tomlplusplus)
+
+if(GAITLAB_MPI)
+  add_subdirectory(mpi)
+endif()

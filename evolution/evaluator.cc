@@ -8,6 +8,10 @@
 
 namespace gaitlab {
 
+std::string Evaluator::workers() const {
+  return std::to_string(threads()) + (threads() == 1 ? " thread" : " threads");
+}
+
 PopulationEvaluator::PopulationEvaluator(const RobotDescription& robot, std::string_view backend,
                                          const EvolutionConfig& config, int threads)
     : config_(config), seed_(config.seed), pool_(threads) {

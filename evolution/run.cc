@@ -40,6 +40,16 @@ Genome start_genome(const RunInputs& in) {
   return read_start_genome(in.config.algorithm, in.config.network, config_dir, in.robot);
 }
 
+// The run's evaluator: the factory's, or this process's threads.
+std::unique_ptr<Evaluator> make_evaluator(const RunInputs& in, const RunOptions& options) {
+  if (options.evaluators == nullptr) {
+    return std::make_unique<PopulationEvaluator>(in.robot, in.backend, in.config,
+                                                 in.config.threads);
+  }
+  const std::string robot_text = in.robot_copy ? *in.robot_copy : read_file(in.robot_file);
+  return options.evaluators->make({in.robot, robot_text, in.backend, in.config});
+}
+
 // One generation evolved: its log record and its per-weight median genome.
 struct Generation {
   GenerationRecord record{};
@@ -56,6 +66,7 @@ class EvolutionRun {
  private:
   void restore(const Checkpoint& checkpoint);
   Generation evolve(int generation);
+  EvolveError lost(const EvaluationLost& e, int generation);
   void write(Generation& generation);
   void save_controller(const fs::path& path, const Genome& weights) const;
   void save_checkpoint(int next_generation, double wall_s) const;
@@ -72,7 +83,7 @@ class EvolutionRun {
   std::ostream& out_;
   RunInputs in_;
   const ControllerSpec spec_;
-  PopulationEvaluator evaluator_;
+  const std::unique_ptr<Evaluator> evaluator_;
   const std::unique_ptr<Optimizer> optimizer_;
   std::uint64_t evaluations_ = 0;  // episodes so far, every session
   std::uint64_t failures_ = 0;     // of them, blown up
@@ -91,13 +102,13 @@ EvolutionRun::EvolutionRun(RunInputs inputs, const RunOptions& options,
       out_(out),
       in_(std::move(inputs)),
       spec_(in_.config.network),
-      evaluator_(in_.robot, in_.backend, in_.config, in_.config.threads),
-      optimizer_(make_optimizer(in_.config.algorithm, evaluator_.parameter_count(), in_.config.seed,
-                                start_genome(in_))),
+      evaluator_(make_evaluator(in_, options)),
+      optimizer_(make_optimizer(in_.config.algorithm, evaluator_->parameter_count(),
+                                in_.config.seed, start_genome(in_))),
       total_(in_.config.generations),
       progress_(out, options.live, total_),
       world_anchor_max_force_(world_settings(in_.config, in_.robot).anchoring.max_force) {
-  in_.config.threads = evaluator_.threads();
+  in_.config.threads = evaluator_->threads();
   if (in_.checkpoint) restore(*in_.checkpoint);
   first_ = optimizer_->generation();
   pool_ = static_cast<int>(optimizer_->ask().size());
@@ -140,7 +151,12 @@ int EvolutionRun::run() {
   print_start();
   for (int g = first_; g < total_; ++g) {
     const auto start = Clock::now();
-    Generation generation = evolve(g);
+    Generation generation;
+    try {
+      generation = evolve(g);
+    } catch (const EvaluationLost& e) {
+      throw lost(e, g);
+    }
     write(generation);
     progress_.show(generation.record, seconds_since(start), pool_ + 1, conditions(g));
     notify(g, std::nullopt);
@@ -153,7 +169,7 @@ int EvolutionRun::run() {
 // genome index `pool`).
 Generation EvolutionRun::evolve(int g) {
   const Stage stage = stage_for_generation(in_.config.fitness, g);
-  const std::vector<EpisodeResult> results = evaluator_.evaluate(optimizer_->ask(), g, stage);
+  const std::vector<EpisodeResult> results = evaluator_->evaluate(optimizer_->ask(), g, stage);
   std::vector<double> fitness(results.size());
   int failed = 0;
   for (std::size_t i = 0; i < results.size(); ++i) {
@@ -163,7 +179,7 @@ Generation EvolutionRun::evolve(int g) {
   optimizer_->tell(fitness);
   Generation generation{.median = optimizer_->median()};
   const EpisodeResult median =
-      evaluator_.evaluate(std::span<const Genome>(&generation.median, 1), g, stage, pool_).front();
+      evaluator_->evaluate(std::span<const Genome>(&generation.median, 1), g, stage, pool_).front();
   failed += median.failed ? 1 : 0;
   evaluations_ += static_cast<std::uint64_t>(results.size() + 1) *
                   static_cast<std::uint64_t>(in_.config.episode.episodes);
@@ -175,6 +191,21 @@ Generation EvolutionRun::evolve(int g) {
                        .failed = failed,
                        .evaluations = evaluations_};
   return generation;
+}
+
+// Generation g's results will not come: the run ends, and says what its folder keeps (the
+// checkpoints are written whole, so it holds generation g - 1 at most, complete).
+EvolveError EvolutionRun::lost(const EvaluationLost& e, int g) {
+  progress_.break_line();
+  const std::string dir = in_.folder.dir().string();
+  if (g == 0) {
+    return EvolveError(std::string(e.what()) +
+                       "; no generation was complete, so the run folder holds no checkpoint: "
+                       "start the run again");
+  }
+  return EvolveError(std::string(e.what()) + "; " + dir + " keeps generation " +
+                     std::to_string(g - 1) + " (its checkpoint): continue with evolve --resume " +
+                     dir + ", with any number of processes");
 }
 
 // The generation's files in their order (evolution/run.h): controllers, log rows, checkpoint.
@@ -235,11 +266,10 @@ void EvolutionRun::notify(int done, std::optional<bool> complete) {
 }
 
 void EvolutionRun::print_start() const {
-  const int threads = evaluator_.threads();
   out_ << "evolve: " << in_.robot.name << " on " << in_.backend << ", pool " << pool_ << ", "
-       << optimizer_->dimension() << " weights, " << threads << " thread"
-       << (threads == 1 ? "" : "s") << ", generations " << first_ << ".." << total_ - 1
-       << (in_.checkpoint ? " (resumed)" : "") << ", into " << in_.folder.dir().string() << "\n";
+       << optimizer_->dimension() << " weights, " << evaluator_->workers() << ", generations "
+       << first_ << ".." << total_ - 1 << (in_.checkpoint ? " (resumed)" : "") << ", into "
+       << in_.folder.dir().string() << "\n";
   out_.flush();
 }
 
@@ -263,6 +293,9 @@ int EvolutionRun::done() {
   out_ << "evolve: done, " << total_ << " generations, " << evaluations_ << " episodes ("
        << failures_ << " blew up the physics); best " << short_number(optimizer_->best_fitness())
        << "; results in " << in_.folder.dir().string() << "\n";
+  if (const std::string summary = evaluator_->exchange_summary(); !summary.empty()) {
+    out_ << "evolve: " << summary << "\n";
+  }
   notify(total_ - 1, true);
   return 0;
 }

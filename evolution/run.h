@@ -44,6 +44,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <iosfwd>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <stop_token>
@@ -81,6 +82,25 @@ class RunObserver {
   virtual void run_ended(const RunProgress& progress, bool complete) = 0;
 };
 
+class Evaluator;
+
+// What a run evaluates with, as it read it: enough for another process to build the same
+// evaluator without reading the run folder.
+struct EvaluatorInputs {
+  const RobotDescription& robot;
+  const std::string& robot_text;  // the robot file's bytes, which `robot` was loaded from
+  const std::string& backend;
+  const EvolutionConfig& config;  // resolved; threads as given (0: all cores)
+};
+
+// Makes the run's evaluator once its inputs are read and checked. The evolve program gives one
+// under mpirun (evolution/mpi/mpi_evaluator.h); without one a run evaluates on its own threads.
+class EvaluatorFactory {
+ public:
+  virtual ~EvaluatorFactory() = default;
+  virtual std::unique_ptr<Evaluator> make(const EvaluatorInputs& inputs) = 0;
+};
+
 // Bad input for a run (flags, files, a checkpoint that does not belong to this run).
 class EvolveError : public Error {
  public:
@@ -107,6 +127,7 @@ struct RunOptions {
   bool resume = false;
   bool live = false;                // a terminal: one progress line updated in place with '\r'
   RunObserver* observer = nullptr;  // optional; must outlive run_evolve
+  EvaluatorFactory* evaluators = nullptr;  // optional; must outlive run_evolve
   // A stop requested here ends the run after the generation going on, once its files and
   // checkpoint are written (apps/evolve.cc requests it on SIGINT / SIGTERM).
   std::stop_token stop;
@@ -114,7 +135,9 @@ struct RunOptions {
 
 // Runs (or resumes) the evolution, printing progress on `out`. Returns 0 when every generation
 // is done, 130 (the shell's code for SIGINT) when stopped by options.stop before the last one.
-// Throws EvolveError (or the loaders' errors) before writing anything if the inputs are bad.
+// Throws EvolveError (or the loaders' errors) before writing anything if the inputs are bad, and
+// EvolveError when a generation's results are lost (EvaluationLost: its message, and what the
+// run folder keeps).
 int run_evolve(const RunOptions& options, std::ostream& out);
 
 }  // namespace gaitlab
