@@ -17,6 +17,17 @@ target_compile_definitions(evolution_test PRIVATE GAITLAB_EVOLVE="$<TARGET_FILE:
 add_dependencies(evolution_test evolve)
 gtest_discover_tests(evolution_test DISCOVERY_TIMEOUT 60)
 
+# mpirun -np N evolve, end to end (skipped in a build without MPI).
+add_executable(mpi_evolve_test mpi_evolve_test.cc)
+target_link_libraries(mpi_evolve_test PRIVATE gaitlab_test_support GTest::gtest_main)
+target_compile_definitions(mpi_evolve_test PRIVATE GAITLAB_EVOLVE="$<TARGET_FILE:evolve>"
+                                                   GAITLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+if(GAITLAB_MPI)
+  target_compile_definitions(mpi_evolve_test PRIVATE GAITLAB_MPIRUN="${MPIEXEC_PROGRAM}")
+endif()
+add_dependencies(mpi_evolve_test evolve)
+gtest_discover_tests(mpi_evolve_test DISCOVERY_TIMEOUT 60)
+
 # scripts/campaign, run on this build's programs (the registry gives the engines to expect).
 add_executable(campaign_test campaign_test.cc)
 target_link_libraries(campaign_test PRIVATE gaitlab_physics gaitlab_test_support

@@ -2,10 +2,13 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <stdexcept>
+
+#include "tests/support/files.h"
 
 namespace gaitlab::testing {
 
@@ -36,7 +39,7 @@ ProgramResult run_program(const std::vector<std::string>& argv) {
     if (poll(fds, 2, -1) < 0) break;
     for (int i = 0; i < 2; ++i) {
       if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP))) continue;
-      const ssize_t n = read(fds[i].fd, buffer, sizeof buffer);
+      const ssize_t n = ::read(fds[i].fd, buffer, sizeof buffer);
       if (n <= 0) {
         close(fds[i].fd);
         fds[i].fd = -1;
@@ -50,6 +53,47 @@ ProgramResult run_program(const std::vector<std::string>& argv) {
   waitpid(pid, &status, 0);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return result;
+}
+
+StartedProgram::StartedProgram(const std::vector<std::string>& argv,
+                               const std::filesystem::path& io)
+    : io_(io) {
+  pid_ = fork();
+  if (pid_ < 0) throw std::runtime_error("fork failed");
+  if (pid_ == 0) {
+    const int out = ::open((io / "stdout").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = ::open((io / "stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(out, STDOUT_FILENO);
+    dup2(err, STDERR_FILENO);
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execv(args[0], args.data());
+    _exit(127);
+  }
+}
+
+StartedProgram::~StartedProgram() {
+  if (finished_) return;
+  ::kill(pid_, SIGKILL);
+  waitpid(pid_, nullptr, 0);
+}
+
+bool StartedProgram::has_ended() const {
+  siginfo_t info{};
+  return waitid(P_PID, static_cast<id_t>(pid_), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+         info.si_pid == pid_;
+}
+
+ProgramResult StartedProgram::finish() {
+  int status = 0;
+  waitpid(pid_, &status, 0);
+  finished_ = true;
+  ProgramResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = read(io_ / "stdout");
+  r.err = read(io_ / "stderr");
+  return r;
 }
 
 std::string run_in_child(const std::function<std::string()>& f) {
@@ -79,7 +123,7 @@ std::string run_in_child(const std::function<std::string()>& f) {
   close(fd[1]);
   std::string bytes;
   char buffer[4096];
-  for (ssize_t n; (n = read(fd[0], buffer, sizeof buffer)) > 0;) {
+  for (ssize_t n; (n = ::read(fd[0], buffer, sizeof buffer)) > 0;) {
     bytes.append(buffer, static_cast<std::size_t>(n));
   }
   close(fd[0]);
