@@ -44,3 +44,10 @@ target_compile_definitions(gaitlab_bullet_humanoid PRIVATE GAITLAB_SOURCE_DIR="$
 
 add_executable(bullet_study bullet_study.cc)
 target_link_libraries(bullet_study PRIVATE gaitlab_bullet_humanoid gaitlab_cli)
+
+# mpi_exchange_bench (run under mpirun -np 2): the cost of one exchange of mpirun evolve;
+# benchmarks/mpi_scaling times whole generations at several N (evolution/README.md).
+if(GAITLAB_MPI)
+  add_executable(mpi_exchange_bench mpi_exchange_bench.cc)
+  target_link_libraries(mpi_exchange_bench PRIVATE gaitlab_evolution_mpi CLI11::CLI11 MPI::MPI_CXX)
+endif()

@@ -127,6 +127,8 @@ class MpiEvaluator : public Evaluator {
   Session& session_;
   const std::chrono::duration<double> timeout_;
   PopulationEvaluator local_;
+  std::string setup_;  // the setup message, and its sends to every rank
+  std::vector<MPI_Request> setup_sends_;
   std::vector<Worker> workers_;  // ranks 1 .. N-1
   // What the exchange cost, for exchange_summary().
   int generations_ = 0;
@@ -143,21 +145,23 @@ MpiEvaluator::MpiEvaluator(Session& session, const EvaluatorInputs& inputs,
 }
 
 MpiEvaluator::~MpiEvaluator() {
-  // A block's send completes once its rank takes it; after a fault the job is aborted instead.
-  if (session_.size() > 1 && !std::uncaught_exceptions()) {
-    for (Worker& w : workers_) MPI_Wait(&w.send, MPI_STATUS_IGNORE);
-  }
+  // The messages must outlive their sends, which complete as soon as their ranks take them
+  // (a rank given a block is waiting for it), also when the run ends by an error. After a fault
+  // the job is aborted instead.
+  if (session_.faulted()) return;
+  MPI_Waitall(static_cast<int>(setup_sends_.size()), setup_sends_.data(), MPI_STATUSES_IGNORE);
+  for (Worker& w : workers_) MPI_Wait(&w.send, MPI_STATUS_IGNORE);
 }
 
 // Sends every rank the run's setup and waits until each has built its evaluator (its kReady is
 // also its first request for work).
 void MpiEvaluator::set_up(const EvaluatorInputs& inputs) {
-  const std::string setup = encode(Setup{inputs.robot_text, inputs.backend, to_toml(inputs.config),
-                                         inputs.robot.hash, config_hash(inputs.config)});
-  std::vector<MPI_Request> sends(static_cast<std::size_t>(session_.size() - 1));
+  setup_ = encode(Setup{inputs.robot_text, inputs.backend, to_toml(inputs.config),
+                        inputs.robot.hash, config_hash(inputs.config)});
+  setup_sends_.resize(static_cast<std::size_t>(session_.size() - 1));
   for (int w = 1; w < session_.size(); ++w) {
-    MPI_Isend(setup.data(), static_cast<int>(setup.size()), MPI_BYTE, w, kSetup, MPI_COMM_WORLD,
-              &sends[static_cast<std::size_t>(w - 1)]);
+    MPI_Isend(setup_.data(), static_cast<int>(setup_.size()), MPI_BYTE, w, kSetup, MPI_COMM_WORLD,
+              &setup_sends_[static_cast<std::size_t>(w - 1)]);
     workers_.emplace_back().rank = w;
   }
   const auto deadline = after(timeout_);
@@ -175,7 +179,6 @@ void MpiEvaluator::set_up(const EvaluatorInputs& inputs) {
     w.host = r.str();
     w.idle = true;
   }
-  MPI_Waitall(static_cast<int>(sends.size()), sends.data(), MPI_STATUSES_IGNORE);
 }
 
 std::string MpiEvaluator::workers() const {

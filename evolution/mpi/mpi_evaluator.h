@@ -41,6 +41,7 @@ class Session {
 
   // A rank stopped answering: the job cannot end in order, and end() aborts it.
   void fault() { faulted_ = true; }
+  bool faulted() const { return faulted_; }
   // How long rank 0 waits for another rank's answer (set by MpiEvaluatorFactory).
   void set_timeout(std::chrono::duration<double> timeout) { timeout_ = timeout; }
 

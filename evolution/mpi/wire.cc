@@ -13,10 +13,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Polling: a message that arrives while a rank polls is seen within 20 us; a rank that has
-// waited long (between generations) looks every 1 ms, which costs it no measurable CPU.
+// Polling: a message is seen within 20 us of its arrival while a rank has waited briefly, and
+// within 250 us at worst (about 4000 looks a second: under 1% of a core, measured by
+// benchmarks/mpi_exchange_bench.cc with the exchange latency it gives).
 constexpr auto kFirstNap = std::chrono::microseconds(20);
-constexpr auto kLongestNap = std::chrono::milliseconds(1);
+constexpr auto kLongestNap = std::chrono::microseconds(250);
 
 Message take(const MPI_Status& status) {
   int count = 0;

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -98,6 +99,11 @@ class MpiEvolve : public ::testing::Test {
 #ifndef GAITLAB_MPIRUN
     GTEST_SKIP() << "built without MPI (GAITLAB_MPI off): no mpirun evolve to test";
 #endif
+    // Open MPI 4.1 never frees what MPI_Init allocates, much of it in components it has
+    // unloaded by the time LeakSanitizer looks (so no suppression can name them): the sanitizer
+    // build checks the programs run here for memory errors, not leaks (evolve_test does).
+    const char* asan = std::getenv("ASAN_OPTIONS");
+    ::setenv("ASAN_OPTIONS", (std::string(asan ? asan : "") + ":detect_leaks=0").c_str(), 1);
     std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
     std::replace(name.begin(), name.end(), '/', '_');
     root_ = fs::temp_directory_path() / ("gaitlab_mpi_" + name + "_" + std::to_string(::getpid()));
