@@ -97,6 +97,7 @@ int main(int argc, char** argv) {
   int rank = 0, size = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
+  mpi::prepare_polling();  // as evolve's ranks do
   CLI::App app("Times one exchange of mpirun evolve (a block's results in, the next block out)",
                "mpi_exchange_bench");
   int weights = 3948, exchanges = 2000;

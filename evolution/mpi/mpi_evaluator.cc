@@ -228,13 +228,13 @@ void MpiEvaluator::collect(Job& job) {
   const auto waited_for = [&] {
     return std::any_of(workers_.begin(), workers_.end(), [](const Worker& w) { return !w.idle; });
   };
+  const auto finished = [&] { return job.finished(); };
   while (!job.finished()) {
-    // Short waits, so that the local thread's last block is seen at once.
-    const auto wake = std::min(deadline, Clock::now() + std::chrono::milliseconds(2));
-    if (const std::optional<Message> m = receive(MPI_ANY_SOURCE, wake)) {
+    if (const std::optional<Message> m = receive(MPI_ANY_SOURCE, deadline, finished)) {
       take_results(*m, job);
-    } else if (Clock::now() >= deadline && waited_for()) {
-      lose(job);
+    } else if (Clock::now() >= deadline) {
+      if (waited_for()) lose(job);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));  // for the local thread alone
     }
   }
 }
@@ -361,6 +361,7 @@ Session::Session(int& argc, char**& argv) {
   // Only the thread that called MPI_Init calls MPI (rank 0's evaluating threads never do).
   int provided = 0;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  prepare_polling();
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
   char name[MPI_MAX_PROCESSOR_NAME];

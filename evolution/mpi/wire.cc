@@ -1,6 +1,7 @@
 #include "evolution/mpi/wire.h"
 
 #include <mpi.h>
+#include <sys/prctl.h>
 
 #include <algorithm>
 #include <thread>
@@ -13,11 +14,15 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Polling: a message is seen within 20 us of its arrival while a rank has waited briefly, and
-// within 250 us at worst (about 4000 looks a second: under 1% of a core, measured by
-// benchmarks/mpi_exchange_bench.cc with the exchange latency it gives).
+// How a waiting rank polls (MPI_Iprobe): without sleeping for its first 50 us (a worker's next
+// block comes that soon, when rank 0 is ready), then with naps growing from 20 us to 200 us,
+// and after 20 ms of waiting (between generations) every 1 ms. Measured with
+// benchmarks/mpi_exchange_bench.cc: the round trips and the idle cost in evolution/README.md.
+constexpr auto kSpin = std::chrono::microseconds(50);
 constexpr auto kFirstNap = std::chrono::microseconds(20);
-constexpr auto kLongestNap = std::chrono::microseconds(250);
+constexpr auto kLongestNap = std::chrono::microseconds(200);
+constexpr auto kIdle = std::chrono::milliseconds(20);
+constexpr auto kIdleNap = std::chrono::milliseconds(1);
 
 Message take(const MPI_Status& status) {
   int count = 0;
@@ -30,16 +35,29 @@ Message take(const MPI_Status& status) {
 
 }  // namespace
 
-std::optional<Message> receive(int source, Clock::time_point deadline) {
-  auto nap = std::chrono::duration_cast<Clock::duration>(kFirstNap);
+void prepare_polling() {
+  ::prctl(PR_SET_TIMERSLACK, 1000UL);  // 1 us
+}
+
+std::optional<Message> receive(int source, Clock::time_point deadline,
+                               const std::function<bool()>& give_up) {
+  const auto start = Clock::now();
+  Clock::duration nap = kFirstNap;
   while (true) {
     int arrived = 0;
     MPI_Status status;
     MPI_Iprobe(source, MPI_ANY_TAG, MPI_COMM_WORLD, &arrived, &status);
     if (arrived != 0) return take(status);
-    if (Clock::now() >= deadline) return std::nullopt;
-    std::this_thread::sleep_for(nap);
-    nap = std::min<Clock::duration>(nap * 2, kLongestNap);
+    const auto now = Clock::now();
+    if (now >= deadline || (give_up && give_up())) return std::nullopt;
+    if (now - start < kSpin) {
+      std::this_thread::yield();
+    } else if (now - start < kIdle) {
+      std::this_thread::sleep_for(nap);
+      nap = std::min<Clock::duration>(nap * 2, kLongestNap);
+    } else {
+      std::this_thread::sleep_for(kIdleNap);
+    }
   }
 }
 

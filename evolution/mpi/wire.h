@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -32,11 +33,15 @@ struct Message {
   std::string bytes;
 };
 
+// Makes the calling thread's sleeps as short as asked (Linux adds up to 50 us to each by
+// default), for receive()'s naps: called once by the thread that polls.
+void prepare_polling();
 // The next message from `source` (MPI_ANY_SOURCE: anyone), or nothing once `deadline` has
-// passed. It polls (MPI_Iprobe) with short sleeps rather than blocking in MPI_Recv, which
-// Open MPI does by spinning a core: rank 0's own threads evaluate beside it, and a worker
-// waits through rank 0's writes between generations.
-std::optional<Message> receive(int source, std::chrono::steady_clock::time_point deadline);
+// passed or `give_up()` is true. It polls (MPI_Iprobe) with sleeps rather than blocking in
+// MPI_Recv, which Open MPI does by spinning a core: rank 0's own threads evaluate beside it, and
+// a worker waits through rank 0's writes between generations.
+std::optional<Message> receive(int source, std::chrono::steady_clock::time_point deadline,
+                               const std::function<bool()>& give_up = {});
 // The same without a deadline.
 Message receive(int source);
 // A blocking send, for small messages and to rank 0 (whose death ends the job anyway).
