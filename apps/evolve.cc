@@ -13,9 +13,11 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <iostream>
 #include <optional>
 #include <stop_token>
+#include <string_view>
 #include <thread>
 
 #include "apps/cli.h"
@@ -188,6 +190,26 @@ gaitlab::RunOptions run_options(const CLI::App& app, const Flags& f, bool under_
 }
 
 #ifdef GAITLAB_MPI
+constexpr const char* kMpiHelp =
+    "mpirun -np N evolve ... spreads the episodes over N processes and machines with the same "
+    "flags, folder and results; rank 0 writes the folder, --threads is per process. Stop it after "
+    "a generation with kill -USR1 on mpirun (Ctrl-C on mpirun ends every process within a "
+    "second: resume from the checkpoint).";
+#else
+constexpr const char* kMpiHelp =
+    "This build has no MPI: mpirun -np N evolve needs one made with libopenmpi-dev installed.";
+#endif
+
+// Whether mpirun (or srun) started this process: Open MPI's mpirun sets OMPI_COMM_WORLD_SIZE,
+// srun and other launchers PMIx's or PMI's variables.
+bool launched_by_mpirun() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK"}) {
+    if (std::getenv(name) != nullptr) return true;
+  }
+  return false;
+}
+
+#ifdef GAITLAB_MPI
 // A rank other than 0 of an mpirun job: it serves rank 0 until the run is over. It reads no
 // flag (rank 0 sends what the run needs) and prints nothing (rank 0 reports its errors).
 // The signals that stop a run go to every rank (mpirun passes SIGUSR1 on, and answers SIGINT and
@@ -206,12 +228,21 @@ int main(int argc, char** argv) {
 #ifdef GAITLAB_MPI
   // Without mpirun evolve never starts MPI: it is the single-process program.
   std::optional<gaitlab::mpi::Session> mpi;
-  if (gaitlab::mpi::Session::launched()) {
+  if (launched_by_mpirun()) {
     mpi.emplace(argc, argv);
     if (mpi->rank() != 0) return serve_rank_zero(*mpi);
   }
   const bool under_mpirun = mpi.has_value();
 #else
+  // Each rank would run the whole evolution into the same folder: refused, said once.
+  if (launched_by_mpirun()) {
+    const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+    if (rank == nullptr || std::string_view(rank) == "0") {
+      std::cerr << "evolve: this build has no MPI (GAITLAB_MPI off): run it without mpirun, or "
+                   "install libopenmpi-dev and build again\n";
+    }
+    return 1;
+  }
   const bool under_mpirun = false;
 #endif
   CLI::App app(
@@ -227,10 +258,8 @@ int main(int argc, char** argv) {
       "[physics]. Every config key with its default: evolve --help-config. A folder made before "
       "run folders kept robot.toml resumes with --robot given. A folder with no checkpoint yet "
       "(killed in its first generation), or none at all, starts the run: give --backend (and "
-      "--robot and --config when the folder lacks them). mpirun -np N evolve ... spreads the "
-      "episodes over N processes and machines with the same flags, folder and results; rank 0 "
-      "writes the folder, --threads is per process. Stop it after a generation with kill -USR1 "
-      "on mpirun (Ctrl-C on mpirun ends every process at once: resume from the checkpoint).");
+      "--robot and --config when the folder lacks them). " +
+      std::string(kMpiHelp));
   Flags flags;
   add_run_options(app, flags);
   add_report_options(app, flags);

@@ -349,14 +349,6 @@ int fail_with(const std::exception& e) {
 
 }  // namespace
 
-bool Session::launched() {
-  // Open MPI's mpirun sets OMPI_COMM_WORLD_SIZE; srun and other launchers PMIx's or PMI's.
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK"}) {
-    if (std::getenv(name) != nullptr) return true;
-  }
-  return false;
-}
-
 Session::Session(int& argc, char**& argv) {
   // Only the thread that called MPI_Init calls MPI (rank 0's evaluating threads never do).
   int provided = 0;

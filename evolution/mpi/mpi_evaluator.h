@@ -23,13 +23,10 @@
 namespace gaitlab::mpi {
 
 // The MPI job this process belongs to: MPI_Init on construction, MPI_Finalize at end() (or
-// MPI_Abort after a fault). evolve makes one only when launched() is true, so that without
-// mpirun it never touches MPI.
+// MPI_Abort after a fault). evolve makes one only when mpirun (or srun) started it, so that
+// without mpirun it never touches MPI.
 class Session {
  public:
-  // Whether mpirun (or srun) started this process.
-  static bool launched();
-
   Session(int& argc, char**& argv);
   ~Session();  // end(0) if not ended
   Session(const Session&) = delete;

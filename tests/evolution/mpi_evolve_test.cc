@@ -35,6 +35,12 @@ using ::gaitlab::testing::read;
 using ::gaitlab::testing::StartedProgram;
 using Clock = std::chrono::steady_clock;
 
+#ifdef GAITLAB_MPIRUN
+constexpr const char* kMpirun = GAITLAB_MPIRUN;
+#else
+constexpr const char* kMpirun = "";  // no MPI: every test skips
+#endif
+
 const std::string kHumanoid = std::string(GAITLAB_SOURCE_DIR) + "/robots/models/humanoid.toml";
 
 int rows(const fs::path& log) {
@@ -129,15 +135,11 @@ class MpiEvolve : public ::testing::Test {
     return args;
   }
   static std::vector<std::string> mpirun(int ranks, std::vector<std::string> args) {
-#ifdef GAITLAB_MPIRUN
     // As root (CI): Open MPI refuses root without --allow-run-as-root; 2 cores: oversubscribe.
-    std::vector<std::string> a = {GAITLAB_MPIRUN, "--allow-run-as-root", "--oversubscribe",
-                                  "-np",          std::to_string(ranks), GAITLAB_EVOLVE};
+    std::vector<std::string> a = {kMpirun, "--allow-run-as-root", "--oversubscribe",
+                                  "-np",   std::to_string(ranks), GAITLAB_EVOLVE};
     a.insert(a.end(), args.begin(), args.end());
     return a;
-#else
-    return args;
-#endif
   }
   static ProgramResult run(const std::vector<std::string>& argv) {
     return ::gaitlab::testing::run_program(argv);
