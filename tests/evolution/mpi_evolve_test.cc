@@ -283,6 +283,27 @@ TEST_F(MpiEvolve, SigusrOneOnMpirunStopsAfterAGeneration) {
   expect_resumes_as_uninterrupted(out, done + 2, evolve);
 }
 
+// Ctrl-C on mpirun: mpirun sends SIGTERM to every rank and SIGKILL a second later. Rank 0 stops
+// after the generation going on if it can within that second (a tiny generation can; then it
+// says so, as without mpirun), else the kill ends it; either way the folder resumes to the end
+// of an uninterrupted run.
+TEST_F(MpiEvolve, CtrlCOnMpirunLeavesAFolderThatResumes) {
+  const fs::path out = root_ / "interrupted";
+  const auto p = start_long_run(out);
+  ::kill(p->pid(), SIGINT);
+  EXPECT_LT(seconds_to_end(*p, std::chrono::seconds(60)), 30.0) << "the run did not end";
+  const ProgramResult r = p->finish();
+  EXPECT_NE(r.exit_code, 0);
+  const int done = rows(out / "log.csv");
+  if (r.out.find("\nevolve: stopped after generation") != std::string::npos) {
+    EXPECT_NE(r.out.find("\nevolve: stopped after generation " + std::to_string(done - 1) +
+                         "; continue with --resume\n"),
+              std::string::npos)
+        << r.out;
+  }
+  expect_resumes_as_uninterrupted(out, done + 2, evolve);
+}
+
 // Only rank 0 reads the command line and the files and speaks: its one line, the single
 // process's, and not one per rank (what follows it is mpirun's notice of the exit code), and no
 // folder.
