@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -240,6 +241,79 @@ TEST_F(HardenAnchorsScript, BadArgumentsAreOneLineAndExit2) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "harden-anchors: --forces: 'lots' is not a number of newtons or inf\n");
   EXPECT_FALSE(fs::exists(dir_ / "stages.csv"));
+}
+
+// scripts/transfer-table: each engine's run replayed on every engine, one table. The table is
+// checked from made-up scores (--table-only), so that every cell can be known.
+class TransferTableScript : public CampaignScript {
+ protected:
+  testing::ProgramResult transfer(std::vector<std::string> extra) const {
+    std::vector<std::string> argv = {"/bin/bash", kTransfer, "--build",
+                                     kBuild,      "--out",   dir_.string()};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return run_program(argv);
+  }
+  static inline const std::string kTransfer =
+      std::string(GAITLAB_SOURCE_DIR) + "/scripts/transfer-table";
+};
+
+TEST_F(TransferTableScript, EveryRunReplayedOnEveryEngineWithFreeFeet) {
+  const std::vector<std::string>& names = backend_names();
+  // Evolved on engine i, replayed on engine j with free feet: 10 (i + 1) + j metres, 30
+  // changes, 40 s head high, a slip of 1/32 of the distance (a walker), except on the diagonal:
+  // a quarter, no walker (shares exact in binary, so that jq prints them as written). The
+  // anchored rows, which the table leaves out, walk nowhere.
+  const int n = static_cast<int>(names.size());
+  for (int i = 0; i < n; ++i) {
+    nlohmann::json score = nlohmann::json::array();
+    for (int j = 0; j < n; ++j) {
+      for (bool anchored : {false, true}) {
+        const double metres = anchored ? 0.0 : 10.0 * (i + 1) + j;
+        const double slip = metres / (i == j ? 4.0 : 32.0);
+        score.push_back({{"backend", names[static_cast<std::size_t>(j)]},
+                         {"anchoring", anchored},
+                         {"distance_m", metres},
+                         {"foot_changes", 30},
+                         {"head_high_s", 40.0},
+                         {"foot_slip_m", slip},
+                         {"failed", false}});
+      }
+    }
+    const fs::path run = dir_ / names[static_cast<std::size_t>(i)] / "paper" / "seed-1";
+    fs::create_directories(run);
+    std::ofstream(run / "score.json") << score.dump();
+  }
+  const auto r = transfer({"--variant", "paper", "--table-only"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> csv = split(read(dir_ / "transfer.csv"), '\n');
+  ASSERT_EQ(csv.size(), 1 + names.size() * names.size());
+  EXPECT_EQ(csv[0],
+            "evolved_on,replayed_on,distance_m,foot_changes,head_high_s,foot_slip_m,walker");
+  EXPECT_EQ(csv[1], names[0] + "," + names[0] + ",10,30,40,2.5,0");
+  EXPECT_EQ(csv[2], names[0] + "," + names[1] + ",11,30,40,0.34375,1");
+  const std::string md = read(dir_ / "transfer.md");
+  std::ostringstream row;  // the second engine's row
+  row << "| " << names[1] << " |";
+  for (int j = 0; j < n; ++j)
+    row << " " << 20 + j << ".0 / 30 / 40.0 / " << (j == 1 ? "25%" : "3% *") << " |";
+  row << "\n";
+  EXPECT_NE(md.find(row.str()), std::string::npos) << md;
+  EXPECT_EQ(r.out, md);
+}
+
+TEST_F(TransferTableScript, BadArgumentsAndMissingRunsAreOneLine) {
+  auto r = transfer({"--variant", "bogus"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "transfer-table: unknown variant 'bogus' (no evolution/configs/bogus.toml)\n");
+  r = transfer({"--bogus"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "transfer-table: unknown argument '--bogus' (see --help)\n");
+  r = transfer({"--variant", "paper", "--table-only"});
+  EXPECT_EQ(r.exit_code, 1);
+  const fs::path missing = dir_ / backend_names().front() / "paper" / "seed-1" / "score.json";
+  EXPECT_EQ(r.err, "transfer-table: " + missing.string() + ": no score of the run evolved on " +
+                       backend_names().front() + "\n");
+  EXPECT_FALSE(fs::exists(dir_ / "transfer.csv"));
 }
 
 }  // namespace
