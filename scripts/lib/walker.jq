@@ -6,3 +6,8 @@
 def walker:
   .foot_changes >= 20 and .distance_m >= 10 and .head_high_s >= 39
   and .foot_slip_m < 0.05 * .distance_m and (.failed | not);
+
+# On all of evaluate's rows of one controller (every engine, anchoring off and on): a walker on
+# every engine with its feet free and on the home engine with them anchored too.
+def walks_everywhere($home):
+  [.[] | select(.anchoring == false or .backend == $home) | walker] | all;
