@@ -44,3 +44,8 @@ target_compile_definitions(gaitlab_bullet_humanoid PRIVATE GAITLAB_SOURCE_DIR="$
 
 add_executable(bullet_study bullet_study.cc)
 target_link_libraries(bullet_study PRIVATE gaitlab_bullet_humanoid gaitlab_cli)
+
+# slip_study: where in a stance a controller's feet slide (evaluate's foot slip by phase, load and
+# direction), per engine.
+add_executable(slip_study slip_study.cc)
+target_link_libraries(slip_study PRIVATE gaitlab_control gaitlab_physics gaitlab_cli)
