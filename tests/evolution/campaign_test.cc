@@ -316,5 +316,143 @@ TEST_F(TransferTableScript, BadArgumentsAndMissingRunsAreOneLine) {
   EXPECT_FALSE(fs::exists(dir_ / "transfer.csv"));
 }
 
+// scripts/evolve-until-walker and scripts/ship-walkers: a run evolved on generation by
+// generation until its best walks everywhere, and the walkers shipped with their scores.
+class WalkerScripts : public CampaignScript {
+ protected:
+  testing::ProgramResult script(const std::string& name, std::vector<std::string> extra) const {
+    std::vector<std::string> argv = {
+        "/bin/bash", std::string(GAITLAB_SOURCE_DIR) + "/scripts/" + name, "--build", kBuild};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return run_program(argv);
+  }
+  // A run of a few short episodes: what costs is the check (40 s on every engine, twice).
+  fs::path tiny_config() const {
+    const fs::path p = dir_ / "tiny.toml";
+    std::ofstream(p) << "seed = 1\ngenerations = 1\n[algorithm]\nname = \"simple\"\npool = 3\n"
+                        "elite = 1\nmutated = 2\ninit_sigma = 1e-12\n[network]\nmirrored = true\n"
+                        "clock_period = 1.0\n[fitness]\nstand_generations = 0\n[episode]\n"
+                        "seconds = 0.5\n";
+    return p;
+  }
+  static inline const std::string kShipped =
+      std::string(GAITLAB_SOURCE_DIR) + "/robots/controllers/humanoid/walker-1.controller.toml";
+  static inline const std::string kNoWalker =
+      std::string(GAITLAB_SOURCE_DIR) + "/evolution/pilots/seed2-box2d-walker.controller.toml";
+};
+
+TEST_F(WalkerScripts, AWalkerIsKeptWithItsRecipeAndNotEvolvedAgain) {
+  // A pool a hair's breadth around a shipped walker: generation 0's best walks everywhere.
+  const fs::path out = dir_ / "run";
+  const std::vector<std::string> args = {
+      "--start", kShipped, "--config",  tiny_config().string(), "--generations", "3", "--threads",
+      "1",       "--out",  out.string()};
+  const auto r = script("evolve-until-walker", args);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("evolve-until-walker: a walker, generation 0's best controller: " +
+                       out.string() + "/walker.controller.toml"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(read(out / "walker.controller.toml"), read(out / "run" / "best.controller.toml"));
+  const std::vector<std::string> checks = split(read(out / "checks.csv"), '\n');
+  ASSERT_EQ(checks.size(), 2u);  // the header and generation 0's best (its median not needed)
+  EXPECT_EQ(checks[1].rfind("0,best,", 0), 0u);
+  EXPECT_EQ(split(checks[1], ',')[3], "1") << checks[1];
+  EXPECT_EQ(split(checks[1], ',').size(), 4 + 8 * backend_names().size());
+  const std::string recipe = read(out / "recipe.txt");
+  EXPECT_EQ(recipe.rfind("scripts/evolve-until-walker --build", 0), 0u) << recipe;
+  EXPECT_NE(recipe.find("# the walker: generation 0's best controller of the run\n"),
+            std::string::npos)
+      << recipe;
+  // Again: the walker is there, nothing is evolved.
+  const std::string log = read(out / "run" / "log.csv");
+  const auto again = script("evolve-until-walker", args);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.out, "evolve-until-walker: " + out.string() + " already has its walker: " +
+                           out.string() + "/walker.controller.toml\n");
+  EXPECT_EQ(read(out / "run" / "log.csv"), log);
+
+  // Shipped: the walker itself, and a README with its recipe and a row per engine.
+  fs::create_directories(dir_ / "walkers");
+  fs::rename(out, dir_ / "walkers" / "seed-1");
+  const fs::path dest = dir_ / "dest";
+  const auto ship = script("ship-walkers",
+                           {(dir_ / "walkers").string(), "--seeds", "1", "--dest", dest.string()});
+  ASSERT_EQ(ship.exit_code, 0) << ship.err;
+  EXPECT_EQ(read(dest / "walker-1.controller.toml"),
+            read(dir_ / "walkers" / "seed-1" / "walker.controller.toml"));
+  const std::string readme = read(dest / "README.md");
+  EXPECT_NE(readme.find(recipe), std::string::npos) << readme;
+  // The summary row: a walker on every engine with free feet and on Box2D anchored too (the
+  // home engine), its cells in the registry's order, free then anchored.
+  const std::size_t at = readme.find("\n| walker-1 |");
+  ASSERT_NE(at, std::string::npos) << readme;
+  const std::vector<std::string> cells =
+      split(readme.substr(at + 1, readme.find('\n', at + 1) - at - 1), '|');
+  ASSERT_EQ(cells.size(), 2 + 2 * backend_names().size()) << readme;
+  for (std::size_t k = 0; k < backend_names().size(); ++k) {
+    EXPECT_EQ(cells[2 + 2 * k], " walks ") << backend_names()[k];
+    if (backend_names()[k] == "box2d") {
+      EXPECT_EQ(cells[3 + 2 * k], " walks ");
+    }
+  }
+  for (const std::string& b : backend_names()) {
+    EXPECT_NE(readme.find("\n| " + b + " | "), std::string::npos) << b << "\n" << readme;
+  }
+}
+
+TEST_F(WalkerScripts, NoWalkerInTheGenerationsGivenIsExit1WithEachCheckKept) {
+  const fs::path out = dir_ / "run";
+  const auto r = script("evolve-until-walker",
+                        {"--start", kNoWalker, "--config", tiny_config().string(), "--generations",
+                         "1", "--threads", "1", "--out", out.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err,
+            "evolve-until-walker: no walker in 1 generations (checks.csv has each one's scores)\n");
+  // Generation 0's best, then its median, each scored and neither a walker.
+  const std::vector<std::string> checks = split(read(out / "checks.csv"), '\n');
+  ASSERT_EQ(checks.size(), 3u);
+  EXPECT_EQ(checks[1].rfind("0,best,", 0), 0u);
+  EXPECT_EQ(checks[2].rfind("0,median,", 0), 0u);
+  EXPECT_EQ(split(checks[2], ',')[3], "0") << checks[2];
+  EXPECT_TRUE(fs::exists(out / "score-0-best.json"));
+  EXPECT_TRUE(fs::exists(out / "score-0-median.json"));
+  EXPECT_FALSE(fs::exists(out / "walker.controller.toml"));
+  // Nothing is shipped while a seed has no walker.
+  const fs::path dest = dir_ / "dest";
+  fs::create_directories(dir_ / "walkers");
+  fs::rename(out, dir_ / "walkers" / "seed-1");
+  const auto ship = script("ship-walkers",
+                           {(dir_ / "walkers").string(), "--seeds", "1", "--dest", dest.string()});
+  EXPECT_EQ(ship.exit_code, 1);
+  EXPECT_EQ(ship.err, "ship-walkers: " + (dir_ / "walkers" / "seed-1").string() +
+                          ": no walker yet (no walker.controller.toml; scripts/evolve-until-walker "
+                          "makes it)\n");
+  EXPECT_FALSE(fs::exists(dest));
+}
+
+TEST_F(WalkerScripts, BadArgumentsAreOneLineAndExit2) {
+  auto r = script("evolve-until-walker", {"--out", dir_.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(
+      r.err,
+      "evolve-until-walker: --start FILE, --config FILE and --out DIR are required (see --help)\n");
+  r = script("evolve-until-walker",
+             {"--start", "/nonexistent.toml", "--config", kNoWalker, "--out", dir_.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "evolve-until-walker: --start: no such file '/nonexistent.toml'\n");
+  r = script("evolve-until-walker", {"--start", kNoWalker, "--config", kNoWalker, "--out",
+                                     dir_.string(), "--generations", "0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "evolve-until-walker: --generations wants a whole number >= 1, not '0'\n");
+  r = script("ship-walkers", {});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "ship-walkers: which DIR? (see --help)\n");
+  r = script("ship-walkers", {"a", "b"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "ship-walkers: one DIR, not 'a' and 'b'\n");
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
 }  // namespace
 }  // namespace gaitlab
