@@ -4,10 +4,12 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -15,6 +17,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stop_token>
 #include <thread>
@@ -862,6 +865,49 @@ TEST_F(EvolveProgram, BadInputsGiveOneLineAndNoFiles) {
                            "\nstart_from = \"\"  # a controller file"}) {
     EXPECT_NE(keys.out.find(line), std::string::npos) << line;
   }
+}
+
+// A full disk: a run that cannot write its next generation stops with one line, and the files it
+// had written stay as they were; with room again it resumes to the uninterrupted run's end. The
+// disk is a small tmpfs, filled up (mounting one needs root, as CI runs; skipped otherwise).
+TEST_F(EvolveProgram, AFullDiskIsOneLineAndLeavesTheRunFolderAsItWas) {
+  const fs::path disk = root_ / "disk";
+  fs::create_directories(disk);
+  if (::mount("tmpfs", disk.c_str(), "tmpfs", 0, "size=1m") != 0) {
+    GTEST_SKIP() << "cannot mount a tmpfs here: " << std::strerror(errno);
+  }
+  struct Unmount {
+    fs::path at;
+    ~Unmount() { ::umount2(at.c_str(), MNT_DETACH); }
+  } unmount{disk};
+  ASSERT_EQ(evolve(args(root_ / "whole", {"--generations", "2"}), root_).code, 0);
+  const fs::path run = disk / "run";
+  ASSERT_EQ(evolve(args(run, {"--generations", "1"}), root_).code, 0);
+  const auto files = [&run] {
+    std::map<std::string, std::string> out;
+    for (const auto& e : fs::directory_iterator(run)) out[e.path().filename()] = read(e.path());
+    return out;
+  };
+  const std::map<std::string, std::string> before = files();
+  {
+    std::ofstream fill(disk / "filler", std::ios::binary);
+    const std::string block(4096, 'x');
+    while (fill.write(block.data(), static_cast<std::streamsize>(block.size()))) {
+    }
+  }
+  Result r = evolve({"--resume", run.string(), "--generations", "2", "--no-report"}, root_);
+  EXPECT_EQ(r.code, 1);
+  const std::string tail = ": cannot write: No space left on device\n";
+  EXPECT_EQ(r.err.rfind("evolve: " + run.string() + "/", 0), 0u) << r.err;
+  ASSERT_GE(r.err.size(), tail.size()) << r.err;
+  EXPECT_EQ(r.err.substr(r.err.size() - tail.size()), tail) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(files(), before);  // nothing changed, no temporary file left
+
+  fs::remove(disk / "filler");
+  r = evolve({"--resume", run.string(), "--generations", "2", "--no-report"}, root_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_same_run(root_ / "whole", run);
 }
 
 }  // namespace
