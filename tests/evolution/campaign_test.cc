@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -240,6 +241,217 @@ TEST_F(HardenAnchorsScript, BadArgumentsAreOneLineAndExit2) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "harden-anchors: --forces: 'lots' is not a number of newtons or inf\n");
   EXPECT_FALSE(fs::exists(dir_ / "stages.csv"));
+}
+
+// scripts/transfer-table: each engine's run replayed on every engine, one table. The table is
+// checked from made-up scores (--table-only), so that every cell can be known.
+class TransferTableScript : public CampaignScript {
+ protected:
+  testing::ProgramResult transfer(std::vector<std::string> extra) const {
+    std::vector<std::string> argv = {"/bin/bash", kTransfer, "--build",
+                                     kBuild,      "--out",   dir_.string()};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return run_program(argv);
+  }
+  static inline const std::string kTransfer =
+      std::string(GAITLAB_SOURCE_DIR) + "/scripts/transfer-table";
+};
+
+TEST_F(TransferTableScript, EveryRunReplayedOnEveryEngineWithFreeFeet) {
+  const std::vector<std::string>& names = backend_names();
+  // Evolved on engine i, replayed on engine j with free feet: 10 (i + 1) + j metres, 30
+  // changes, 40 s head high, a slip of 1/32 of the distance (a walker), except on the diagonal:
+  // a quarter, no walker (shares exact in binary, so that jq prints them as written). The
+  // anchored rows, which the table leaves out, walk nowhere.
+  const int n = static_cast<int>(names.size());
+  for (int i = 0; i < n; ++i) {
+    nlohmann::json score = nlohmann::json::array();
+    for (int j = 0; j < n; ++j) {
+      for (bool anchored : {false, true}) {
+        const double metres = anchored ? 0.0 : 10.0 * (i + 1) + j;
+        const double slip = metres / (i == j ? 4.0 : 32.0);
+        score.push_back({{"backend", names[static_cast<std::size_t>(j)]},
+                         {"anchoring", anchored},
+                         {"distance_m", metres},
+                         {"foot_changes", 30},
+                         {"head_high_s", 40.0},
+                         {"foot_slip_m", slip},
+                         {"failed", false}});
+      }
+    }
+    const fs::path run = dir_ / names[static_cast<std::size_t>(i)] / "paper" / "seed-1";
+    fs::create_directories(run);
+    std::ofstream(run / "score.json") << score.dump();
+  }
+  const auto r = transfer({"--variant", "paper", "--table-only"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> csv = split(read(dir_ / "transfer.csv"), '\n');
+  ASSERT_EQ(csv.size(), 1 + names.size() * names.size());
+  EXPECT_EQ(csv[0],
+            "evolved_on,replayed_on,distance_m,foot_changes,head_high_s,foot_slip_m,walker");
+  EXPECT_EQ(csv[1], names[0] + "," + names[0] + ",10,30,40,2.5,0");
+  EXPECT_EQ(csv[2], names[0] + "," + names[1] + ",11,30,40,0.34375,1");
+  const std::string md = read(dir_ / "transfer.md");
+  std::ostringstream row;  // the second engine's row
+  row << "| " << names[1] << " |";
+  for (int j = 0; j < n; ++j)
+    row << " " << 20 + j << ".0 / 30 / 40.0 / " << (j == 1 ? "25%" : "3% *") << " |";
+  row << "\n";
+  EXPECT_NE(md.find(row.str()), std::string::npos) << md;
+  EXPECT_EQ(r.out, md);
+}
+
+TEST_F(TransferTableScript, BadArgumentsAndMissingRunsAreOneLine) {
+  auto r = transfer({"--variant", "bogus"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "transfer-table: unknown variant 'bogus' (no evolution/configs/bogus.toml)\n");
+  r = transfer({"--bogus"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "transfer-table: unknown argument '--bogus' (see --help)\n");
+  r = transfer({"--variant", "paper", "--table-only"});
+  EXPECT_EQ(r.exit_code, 1);
+  const fs::path missing = dir_ / backend_names().front() / "paper" / "seed-1" / "score.json";
+  EXPECT_EQ(r.err, "transfer-table: " + missing.string() + ": no score of the run evolved on " +
+                       backend_names().front() + "\n");
+  EXPECT_FALSE(fs::exists(dir_ / "transfer.csv"));
+}
+
+// scripts/evolve-until-walker and scripts/ship-walkers: a run evolved on generation by
+// generation until its best walks everywhere, and the walkers shipped with their scores.
+class WalkerScripts : public CampaignScript {
+ protected:
+  testing::ProgramResult script(const std::string& name, std::vector<std::string> extra) const {
+    std::vector<std::string> argv = {
+        "/bin/bash", std::string(GAITLAB_SOURCE_DIR) + "/scripts/" + name, "--build", kBuild};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return run_program(argv);
+  }
+  // A run of a few short episodes: what costs is the check (40 s on every engine, twice).
+  fs::path tiny_config() const {
+    const fs::path p = dir_ / "tiny.toml";
+    std::ofstream(p) << "seed = 1\ngenerations = 1\n[algorithm]\nname = \"simple\"\npool = 3\n"
+                        "elite = 1\nmutated = 2\ninit_sigma = 1e-12\n[network]\nmirrored = true\n"
+                        "clock_period = 1.0\n[fitness]\nstand_generations = 0\n[episode]\n"
+                        "seconds = 0.5\n";
+    return p;
+  }
+  static inline const std::string kShipped =
+      std::string(GAITLAB_SOURCE_DIR) + "/robots/controllers/humanoid/walker-1.controller.toml";
+  static inline const std::string kNoWalker =
+      std::string(GAITLAB_SOURCE_DIR) + "/evolution/pilots/seed2-box2d-walker.controller.toml";
+};
+
+TEST_F(WalkerScripts, AWalkerIsKeptWithItsRecipeAndNotEvolvedAgain) {
+  // A pool a hair's breadth around a shipped walker: generation 0's best walks everywhere.
+  const fs::path out = dir_ / "run";
+  const std::vector<std::string> args = {
+      "--start", kShipped, "--config",  tiny_config().string(), "--generations", "3", "--threads",
+      "1",       "--out",  out.string()};
+  const auto r = script("evolve-until-walker", args);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("evolve-until-walker: a walker, generation 0's best controller: " +
+                       out.string() + "/walker.controller.toml"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(read(out / "walker.controller.toml"), read(out / "run" / "best.controller.toml"));
+  const std::vector<std::string> checks = split(read(out / "checks.csv"), '\n');
+  ASSERT_EQ(checks.size(), 2u);  // the header and generation 0's best (its median not needed)
+  EXPECT_EQ(checks[1].rfind("0,best,", 0), 0u);
+  EXPECT_EQ(split(checks[1], ',')[3], "1") << checks[1];
+  EXPECT_EQ(split(checks[1], ',').size(), 4 + 8 * backend_names().size());
+  const std::string recipe = read(out / "recipe.txt");
+  EXPECT_EQ(recipe.rfind("scripts/evolve-until-walker --build", 0), 0u) << recipe;
+  EXPECT_NE(recipe.find("# the walker: generation 0's best controller of the run\n"),
+            std::string::npos)
+      << recipe;
+  // Again: the walker is there, nothing is evolved.
+  const std::string log = read(out / "run" / "log.csv");
+  const auto again = script("evolve-until-walker", args);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.out, "evolve-until-walker: " + out.string() + " already has its walker: " +
+                           out.string() + "/walker.controller.toml\n");
+  EXPECT_EQ(read(out / "run" / "log.csv"), log);
+
+  // Shipped: the walker itself, and a README with its recipe and a row per engine.
+  fs::create_directories(dir_ / "walkers");
+  fs::rename(out, dir_ / "walkers" / "seed-1");
+  const fs::path dest = dir_ / "dest";
+  const auto ship = script("ship-walkers",
+                           {(dir_ / "walkers").string(), "--seeds", "1", "--dest", dest.string()});
+  ASSERT_EQ(ship.exit_code, 0) << ship.err;
+  EXPECT_EQ(read(dest / "walker-1.controller.toml"),
+            read(dir_ / "walkers" / "seed-1" / "walker.controller.toml"));
+  const std::string readme = read(dest / "README.md");
+  EXPECT_NE(readme.find(recipe), std::string::npos) << readme;
+  // The summary row: a walker on every engine with free feet and on Box2D anchored too (the
+  // home engine), its cells in the registry's order, free then anchored.
+  const std::size_t at = readme.find("\n| walker-1 |");
+  ASSERT_NE(at, std::string::npos) << readme;
+  const std::vector<std::string> cells =
+      split(readme.substr(at + 1, readme.find('\n', at + 1) - at - 1), '|');
+  ASSERT_EQ(cells.size(), 2 + 2 * backend_names().size()) << readme;
+  for (std::size_t k = 0; k < backend_names().size(); ++k) {
+    EXPECT_EQ(cells[2 + 2 * k], " walks ") << backend_names()[k];
+    if (backend_names()[k] == "box2d") {
+      EXPECT_EQ(cells[3 + 2 * k], " walks ");
+    }
+  }
+  for (const std::string& b : backend_names()) {
+    EXPECT_NE(readme.find("\n| " + b + " | "), std::string::npos) << b << "\n" << readme;
+  }
+}
+
+TEST_F(WalkerScripts, NoWalkerInTheGenerationsGivenIsExit1WithEachCheckKept) {
+  const fs::path out = dir_ / "run";
+  const auto r = script("evolve-until-walker",
+                        {"--start", kNoWalker, "--config", tiny_config().string(), "--generations",
+                         "1", "--threads", "1", "--out", out.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err,
+            "evolve-until-walker: no walker in 1 generations (checks.csv has each one's scores)\n");
+  // Generation 0's best, then its median, each scored and neither a walker.
+  const std::vector<std::string> checks = split(read(out / "checks.csv"), '\n');
+  ASSERT_EQ(checks.size(), 3u);
+  EXPECT_EQ(checks[1].rfind("0,best,", 0), 0u);
+  EXPECT_EQ(checks[2].rfind("0,median,", 0), 0u);
+  EXPECT_EQ(split(checks[2], ',')[3], "0") << checks[2];
+  EXPECT_TRUE(fs::exists(out / "score-0-best.json"));
+  EXPECT_TRUE(fs::exists(out / "score-0-median.json"));
+  EXPECT_FALSE(fs::exists(out / "walker.controller.toml"));
+  // Nothing is shipped while a seed has no walker.
+  const fs::path dest = dir_ / "dest";
+  fs::create_directories(dir_ / "walkers");
+  fs::rename(out, dir_ / "walkers" / "seed-1");
+  const auto ship = script("ship-walkers",
+                           {(dir_ / "walkers").string(), "--seeds", "1", "--dest", dest.string()});
+  EXPECT_EQ(ship.exit_code, 1);
+  EXPECT_EQ(ship.err, "ship-walkers: " + (dir_ / "walkers" / "seed-1").string() +
+                          ": no walker yet (no walker.controller.toml; scripts/evolve-until-walker "
+                          "makes it)\n");
+  EXPECT_FALSE(fs::exists(dest));
+}
+
+TEST_F(WalkerScripts, BadArgumentsAreOneLineAndExit2) {
+  auto r = script("evolve-until-walker", {"--out", dir_.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(
+      r.err,
+      "evolve-until-walker: --start FILE, --config FILE and --out DIR are required (see --help)\n");
+  r = script("evolve-until-walker",
+             {"--start", "/nonexistent.toml", "--config", kNoWalker, "--out", dir_.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "evolve-until-walker: --start: no such file '/nonexistent.toml'\n");
+  r = script("evolve-until-walker", {"--start", kNoWalker, "--config", kNoWalker, "--out",
+                                     dir_.string(), "--generations", "0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "evolve-until-walker: --generations wants a whole number >= 1, not '0'\n");
+  r = script("ship-walkers", {});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "ship-walkers: which DIR? (see --help)\n");
+  r = script("ship-walkers", {"a", "b"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "ship-walkers: one DIR, not 'a' and 'b'\n");
+  EXPECT_TRUE(fs::is_empty(dir_));
 }
 
 }  // namespace
