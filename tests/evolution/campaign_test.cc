@@ -372,17 +372,27 @@ TEST_F(WalkerScripts, AWalkerIsKeptWithItsRecipeAndNotEvolvedAgain) {
                            out.string() + "/walker.controller.toml\n");
   EXPECT_EQ(read(out / "run" / "log.csv"), log);
 
-  // Shipped: the walker itself, and a README with its recipe and a row per engine.
-  fs::create_directories(dir_ / "walkers");
+  // Shipped: the walker itself, and a README with its recipe and a row per engine; a second seed
+  // checked for one generation without a walker is said so, and an earlier shipping's walker of
+  // it is gone.
+  fs::create_directories(dir_ / "walkers" / "seed-2");
   fs::rename(out, dir_ / "walkers" / "seed-1");
+  std::ofstream(dir_ / "walkers" / "seed-2" / "checks.csv") << "header\n0,best,1,0\n0,median,1,0\n";
   const fs::path dest = dir_ / "dest";
+  fs::create_directories(dest);
+  std::ofstream(dest / "walker-2.controller.toml") << "an earlier walker\n";
   const auto ship = script("ship-walkers",
-                           {(dir_ / "walkers").string(), "--seeds", "1", "--dest", dest.string()});
+                           {(dir_ / "walkers").string(), "--seeds", "2", "--dest", dest.string()});
   ASSERT_EQ(ship.exit_code, 0) << ship.err;
   EXPECT_EQ(read(dest / "walker-1.controller.toml"),
             read(dir_ / "walkers" / "seed-1" / "walker.controller.toml"));
+  EXPECT_FALSE(fs::exists(dest / "walker-2.controller.toml"));
   const std::string readme = read(dest / "README.md");
   EXPECT_NE(readme.find(recipe), std::string::npos) << readme;
+  EXPECT_NE(readme.find(": 1 of\n2 seeds found one."), std::string::npos) << readme;
+  EXPECT_NE(readme.find("## seed 2: no walker\n\nNo best or median controller of its first 1\n"),
+            std::string::npos)
+      << readme;
   // The summary row: a walker on every engine with free feet and on Box2D anchored too (the
   // home engine), its cells in the registry's order, free then anchored.
   const std::size_t at = readme.find("\n| walker-1 |");
@@ -418,16 +428,20 @@ TEST_F(WalkerScripts, NoWalkerInTheGenerationsGivenIsExit1WithEachCheckKept) {
   EXPECT_TRUE(fs::exists(out / "score-0-best.json"));
   EXPECT_TRUE(fs::exists(out / "score-0-median.json"));
   EXPECT_FALSE(fs::exists(out / "walker.controller.toml"));
-  // Nothing is shipped while a seed has no walker.
+  // Nothing is shipped when no seed has a walker, and a seed not started is an error.
   const fs::path dest = dir_ / "dest";
   fs::create_directories(dir_ / "walkers");
   fs::rename(out, dir_ / "walkers" / "seed-1");
-  const auto ship = script("ship-walkers",
-                           {(dir_ / "walkers").string(), "--seeds", "1", "--dest", dest.string()});
+  auto ship = script("ship-walkers",
+                     {(dir_ / "walkers").string(), "--seeds", "1", "--dest", dest.string()});
   EXPECT_EQ(ship.exit_code, 1);
-  EXPECT_EQ(ship.err, "ship-walkers: " + (dir_ / "walkers" / "seed-1").string() +
-                          ": no walker yet (no walker.controller.toml; scripts/evolve-until-walker "
-                          "makes it)\n");
+  EXPECT_EQ(ship.err, "ship-walkers: " + (dir_ / "walkers").string() +
+                          ": no seed has a walker yet; nothing shipped\n");
+  ship = script("ship-walkers",
+                {(dir_ / "walkers").string(), "--seeds", "2", "--dest", dest.string()});
+  EXPECT_EQ(ship.exit_code, 1);
+  EXPECT_EQ(ship.err, "ship-walkers: " + (dir_ / "walkers" / "seed-2").string() +
+                          ": not started (scripts/evolve-until-walker makes it)\n");
   EXPECT_FALSE(fs::exists(dest));
 }
 
