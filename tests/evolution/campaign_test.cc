@@ -389,9 +389,12 @@ TEST_F(WalkerScripts, AWalkerIsKeptWithItsRecipeAndNotEvolvedAgain) {
   EXPECT_FALSE(fs::exists(dest / "walker-2.controller.toml"));
   const std::string readme = read(dest / "README.md");
   EXPECT_NE(readme.find(recipe), std::string::npos) << readme;
-  EXPECT_NE(readme.find(": 1 of\n2 seeds found one."), std::string::npos) << readme;
-  EXPECT_NE(readme.find("## seed 2: no walker\n\nNo best or median controller of its first 1\n"),
-            std::string::npos)
+  EXPECT_NE(readme.find(":\n1 of 2 seeds found one."), std::string::npos) << readme;
+  EXPECT_NE(
+      readme.find(
+          "## seed 2: no walker\n\nNo best or median controller of its first 1 generations was a "
+          "walker everywhere\n"),
+      std::string::npos)
       << readme;
   // The summary row: a walker on every engine with free feet and on Box2D anchored too (the
   // home engine), its cells in the registry's order, free then anchored.
