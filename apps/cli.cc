@@ -3,6 +3,8 @@
 #include <cmath>
 #include <iostream>
 #include <map>
+#include <string>
+#include <string_view>
 
 #include "physics/registry.h"
 #include "physics/world.h"
@@ -12,6 +14,18 @@
 
 namespace gaitlab {
 
+namespace {
+// "PROGRAM: WHAT" and its newline in one write: stderr is unbuffered, and mpirun forwards a
+// rank's output as it reads it, so a line written in pieces could be cut by its own notices.
+void error_line(const std::string& program, std::string_view what) {
+  std::string line = program;
+  line += ": ";
+  line += what;
+  line += '\n';
+  std::cerr << line << std::flush;
+}
+}  // namespace
+
 int run_program(CLI::App& app, int argc, char** argv, const std::function<void()>& body) {
   const std::string program = app.get_name();
   try {
@@ -20,7 +34,7 @@ int run_program(CLI::App& app, int argc, char** argv, const std::function<void()
     std::cout << app.help();
     return 0;
   } catch (const CLI::ParseError& e) {
-    std::cerr << program << ": " << e.what() << " (see --help)\n";
+    error_line(program, std::string(e.what()) + " (see --help)");
     return 2;
   }
   try {
@@ -29,10 +43,10 @@ int run_program(CLI::App& app, int argc, char** argv, const std::function<void()
     // Whatever an interruption made fail on its way (ffmpeg gets the terminal's Ctrl-C too, and
     // its end is an error in the writer), the cause is the interruption.
     if (interrupted()) {
-      std::cerr << program << ": interrupted; no output written\n";
+      error_line(program, "interrupted; no output written");
       return 130;
     }
-    std::cerr << program << ": " << e.what() << "\n";
+    error_line(program, e.what());
     return 1;
   }
   return 0;
