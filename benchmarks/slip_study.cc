@@ -18,7 +18,6 @@
 #include "control/controller_file.h"
 #include "control/episode.h"
 #include "physics/error.h"
-#include "physics/geometry.h"
 #include "physics/probes.h"
 #include "physics/registry.h"
 #include "physics/world.h"
@@ -51,14 +50,10 @@ struct Slide {
 class SlipRecorder final : public EpisodeObserver {
  public:
   SlipRecorder(const RobotDescription& robot, const WorldSettings& settings) {
-    for (BodyRole role : {BodyRole::kLeftFoot, BodyRole::kRightFoot}) {
-      const int body = robot.body_with_role(role);
-      if (body < 0) continue;
-      Foot foot;
-      foot.body = body;
-      feet_.push_back(foot);
+    const double weight = robot.total_mass() * std::hypot(settings.gravity.x, settings.gravity.y);
+    for (const int body : foot_bodies(robot)) {
+      feet_.push_back(Foot{LoadedFootPoint(body, weight, ProbeOptions{}.load_fraction)});
     }
-    weight_ = robot.total_mass() * std::hypot(settings.gravity.x, settings.gravity.y);
   }
   void begin(const State& initial, const StepTerms&) override { look(initial); }
   bool observe(const EpisodeStep& step) override {
@@ -73,39 +68,23 @@ class SlipRecorder final : public EpisodeObserver {
 
  private:
   struct Foot {
-    int body = -1;
+    LoadedFootPoint point;  // the probes' rule (physics/probes.h)
     bool loaded = false;
     double loaded_at = 0.0;
-    Vec2 pin_local, pin_world;
-    std::vector<Slide> stance;
+    std::vector<Slide> stance{};
   };
 
   void look(const State& s) {
     for (Foot& f : feet_) {
-      Vec2 sum;
-      int n = 0;
-      for (const ContactPoint& c : s.contacts) {
-        if (c.body != f.body) continue;
-        sum = sum + c.point;
-        ++n;
-      }
-      const double load = n > 0 ? s.normal_force(f.body) / weight_ : 0.0;
-      const bool loaded = n > 0 && load > ProbeOptions{}.load_fraction;
-      const BodyState& b = s.bodies[static_cast<std::size_t>(f.body)];
-      const Vec2 origin{b.x, b.y};
-      if (loaded && f.loaded) {
-        const Vec2 moved = to_world(f.pin_local, origin, b.angle) - f.pin_world;
-        f.stance.push_back({s.time, moved.x, load});
-      } else if (loaded) {
+      const LoadedFootPoint::Step step = f.point.observe(s);
+      if (step.moved) {
+        f.stance.push_back({s.time, step.moved->x, step.load});
+      } else if (step.loaded) {
         f.loaded_at = s.time;
       } else if (f.loaded) {
         close(f, s.time);
       }
-      if (loaded) {
-        f.pin_world = (1.0 / n) * sum;
-        f.pin_local = to_local(f.pin_world, origin, b.angle);
-      }
-      f.loaded = loaded;
+      f.loaded = step.loaded;
     }
   }
 
@@ -122,7 +101,6 @@ class SlipRecorder final : public EpisodeObserver {
   }
 
   std::vector<Foot> feet_;
-  double weight_ = 1.0;
   SlipShares shares_;
 };
 

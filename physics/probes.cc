@@ -12,13 +12,18 @@ ArtefactProbes::ArtefactProbes(const RobotDescription& robot, const WorldSetting
     : robot_(robot), settings_(settings), options_(options) {
   const double g = std::hypot(settings.gravity.x, settings.gravity.y);
   weight_ = robot.total_mass() * g;
+  for (const int body : foot_bodies(robot)) {
+    feet_.push_back(Foot{LoadedFootPoint(body, weight_, options_.load_fraction)});
+  }
+}
+
+std::vector<int> foot_bodies(const RobotDescription& robot) {
+  std::vector<int> out;
   for (BodyRole role : {BodyRole::kLeftFoot, BodyRole::kRightFoot}) {
     const int body = robot.body_with_role(role);
-    if (body < 0) continue;
-    Foot foot;
-    foot.body = body;
-    feet_.push_back(foot);
+    if (body >= 0) out.push_back(body);
   }
+  return out;
 }
 
 double ArtefactProbes::energy(const State& state) const {
@@ -41,35 +46,45 @@ bool contact_centroid(const State& state, int body, Vec2& out) {
 }
 }  // namespace
 
-void ArtefactProbes::observe_foot(Foot& foot, const State& state) {
-  const BodyDesc& desc = robot_.bodies[foot.body];
-  const BodyState& s = state.bodies[foot.body];
+LoadedFootPoint::Step LoadedFootPoint::observe(const State& state) {
+  const BodyState& s = state.bodies[static_cast<std::size_t>(body_)];
   const Vec2 origin{s.x, s.y};
+  Step step;
   Vec2 centroid;
-  const bool touching = contact_centroid(state, foot.body, centroid);
-  const bool loaded = touching && state.normal_force(foot.body) > options_.load_fraction * weight_;
+  step.touching = contact_centroid(state, body_, centroid);
+  const double force = step.touching ? state.normal_force(body_) : 0.0;
+  step.load = force / weight_;
+  step.loaded = step.touching && force > load_fraction_ * weight_;
+  if (step.loaded && loaded_) step.moved = to_world(point_local_, origin, s.angle) - point_world_;
+  if (step.loaded) {
+    point_local_ = to_local(centroid, origin, s.angle);
+    point_world_ = centroid;
+  }
+  loaded_ = step.loaded;
+  return step;
+}
+
+void ArtefactProbes::observe_foot(Foot& foot, const State& state) {
+  const int body = foot.point.body();
+  const BodyDesc& desc = robot_.bodies[static_cast<std::size_t>(body)];
+  const BodyState& s = state.bodies[static_cast<std::size_t>(body)];
+  const LoadedFootPoint::Step step = foot.point.observe(state);
   if (!first_) {
-    if (touching != foot.in_contact) ++foot.events;
+    if (step.touching != foot.in_contact) ++foot.events;
     const double dt = state.time - last_time_;
-    if (loaded && foot.loaded && dt > 0.0) {
-      const Vec2 moved = to_world(foot.point_local, origin, s.angle) - foot.point_world;
-      foot.slip += std::abs(moved.x);
-      foot.max_speed = std::max(foot.max_speed, std::abs(moved.y) / dt);
+    if (step.moved && dt > 0.0) {
+      foot.slip += std::abs(step.moved->x);
+      foot.max_speed = std::max(foot.max_speed, std::abs(step.moved->y) / dt);
     }
   }
-  if (loaded) {
-    foot.point_local = to_local(centroid, origin, s.angle);
-    foot.point_world = centroid;
-  }
-  if (touching) {
+  if (step.touching) {
     foot.last_contact_time = state.time;
   } else if (state.time - foot.last_contact_time < options_.stance_break_s) {
     const Vec2 low = lowest_point(desc, s);
     const double gap = low.y - settings_.ground_at(low.x);
     foot.max_gap = std::max(foot.max_gap, gap);
   }
-  foot.in_contact = touching;
-  foot.loaded = loaded;
+  foot.in_contact = step.touching;
 }
 
 void ArtefactProbes::observe(const State& state) {

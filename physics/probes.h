@@ -43,6 +43,36 @@ struct ProbeOptions {
   double stance_break_s = 0.1;
 };
 
+// The rule of foot_slip_m for one foot, on its own so that studies of the slide
+// (benchmarks/slip_study) measure exactly what the probes do: each control step, whether the
+// foot touches the ground and is loaded (its normal force above load_fraction of `weight`), and,
+// when it was loaded at the step before too, how far the point of the foot that was then at its
+// contact centroid has moved.
+class LoadedFootPoint {
+ public:
+  struct Step {
+    bool touching = false;
+    bool loaded = false;
+    double load = 0.0;          // normal force / weight
+    std::optional<Vec2> moved;  // loaded at this step and the one before
+  };
+  LoadedFootPoint(int body, double weight, double load_fraction)
+      : body_(body), weight_(weight), load_fraction_(load_fraction) {}
+  int body() const { return body_; }
+  Step observe(const State& state);
+
+ private:
+  int body_;
+  double weight_;
+  double load_fraction_;
+  bool loaded_ = false;
+  Vec2 point_local_;  // the material point under the contacts at the last loaded step
+  Vec2 point_world_;
+};
+
+// The bodies of role left_foot and right_foot, in that order (those the robot has).
+std::vector<int> foot_bodies(const RobotDescription& robot);
+
 class ArtefactProbes {
  public:
   ArtefactProbes(const RobotDescription& robot, const WorldSettings& settings,
@@ -55,12 +85,9 @@ class ArtefactProbes {
 
  private:
   struct Foot {
-    int body = -1;
+    LoadedFootPoint point;
     bool in_contact = false;
-    bool loaded = false;
     double last_contact_time = -1e9;
-    Vec2 point_local;  // the material point under the contacts at the last loaded step
-    Vec2 point_world;
     int events = 0;
     double slip = 0.0;
     double max_speed = 0.0;
