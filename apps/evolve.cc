@@ -29,40 +29,52 @@
 #endif
 #include "evolution/run.h"
 #include "physics/world.h"
+#include "util/interrupt.h"
 #include "util/thread_pool.h"
 
 namespace {
 
-// SIGINT / SIGTERM ask the run to stop after the generation going on (RunOptions::stop). A
-// signal handler may call only async-signal-safe functions, and std::stop_source::request_stop
+// Without mpirun SIGINT and SIGTERM ask the run to stop after the generation going on
+// (RunOptions::stop). Under mpirun, which answers them by sending every rank SIGTERM and SIGKILL
+// a second later (too soon to finish a generation), they interrupt it instead (util/interrupt.h:
+// its episodes end within a control step, the generation is dropped and the folder keeps the
+// one before), and SIGUSR1, which mpirun passes on to every rank, stops after the generation.
+// A signal handler may call only async-signal-safe functions, and std::stop_source::request_stop
 // is not one, so the handler posts a POSIX semaphore (sem_post is one) and a thread of the
-// program's own makes the request. The handler also puts both signals back to their default
+// program's own makes the request. The handler also puts the signals back to their default
 // action, so that a second one ends the process at once, as if there were no handler.
-// Under mpirun SIGUSR1 does the same: mpirun passes it on to every process, while it answers
-// SIGINT and SIGTERM by ending them all a second later (the other ranks ignore SIGUSR1).
-sem_t g_stop_signalled;  // never destroyed: a late handler may still post it
+sem_t g_stop_signalled;           // never destroyed: a late handler may still post it
+constexpr int kMaxStopSignals = 2;
+int g_stop_signals[kMaxStopSignals];  // the signals handled, 0 for none
 
 extern "C" void on_stop_signal(int) {
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-  std::signal(SIGUSR1, SIG_DFL);
+  for (const int signal : g_stop_signals) {
+    if (signal != 0) std::signal(signal, SIG_DFL);
+  }
   ::sem_post(&g_stop_signalled);
 }
 
 // One per process, while the run goes on.
 class StopOnSignal {
  public:
-  explicit StopOnSignal(bool under_mpirun) : under_mpirun_(under_mpirun) {
+  explicit StopOnSignal(bool under_mpirun) {
+    if (under_mpirun) {
+      interrupts_.emplace();
+      g_stop_signals[0] = SIGUSR1;
+    } else {
+      g_stop_signals[0] = SIGINT;
+      g_stop_signals[1] = SIGTERM;
+    }
     ::sem_init(&g_stop_signalled, 0, 0);
     watcher_ = std::thread([this] { watch(); });
-    std::signal(SIGINT, on_stop_signal);
-    std::signal(SIGTERM, on_stop_signal);
-    if (under_mpirun_) std::signal(SIGUSR1, on_stop_signal);
+    for (const int signal : g_stop_signals) {
+      if (signal != 0) std::signal(signal, on_stop_signal);
+    }
   }
   ~StopOnSignal() {
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-    if (under_mpirun_) std::signal(SIGUSR1, SIG_DFL);
+    for (const int signal : g_stop_signals) {
+      if (signal != 0) std::signal(signal, SIG_DFL);
+    }
     ended_ = true;
     ::sem_post(&g_stop_signalled);
     watcher_.join();
@@ -79,7 +91,7 @@ class StopOnSignal {
     if (!ended_) source_.request_stop();
   }
 
-  const bool under_mpirun_;
+  std::optional<gaitlab::CatchInterrupts> interrupts_;
   std::stop_source source_;
   std::atomic<bool> ended_{false};
   std::thread watcher_;
@@ -192,9 +204,10 @@ gaitlab::RunOptions run_options(const CLI::App& app, const Flags& f, bool under_
 #ifdef GAITLAB_MPI
 constexpr const char* kMpiHelp =
     "mpirun -np N evolve ... spreads the episodes over N processes and machines with the same "
-    "flags, folder and results; rank 0 writes the folder, --threads is per process. Stop it after "
-    "a generation with kill -USR1 on mpirun (Ctrl-C on mpirun ends every process within a "
-    "second: resume from the checkpoint).";
+    "flags, folder and results; rank 0 writes the folder, --threads is per process. Ctrl-C on "
+    "mpirun stops it at once (mpirun ends every process a second later), dropping the generation "
+    "going on: --resume continues from the one before; kill -USR1 on mpirun stops it after the "
+    "generation.";
 #else
 constexpr const char* kMpiHelp =
     "This build has no MPI: mpirun -np N evolve needs one made with libopenmpi-dev installed.";
@@ -212,12 +225,12 @@ bool launched_by_mpirun() {
 #ifdef GAITLAB_MPI
 // A rank other than 0 of an mpirun job: it serves rank 0 until the run is over. It reads no
 // flag (rank 0 sends what the run needs) and prints nothing (rank 0 reports its errors).
-// The signals that stop a run go to every rank (mpirun passes SIGUSR1 on, and answers SIGINT and
-// SIGTERM by sending SIGTERM to all, SIGKILL a second later): they are rank 0's to act on, which
-// ends the run after its generation, and then the others.
+// The signals that stop a run go to every rank: SIGUSR1 (passed on by mpirun) is rank 0's to act
+// on, after the generation; SIGTERM (mpirun's answer to Ctrl-C) ends the block going on within a
+// control step, and the rank tells rank 0, which drops the generation.
 int serve_rank_zero(gaitlab::mpi::Session& mpi) {
   std::signal(SIGUSR1, SIG_IGN);
-  std::signal(SIGTERM, SIG_IGN);
+  const gaitlab::CatchInterrupts interrupts;
   return mpi.end(gaitlab::mpi::serve(mpi));
 }
 #endif

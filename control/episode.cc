@@ -8,6 +8,7 @@
 #include "physics/error.h"
 #include "util/error.h"
 #include "util/format.h"
+#include "util/interrupt.h"
 #include "util/random.h"
 
 namespace gaitlab {
@@ -83,6 +84,9 @@ EpisodeOutcome Episode::run(Policy* policy, const WorldSettings& world,
   for (EpisodeObserver* o : observers) o->begin(sim_.state(), begun);
   try {
     for (int k = 0; k < steps; ++k) {
+      // A signal the program catches (util/interrupt.h: render, evolve under mpirun) ends the
+      // episode within a control step, by an InterruptedError that no result hides.
+      throw_if_interrupted();
       if (!feature_noise_.empty())
         fill_gaussian(feature_rng, settings.feature_noise, feature_noise_);
       if (settings.torque_noise > 0.0) fill_gaussian(torque_rng, settings.torque_noise, extra);

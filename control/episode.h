@@ -101,7 +101,8 @@ class Episode {
   // Runs one episode of `settings.seconds` in `world` with `policy` acting (nullptr: a passive
   // robot, springs of zero stiffness), `seed` feeding its noise. The start pose's own
   // problems (a stride outside the hips' limits) throw std::invalid_argument before anything
-  // runs; a SimulationError during the episode ends it (outcome.failed).
+  // runs; a SimulationError during the episode ends it (outcome.failed); a signal caught by
+  // util/interrupt.h throws InterruptedError within a control step.
   EpisodeOutcome run(Policy* policy, const WorldSettings& world, const EpisodeSettings& settings,
                      std::uint64_t seed, std::span<EpisodeObserver* const> observers);
   EpisodeOutcome run(Policy* policy, const WorldSettings& world, const EpisodeSettings& settings,

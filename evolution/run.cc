@@ -20,6 +20,7 @@
 #include "evolution/run_progress.h"
 #include "evolution/start_genome.h"
 #include "util/format.h"
+#include "util/interrupt.h"
 
 namespace gaitlab {
 
@@ -74,6 +75,7 @@ class EvolutionRun {
   void print_start() const;
   int nothing_to_do();
   int stopped(int generation);
+  int interrupted_in(const InterruptedError& e, int generation);
   int done();
   // What generation g's episodes run on, for the progress line.
   ProgressLine::Conditions conditions(int g) const;
@@ -156,11 +158,13 @@ int EvolutionRun::run() {
       generation = evolve(g);
     } catch (const EvaluationLost& e) {
       throw lost(e, g);
+    } catch (const InterruptedError& e) {
+      return interrupted_in(e, g);
     }
     write(generation);
     progress_.show(generation.record, seconds_since(start), pool_ + 1, conditions(g));
     notify(g, std::nullopt);
-    if (options_.stop.stop_requested() && g + 1 < total_) return stopped(g);
+    if ((options_.stop.stop_requested() || interrupted()) && g + 1 < total_) return stopped(g);
   }
   return done();
 }
@@ -285,6 +289,21 @@ int EvolutionRun::stopped(int generation) {
   out_ << "evolve: stopped after generation " << generation << "; continue with --resume\n"
        << std::flush;
   notify(generation, false);
+  return 130;
+}
+
+// A signal that cannot wait for the generation's end (under mpirun, which kills every process a
+// second after its SIGTERM): the generation going on is dropped, and the folder keeps the one
+// before it, whole, as its checkpoint says.
+int EvolutionRun::interrupted_in(const InterruptedError& e, int generation) {
+  progress_.break_line();
+  const std::string dir = in_.folder.dir().string();
+  out_ << "evolve: " << e.what() << " in generation " << generation << ", which is dropped; "
+       << (generation == 0 ? dir + " has no generation yet: --resume starts it\n"
+                           : dir + " keeps generation " + std::to_string(generation - 1) +
+                                 ": continue with --resume\n")
+       << std::flush;
+  if (generation > 0) notify(generation - 1, false);
   return 130;
 }
 

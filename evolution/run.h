@@ -129,12 +129,15 @@ struct RunOptions {
   RunObserver* observer = nullptr;  // optional; must outlive run_evolve
   EvaluatorFactory* evaluators = nullptr;  // optional; must outlive run_evolve
   // A stop requested here ends the run after the generation going on, once its files and
-  // checkpoint are written (apps/evolve.cc requests it on SIGINT / SIGTERM).
+  // checkpoint are written (apps/evolve.cc requests it on SIGINT / SIGTERM, under mpirun on
+  // SIGUSR1). A signal caught by util/interrupt.h (evolve under mpirun: SIGINT, SIGTERM) drops
+  // the generation going on instead, its episodes ending within a control step.
   std::stop_token stop;
 };
 
 // Runs (or resumes) the evolution, printing progress on `out`. Returns 0 when every generation
-// is done, 130 (the shell's code for SIGINT) when stopped by options.stop before the last one.
+// is done, 130 (the shell's code for SIGINT) when stopped by options.stop or interrupted before
+// the last one.
 // Throws EvolveError (or the loaders' errors) before writing anything if the inputs are bad, and
 // EvolveError when a generation's results are lost (EvaluationLost: its message, and what the
 // run folder keeps).

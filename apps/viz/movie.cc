@@ -12,7 +12,6 @@
 #include "physics/error.h"
 #include "physics/registry.h"
 #include "physics/simulation.h"
-#include "util/interrupt.h"
 
 namespace gaitlab {
 namespace {
@@ -110,7 +109,7 @@ class StateRecorder final : public EpisodeObserver {
   void begin(const State& initial, const StepTerms&) override { states_.push_back(initial); }
   bool observe(const EpisodeStep& step) override {
     states_.push_back(step.state);
-    return !interrupted();
+    return true;
   }
 
  private:
@@ -135,7 +134,6 @@ Track record_track(const RobotDescription& robot, const WorldSettings& settings,
   StateRecorder recorder(track.states);
   const EpisodeOutcome outcome =
       episode.run(brain ? &*brain : nullptr, settings, length, 0, {&recorder});
-  throw_if_interrupted();
   if (outcome.failed) {
     if (track.states.empty()) throw SimulationError(outcome.error);
     char when[32];

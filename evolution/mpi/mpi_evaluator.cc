@@ -19,6 +19,7 @@
 #include "evolution/mpi/wire.h"
 #include "robots/loader.h"
 #include "util/bytes.h"
+#include "util/interrupt.h"
 
 namespace gaitlab::mpi {
 
@@ -228,10 +229,13 @@ void MpiEvaluator::collect(Job& job) {
   const auto waited_for = [&] {
     return std::any_of(workers_.begin(), workers_.end(), [](const Worker& w) { return !w.idle; });
   };
-  const auto finished = [&] { return job.finished(); };
+  // A signal (mpirun's SIGTERM) drops the generation at once: mpirun's SIGKILL follows in a second.
+  const auto finished = [&] { return job.finished() || interrupted(); };
   while (!job.finished()) {
     if (const std::optional<Message> m = receive(MPI_ANY_SOURCE, deadline, finished)) {
       take_results(*m, job);
+    } else if (interrupted()) {
+      throw_if_interrupted();
     } else if (Clock::now() >= deadline) {
       if (waited_for()) lose(job);
       std::this_thread::sleep_for(std::chrono::milliseconds(1));  // for the local thread alone
@@ -273,6 +277,9 @@ void MpiEvaluator::hand_out(Worker& worker, Job& job) {
 void MpiEvaluator::take_results(const Message& message, Job& job) {
   if (message.tag == kFailed) fail(message);
   Worker& w = workers_[static_cast<std::size_t>(message.source - 1)];
+  if (message.tag == kInterrupted) {
+    throw InterruptedError(rank_name(w.rank, w.host) + " was " + message.bytes);
+  }
   const auto out_of_turn = [&] {
     session_.fault();
     return EvolveError(rank_name(w.rank, w.host) + " answered out of turn (message " +
@@ -335,16 +342,16 @@ std::unique_ptr<RankEvaluator> build(const Setup& setup) {
 }
 
 // After a failure a rank only waits to be told to stop (rank 0 ends the run).
-int wait_for_quit() {
+int wait_for_quit(int code) {
   while (receive(0).tag != kQuit) {
   }
   send(0, kQuit, "");
-  return 1;
+  return code;
 }
 
 int fail_with(const std::exception& e) {
   send(0, kFailed, e.what());
-  return wait_for_quit();
+  return wait_for_quit(1);
 }
 
 }  // namespace
@@ -373,6 +380,10 @@ int Session::end(int code) {
   std::cerr.flush();
   if (rank_ == 0 && !faulted_) say_goodbye();
   if (faulted_) MPI_Abort(MPI_COMM_WORLD, code != 0 ? code : 1);
+  // MPI_Finalize waits on mpirun, which after a Ctrl-C sleeps until it kills every process a
+  // second after its SIGTERM: a rank that the signal stopped ends without it (its files are
+  // written and closed, its ranks told to quit), or the kill would end it first.
+  if (interrupted()) std::_Exit(code);
   MPI_Finalize();
   return code;
 }
@@ -420,6 +431,9 @@ int serve(Session& session) {
       const std::vector<EpisodeResult> results =
           own->evaluator->evaluate(b.genomes, b.generation, b.stage, b.first_index);
       send(0, kResults, encode_results(b.first_index, results));
+    } catch (const InterruptedError& e) {
+      send(0, kInterrupted, e.what());
+      return wait_for_quit(130);
     } catch (const std::exception& e) {
       return fail_with(e);
     }

@@ -12,6 +12,10 @@
 // - A generation whose results do not all come within the timeout ends the run: rank 0 names
 //   the ranks it waits for and aborts the job (MPI_Abort); the checkpoint of the last whole
 //   generation is in the folder, as after any kill.
+// - A signal caught by util/interrupt.h (mpirun's SIGTERM, a second after Ctrl-C and a second
+//   before its SIGKILL) ends every rank's episodes within a control step: the ranks say so
+//   (kInterrupted), rank 0 drops the generation (evolution/run.cc) and every rank ends without
+//   MPI_Finalize, which would wait on the sleeping mpirun.
 #pragma once
 
 #include <chrono>

@@ -4,6 +4,8 @@
 //   0 -> w  kSetup     the robot file's bytes, the backend and the resolved config
 //   w -> 0  kReady     w's evaluator is built (its thread count): w asks for work
 //           kFailed    w cannot go on (the error's text); it waits for kQuit
+//           kInterrupted  a signal ended w's block (util/interrupt.h: "interrupted by SIGTERM");
+//                      it waits for kQuit
 //   0 -> w  kBlock     a block of genomes to score (generation, stage, first index, genomes)
 //   w -> 0  kResults   the block's results, which also ask for the next block
 //   0 -> w  kQuit      the run is over (w may be in any state but evaluating)
@@ -25,7 +27,7 @@
 
 namespace gaitlab::mpi {
 
-enum Tag : int { kSetup = 1, kReady, kFailed, kBlock, kResults, kQuit };
+enum Tag : int { kSetup = 1, kReady, kFailed, kBlock, kResults, kQuit, kInterrupted };
 
 struct Message {
   int source = 0;

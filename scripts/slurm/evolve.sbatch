@@ -33,7 +33,8 @@ evolve=$!
 
 # Slurm's USR1 reaches this shell only (B:); mpirun passes it on to every rank, and rank 0 then
 # stops the run after the generation going on, checkpoint written (exit code 130). SIGTERM at
-# the limit itself would end every rank within a second, losing the generation going on.
+# the limit itself drops the generation going on (every rank ends within a control step, the
+# folder keeping the generation before).
 trap 'kill -USR1 "$evolve"' USR1
 while true; do
   status=0

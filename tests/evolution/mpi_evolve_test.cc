@@ -1,7 +1,8 @@
 // `mpirun -np N evolve` end to end, on localhost: the run folder equals the single-process
 // run's for every N; a rank killed or hung in the middle of a generation ends the run (within
 // the timeout, with a message naming it) and the run resumes, with any N, to the end an
-// uninterrupted run reaches; mpirun's SIGUSR1 stops it after a generation; bad input is one line.
+// uninterrupted run reaches; mpirun's SIGUSR1 stops it after a generation, Ctrl-C on mpirun at
+// once, dropping the generation going on; bad input is one line.
 // Skipped, with the reason, in a build without MPI.
 #include <dirent.h>
 #include <gtest/gtest.h>
@@ -79,6 +80,13 @@ int rank_pid(int mpirun, int rank) {
   return -1;
 }
 
+// Whether process `pid` is running: neither gone nor a zombie its parent has not reaped yet.
+bool running(int pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string self, comm, state;
+  return static_cast<bool>(stat >> self >> comm >> state) && state != "Z";
+}
+
 // Waits until `done()`, for `limit` at most; false if the program ended first or time ran out.
 bool wait_until(const StartedProgram& p, const std::function<bool()>& done,
                 std::chrono::seconds limit = std::chrono::seconds(120)) {
@@ -122,10 +130,12 @@ class MpiEvolve : public ::testing::Test {
     if (!HasFailure() && !root_.empty()) fs::remove_all(root_);
   }
 
-  // evolve's arguments for the tiny run into `out`.
-  std::vector<std::string> run_args(const fs::path& out, std::vector<std::string> extra) const {
+  // evolve's arguments for the tiny run (or the run of `config`) into `out`.
+  std::vector<std::string> run_args(const fs::path& out, std::vector<std::string> extra,
+                                    const fs::path& config = {}) const {
+    const fs::path& c = config.empty() ? config_ : config;
     std::vector<std::string> a = {"--robot", kHumanoid,    "--backend",
-                                  "box2d",   "--config",   config_.string(),
+                                  "box2d",   "--config",   c.string(),
                                   "--out",   out.string(), "--no-report"};
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
@@ -283,25 +293,78 @@ TEST_F(MpiEvolve, SigusrOneOnMpirunStopsAfterAGeneration) {
   expect_resumes_as_uninterrupted(out, done + 2, evolve);
 }
 
-// Ctrl-C on mpirun: mpirun sends SIGTERM to every rank and SIGKILL a second later. Rank 0 stops
-// after the generation going on if it can within that second (a tiny generation can; then it
-// says so, as without mpirun), else the kill ends it; either way the folder resumes to the end
-// of an uninterrupted run.
-TEST_F(MpiEvolve, CtrlCOnMpirunLeavesAFolderThatResumes) {
+// What rank 0 says when a signal drops generation `g` of the run in `dir` (evolution/run.cc).
+std::string interrupted_line(const std::string& by, int g, const fs::path& dir) {
+  return "\nevolve: " + by + " in generation " + std::to_string(g) + ", which is dropped; " +
+         dir.string() + " keeps generation " + std::to_string(g - 1) + ": continue with --resume\n";
+}
+
+// Ctrl-C on mpirun: mpirun sends every rank SIGCONT, a second later SIGTERM, and SIGKILL a second
+// after that. The SIGTERM drops the generation going on (the ranks' episodes end within a control
+// step): rank 0 says so, the folder keeps the generation before, and resumes to the end of an
+// uninterrupted run (a signal between two of these tiny generations stops the run after the
+// one just written, as SIGUSR1 does). mpirun's own exit code for a job it ended is 1.
+TEST_F(MpiEvolve, CtrlCOnMpirunDropsTheGenerationAndTheFolderResumes) {
   const fs::path out = root_ / "interrupted";
   const auto p = start_long_run(out);
   ::kill(p->pid(), SIGINT);
   EXPECT_LT(seconds_to_end(*p, std::chrono::seconds(60)), 30.0) << "the run did not end";
   const ProgramResult r = p->finish();
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
   const int done = rows(out / "log.csv");
-  if (r.out.find("\nevolve: stopped after generation") != std::string::npos) {
-    EXPECT_NE(r.out.find("\nevolve: stopped after generation " + std::to_string(done - 1) +
-                         "; continue with --resume\n"),
-              std::string::npos)
-        << r.out;
-  }
+  const std::string between =
+      "\nevolve: stopped after generation " + std::to_string(done - 1) + "; continue with --resume\n";
+  EXPECT_TRUE(r.out.find(interrupted_line("interrupted by SIGTERM", done, out)) !=
+                  std::string::npos ||
+              r.out.find(between) != std::string::npos)
+      << r.out;
   expect_resumes_as_uninterrupted(out, done + 2, evolve);
+}
+
+// The same with generations far longer than mpirun's second (100 s episodes that do not end at a
+// fall), and that second made 3 (Open MPI's odls_base_sigkill_timeout) so that a slow machine
+// cannot blur the two: every rank ends soon after the SIGTERM, by itself, well before the SIGKILL;
+// the folder holds its last whole generation, untouched, and no temporary file.
+TEST_F(MpiEvolve, CtrlCOnMpirunEndsALongGenerationBeforeTheKill) {
+  const fs::path config = root_ / "slow.toml";
+  std::string slow = ::gaitlab::testing::kTinyEvolutionConfig;
+  slow.replace(slow.find("stand_generations = 3"), 21,
+               "stand_generations = 0\nend_on_fall = false");
+  slow.replace(slow.find("seconds = 1.5"), 13, "seconds = 100");
+  std::ofstream(config) << slow;
+  ::setenv("OMPI_MCA_odls_base_sigkill_timeout", "3", 1);
+  const fs::path out = root_ / "slow";
+  StartedProgram p(mpirun(2, run_args(out, {"--generations", "100000", "--threads", "1"}, config)),
+                   root_);
+  ::unsetenv("OMPI_MCA_odls_base_sigkill_timeout");
+  ASSERT_TRUE(wait_until(p, [&] { return rows(out / "log.csv") >= 1; }))
+      << "the run did not start: " << read(root_ / "stderr");
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const std::vector<int> ranks = {rank_pid(p.pid(), 0), rank_pid(p.pid(), 1)};
+  ASSERT_GT(std::min(ranks[0], ranks[1]), 0);
+  const auto start = Clock::now();
+  ::kill(p.pid(), SIGINT);
+  while (std::any_of(ranks.begin(), ranks.end(), running) &&
+         Clock::now() - start < std::chrono::seconds(60)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  EXPECT_GT(seconds, 3.0) << "mpirun's SIGTERM comes after odls_base_sigkill_timeout";
+  EXPECT_LT(seconds, 4.5) << "the ranks did not end soon after the SIGTERM (the SIGKILL: 6 s)";
+  const ProgramResult r = p.finish();
+  const int done = rows(out / "log.csv");
+  EXPECT_NE(r.out.find(interrupted_line("interrupted by SIGTERM", done, out)), std::string::npos)
+      << r.out;
+  for (const auto& entry : fs::directory_iterator(out)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  }
+  const ProgramResult again =
+      run(evolve({"--resume", out.string(), "--generations", std::to_string(done), "--no-report"}));
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.out.find("already has " + std::to_string(done) + " of " + std::to_string(done) +
+                           " generations; nothing to do"),
+            std::string::npos)
+      << again.out;
 }
 
 // Only rank 0 reads the command line and the files and speaks: its one line, the single
