@@ -93,6 +93,7 @@
 #include <cstdarg>
 #include <cstdint>
 #include <cstdio>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -130,7 +131,7 @@ std::string format_ode_message(const char* format, va_list args) {
 // a joint attached twice) is counted in the episode's engine messages instead of going to
 // stderr; dError and dDebug (a user error, an internal assertion) abort the process once their
 // handler returns, so these throw: the episode ends with a SimulationError and its world,
-// which the exception left half-stepped, is thrown away by the next reset.
+// which the exception left half-stepped, is put aside by the next reset (bury()).
 void install_ode_handlers() {
   dSetMessageHandler([](int number, const char* format, va_list args) {
     report_engine_message(
@@ -186,6 +187,9 @@ struct OdeWorld {
   dGeomID ground = nullptr;                  // in no space
   dHeightfieldDataID heightfield = nullptr;  // the ground's data, on a terrain
   dJointGroupID contacts = nullptr;
+  // An exception (an ODE error or assertion, thrown by the handlers above) left an ODE call of
+  // this world half-done: see bury().
+  bool abandoned = false;
 
   OdeWorld() = default;
   OdeWorld(const OdeWorld&) = delete;
@@ -199,6 +203,35 @@ struct OdeWorld {
     if (world != nullptr) dWorldDestroy(world);  // and the bodies and joints
     if (threading != nullptr) dThreadingFreeImplementation(threading);
   }
+};
+
+// A world that an exception left half-way through an ODE call cannot be destroyed: ODE's destroy
+// functions assert on it (its threading object's job list is not empty, "m_job_list == NULL"
+// in ~dxtemplateJobListContainer; a space the collision pass left locked), and an assertion's
+// handler may neither return (dDebug then aborts) nor throw out of a destructor. So it is kept,
+// never touched again, until the process ends: a robot's bodies, geoms and joints, tens of KB,
+// and only an engine failure makes one.
+void bury(std::unique_ptr<OdeWorld> world) {
+  static std::mutex mutex;
+  static auto* const graveyard = new std::vector<std::unique_ptr<OdeWorld>>();  // never freed
+  const std::lock_guard lock(mutex);
+  graveyard->push_back(std::move(world));
+}
+
+// Marks `world` abandoned when an exception leaves the scope it guards (the ODE calls of a step).
+class AbandonOnThrow {
+ public:
+  explicit AbandonOnThrow(OdeWorld& world)
+      : world_(world), exceptions_(std::uncaught_exceptions()) {}
+  ~AbandonOnThrow() {
+    if (std::uncaught_exceptions() > exceptions_) world_.abandoned = true;
+  }
+  AbandonOnThrow(const AbandonOnThrow&) = delete;
+  AbandonOnThrow& operator=(const AbandonOnThrow&) = delete;
+
+ private:
+  OdeWorld& world_;
+  const int exceptions_;
 };
 
 // The vertex data of one dCreateConvex; ODE keeps pointers to it, so it lives as long as the
@@ -409,6 +442,9 @@ void place_geom(dGeomID geom, const Shape& shape, Vec2 position, double angle) {
 class OdeBackend final : public PhysicsBackend {
  public:
   OdeBackend() = default;
+  ~OdeBackend() override { release_world(); }
+  OdeBackend(const OdeBackend&) = delete;
+  OdeBackend& operator=(const OdeBackend&) = delete;
 
   double ode_hinge_angle(int joint) const {
     const JointRec& j = joints_.at(static_cast<std::size_t>(joint));
@@ -441,6 +477,11 @@ class OdeBackend final : public PhysicsBackend {
     return anchors_[static_cast<std::size_t>(body)].feedback.f1[0];
   }
 
+  // Destroys the world, or buries it when an exception abandoned it.
+  void release_world() {
+    if (world_ != nullptr && world_->abandoned) bury(std::move(world_));
+    world_.reset();
+  }
   void build_body(const BodyDesc& desc, BodyRec& rec, int index, double depth);
   void build_joint(const JointDesc& desc, JointRec& rec);
   void set_body_state(BodyRec& rec, const BodyState& s);
@@ -481,7 +522,7 @@ void OdeBackend::DoReset(const RobotDescription& robot, const WorldSettings& set
                          std::span<const BodyState> initial) {
   ensure_ode_thread();
   // Checked before any ODE object is made, so that a bad input never leaves half a world.
-  world_.reset();  // the previous episode's world goes first
+  release_world();  // the previous episode's world goes first
   auto w = std::make_unique<OdeWorld>();
   w->world = dWorldCreate();
   w->threading = dThreadingAllocateSelfThreadedImplementation();
@@ -707,6 +748,10 @@ void OdeBackend::make_contacts(dGeomID o1, dGeomID o2, int body, int other,
 void OdeBackend::DoStep(std::span<const double> torques, double dt) {
   ensure_ode_thread();
   OdeWorld& w = *world_;
+  if (w.abandoned) {
+    throw SimulationError("backend ode: an ODE error ended the last step; reset the world first");
+  }
+  const AbandonOnThrow guard(w);
   dJointGroupEmpty(w.contacts);
   ground_contacts_.count = 0;
   body_contacts_.count = 0;

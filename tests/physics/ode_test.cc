@@ -614,6 +614,40 @@ TEST(OdeMessages, ErrorsThrowInsteadOfEndingTheProcess) {
                        "backend ode: ODE internal error 1: assertion \"x > 0\" failed");
 }
 
+// Found by fuzz_engine_step: a humanoid of 1e-6 kg parts with its shins pulled 1 m and 5 m
+// away from their knees. The joints' impulses make a quaternion non-finite in the first step,
+// ODE's dNormalize4 asserts half-way through dWorldStep, and the world's threading object is
+// left with jobs queued, on which ODE's destroy functions assert in their turn (a std::terminate
+// from the destructor before the fix). Now: the step's error, the world put aside, and the
+// backend resets, fails again the same way and goes away.
+TEST(OdeMessages, AnAssertionHalfWayThroughAStepEndsTheEpisodeAndTheWorldGoesAway) {
+  const RobotDescription robot = load_robot(std::filesystem::path(GAITLAB_SOURCE_DIR) /
+                                            "tests/fuzz/corpus/robot/crash_ode_assertion_mid_step.toml");
+  const std::string error =
+      "backend ode: ODE internal error 1: assertion \"!bSafeNormalize4Fault\" failed in "
+      "dxNormalize4() [odemath.h:53]";
+  {
+    Simulation sim(make_backend("ode"));
+    for (int episode = 0; episode < 2; ++episode) {
+      sim.reset(robot, world_for(robot));
+      EXPECT_THROW_MESSAGE(sim.step(), SimulationError, error);
+    }
+  }
+  // The bare backend (no springs) gets there within a few steps; after it, no step runs.
+  std::unique_ptr<PhysicsBackend> backend = make_backend("ode");
+  backend->reset(robot, world_for(robot), {});
+  const std::vector<double> torques(robot.joints.size(), 0.0);
+  int steps = 0;
+  try {
+    for (; steps < 100; ++steps) backend->step(torques, 1.0 / 480.0);
+  } catch (const SimulationError& e) {
+    EXPECT_EQ(e.what(), error);
+  }
+  EXPECT_LT(steps, 100);
+  EXPECT_THROW_MESSAGE(backend->step(torques, 1.0 / 480.0), SimulationError,
+                       "backend ode: an ODE error ended the last step; reset the world first");
+}
+
 TEST(OdeMessages, APolygonWhoseBodyOriginIsOutsideItSaysNothing) {
   // ODE's convex shape says "Plane 2 does not contain the origin" on stdout when its origin is
   // outside the prism; the backend centres the geom on the polygon.
