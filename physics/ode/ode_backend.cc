@@ -107,6 +107,22 @@
 #include "physics/ode/ode_options.h"
 #include "physics/ode/ode_testing.h"
 
+// A step that an ODE assertion interrupts leaves ODE's record of the job it was running referenced
+// from nowhere, 80 bytes (the world itself is kept: bury() below); LeakSanitizer is told so in
+// every program that links this backend, and in nothing else.
+#if defined(__SANITIZE_ADDRESS__)
+#define GAITLAB_LEAK_CHECKED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define GAITLAB_LEAK_CHECKED 1
+#endif
+#endif
+#ifdef GAITLAB_LEAK_CHECKED
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:dxtemplateThreadingImplementation\n";
+}
+#endif
+
 namespace gaitlab {
 
 namespace {
