@@ -43,7 +43,7 @@ namespace {
 // is not one, so the handler posts a POSIX semaphore (sem_post is one) and a thread of the
 // program's own makes the request. The handler also puts the signals back to their default
 // action, so that a second one ends the process at once, as if there were no handler.
-sem_t g_stop_signalled;           // never destroyed: a late handler may still post it
+sem_t g_stop_signalled;  // never destroyed: a late handler may still post it
 constexpr int kMaxStopSignals = 2;
 int g_stop_signals[kMaxStopSignals];  // the signals handled, 0 for none
 

@@ -79,6 +79,7 @@ EpisodeOutcome Episode::run(Policy* policy, const WorldSettings& world,
   const bool feature_noise = policy != nullptr && settings.feature_noise > 0.0;
   feature_noise_.assign(feature_noise ? static_cast<std::size_t>(policy->feature_count()) : 0, 0.0);
   if (policy != nullptr) policy->set_ground(world);
+  terms_.set_ground(world);
   const std::span<double> extra = sim_.extra_torques();
   const StepTerms& begun = terms_.begin(sim_.state());
   for (EpisodeObserver* o : observers) o->begin(sim_.state(), begun);

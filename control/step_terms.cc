@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "physics/geometry.h"
+
 namespace gaitlab {
 
 double center_of_mass_x(const RobotDescription& robot, const State& state) {
@@ -18,6 +20,8 @@ double center_of_mass_x(const RobotDescription& robot, const State& state) {
   }
   return mass > 0.0 ? moment / mass : 0.0;
 }
+
+const WorldSettings StepTermsTracker::kFlatGround{};
 
 StepTermsTracker::StepTermsTracker(const RobotDescription& robot, const StepTermsConfig& config)
     : robot_(robot), config_(config) {
@@ -36,6 +40,16 @@ void StepTermsTracker::measure(const State& state) {
   terms_.head_low = head_ >= 0 && state.bodies[head_].y < head_threshold_;
   terms_.airborne = state.contacts.empty();
   terms_.planted = has_feet() && (foot_planted(state, left_) || foot_planted(state, right_));
+  if (config_.clearance) terms_.clearance = clearance(state);
+}
+
+double StepTermsTracker::clearance(const State& state) const {
+  double least = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < robot_.bodies.size(); ++i) {
+    if (robot_.bodies[i].fixed) continue;
+    least = std::min(least, -ground_penetration(robot_.bodies[i], state.bodies[i], *world_));
+  }
+  return std::isfinite(least) ? least : 0.0;
 }
 
 // Whether the foot touches the ground and its lowest contact point stands still (within

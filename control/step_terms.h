@@ -24,8 +24,13 @@
 //                 slower than planted_speed: it stands, it does not slide
 //   com_dx        com_x now minus com_x at the previous step
 //   energy        J, the actuators' work in the step (Simulation::step_energy)
+//   clearance     m, how far the robot's lowest point is above the ground: the least, over the
+//                 moving bodies, of minus physics/geometry.h's ground_penetration (negative
+//                 while a body presses into the ground); measured only when the config asks
+//                 (the jump objective), 0 otherwise
 #pragma once
 
+#include "physics/settings.h"
 #include "physics/state.h"
 #include "robots/description.h"
 
@@ -36,6 +41,7 @@ struct StepTermsConfig {
   double foot_hysteresis = 0.05;      // m
   double step_min_advance = 0.1;      // m
   double planted_speed = 0.05;        // m/s, a contact point slower than this stands
+  bool clearance = false;             // measure the clearance (the jump objective's)
 };
 
 struct StepTerms {
@@ -50,6 +56,7 @@ struct StepTerms {
   bool planted = false;
   double com_dx = 0.0;
   double energy = 0.0;
+  double clearance = 0.0;
 };
 
 class StepTermsTracker {
@@ -58,6 +65,9 @@ class StepTermsTracker {
   // foot terms always false (the objectives that need them check for the roles).
   StepTermsTracker(const RobotDescription& robot, const StepTermsConfig& config);
 
+  // The ground the clearance is measured from (the episode's world, which must outlive the
+  // episode); flat ground at height 0 until set.
+  void set_ground(const WorldSettings& world) { world_ = &world; }
   // The State right after reset; returns its terms (nothing has happened yet).
   const StepTerms& begin(const State& initial);
   // The State after a control step, and the actuators' work in it.
@@ -72,12 +82,15 @@ class StepTermsTracker {
  private:
   void measure(const State& state);
   bool foot_planted(const State& state, int foot) const;
+  double clearance(const State& state) const;
 
   const RobotDescription& robot_;
   StepTermsConfig config_;
   int head_ = -1, left_ = -1, right_ = -1;
   double head_threshold_ = 0.0;
   double mark_x_ = 0.0;  // x of the front foot at the last step (or when first established)
+  const WorldSettings* world_ = &kFlatGround;
+  static const WorldSettings kFlatGround;
   StepTerms terms_;
 };
 

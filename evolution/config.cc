@@ -228,6 +228,11 @@ Schema<AlgorithmConfig> make_algorithm_schema() {
 Schema<FitnessConfig> make_fitness_schema() {
   using F = FitnessConfig;
   Schema<F> s("fitness");
+  s.choice("objective", &F::objective,
+           std::vector<std::pair<std::string, Objective>>{{"walk", Objective::kWalk},
+                                                          {"jump", Objective::kJump}},
+           "what the stage after the stand stage rewards: the walk (the paper's), or a jump "
+           "(the height the robot's lowest point reaches, landed with the head high)");
   s.integer("stand_generations", &F::stand_generations, 0, std::numeric_limits<int>::max(),
             "generations 0 .. this-1 use the stand fitness (the paper's 60)");
   s.real("head_height_fraction", &F::head_height_fraction, {0.0, 1.0, true, false},
@@ -259,6 +264,20 @@ Schema<FitnessConfig> make_fitness_schema() {
   s.real("slip_cost", &F::slip_cost, Range::at_least(0.0),
          "walk stage: subtracted per metre the feet slid while loaded (evaluate's foot_slip_m, "
          "physics/probes.h)");
+  s.real("landing_seconds", &F::landing_seconds, Range::between(0.0, 1e6),
+         "jump stage: s after the apex the head must stay high, fall_penalty per control step "
+         "it is low (the part the episode does not show counts as low)");
+  const auto only_for = [](Objective owner, const char* name) {
+    return [owner, name](const FitnessConfig& f) -> std::string {
+      return f.objective == owner ? ""
+                                  : std::string("applies only with objective = \"") + name + "\"";
+    };
+  };
+  s.only_if({"landing_seconds"}, only_for(Objective::kJump, "jump"));
+  s.only_if({"foot_switch_bonus", "foot_switch_hysteresis", "foot_switch_min_advance", "progress",
+             "planted_speed", "airborne_penalty", "step_length_bonus", "energy_cost", "end_on_fall",
+             "slip_cost"},
+            only_for(Objective::kWalk, "walk"));
   return s;
 }
 

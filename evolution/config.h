@@ -71,10 +71,15 @@ struct AlgorithmConfig {
 // a foot stands (evolution/fitness.h).
 enum class Progress { kMinX, kPlanted };
 
+// What the stage after the stand stage rewards: the walk (the paper's) or a jump
+// (evolution/fitness.h).
+enum class Objective { kWalk, kJump };
+
 // The staged fitness (evolution/fitness.h says exactly what each number does). The terms
 // after foot_switch_min_advance reward walking rather than hopping or skating; they are off
 // (0, "min_x") by default, so that the defaults are the paper's.
 struct FitnessConfig {
+  Objective objective = Objective::kWalk;
   int stand_generations = 60;            // generations 0..59 use the stand fitness (the paper's 60)
   double head_height_fraction = 0.9;     // "above 90% of its initial height"
   double fall_penalty = 1.0;             // per control step with the head low (gaitlab's choice)
@@ -94,6 +99,9 @@ struct FitnessConfig {
   // Walk stage: subtracted per metre the feet slid while loaded (the foot slip evaluate reports,
   // physics/probes.h); 0 = off.
   double slip_cost = 0.0;
+  // Jump: s after the apex for which the head must stay high (the part the episode does not
+  // show counts as head low).
+  double landing_seconds = 3.0;
 };
 
 // How a genome's several episodes make one fitness.

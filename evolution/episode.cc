@@ -44,7 +44,8 @@ EpisodeRunner::EpisodeRunner(const RobotDescription& robot, std::unique_ptr<Phys
   if (anchoring) settings_.anchoring.enabled = *anchoring;
   // What cannot work for any genome is a setup error, reported now: a fitness without the
   // roles it needs, a world that cannot be built, a stride outside the hips' limits.
-  FitnessTracker(robot_, config_.fitness, Stage::kWalk, settings_.control_dt, 0);
+  FitnessTracker(robot_, config_.fitness, objective_stage(config_.fitness), settings_.control_dt,
+                 0);
   EpisodeSettings probe = config.episode;
   probe.seconds = 0.0;
   EpisodeOutcome built;

@@ -1,16 +1,29 @@
 #include "evolution/fitness.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace gaitlab {
 
 std::string_view stage_name(Stage stage) {
-  return stage == Stage::kStand ? "stand" : "walk";
+  switch (stage) {
+    case Stage::kStand:
+      return "stand";
+    case Stage::kWalk:
+      return "walk";
+    case Stage::kJump:
+      return "jump";
+  }
+  return "?";
+}
+
+Stage objective_stage(const FitnessConfig& config) {
+  return config.objective == Objective::kJump ? Stage::kJump : Stage::kWalk;
 }
 
 Stage stage_for_generation(const FitnessConfig& config, int generation) {
-  return generation < config.stand_generations ? Stage::kStand : Stage::kWalk;
+  return generation < config.stand_generations ? Stage::kStand : objective_stage(config);
 }
 
 StepTermsConfig step_terms_config(const FitnessConfig& config) {
@@ -19,6 +32,7 @@ StepTermsConfig step_terms_config(const FitnessConfig& config) {
   t.foot_hysteresis = config.foot_switch_hysteresis;
   t.step_min_advance = config.foot_switch_min_advance;
   t.planted_speed = config.planted_speed;
+  t.clearance = config.objective == Objective::kJump;
   return t;
 }
 
@@ -42,6 +56,18 @@ void FitnessTracker::begin(const State&, const StepTerms& terms) {
   steps_ = upright_steps_ = low_steps_ = switches_ = changes_ = airborne_steps_ = 0;
   planted_progress_ = step_length_ = energy_ = 0.0;
   dropped_ = false;
+  apex_ = std::max(0.0, terms.clearance);
+  steps_since_apex_ = low_since_apex_ = 0;
+}
+
+void FitnessTracker::observe_jump(const StepTerms& t) {
+  if (t.clearance > apex_) {
+    apex_ = t.clearance;
+    steps_since_apex_ = low_since_apex_ = 0;
+    return;
+  }
+  ++steps_since_apex_;
+  if (t.head_low) ++low_since_apex_;
 }
 
 bool FitnessTracker::observe(const EpisodeStep& step) {
@@ -54,6 +80,10 @@ bool FitnessTracker::observe(const EpisodeStep& step) {
       return false;
     }
     ++upright_steps_;
+    return true;
+  }
+  if (stage_ == Stage::kJump) {
+    observe_jump(t);
     return true;
   }
   if (t.head_low && config_.end_on_fall) {
@@ -73,6 +103,11 @@ bool FitnessTracker::observe(const EpisodeStep& step) {
 
 double FitnessTracker::fitness() const {
   if (stage_ == Stage::kStand) return upright_steps_ * control_dt_;
+  if (stage_ == Stage::kJump) {
+    const int landing = static_cast<int>(std::lround(config_.landing_seconds / control_dt_));
+    const int unseen = std::max(0, landing - steps_since_apex_);
+    return apex_ - config_.fall_penalty * (low_since_apex_ + unseen);
+  }
   const double progress =
       config_.progress == Progress::kPlanted ? planted_progress_ : last_min_x_ - start_min_x_;
   double f = progress - config_.fall_penalty * low_steps_ + config_.foot_switch_bonus * switches_;

@@ -41,6 +41,16 @@
 // foot slip evaluate reports, measured by physics/probes.h over the episode as far as it ran);
 // EpisodeRunner adds it, since it needs the world's ground (evolution/episode.cc).
 //
+// Jump stage ([fitness] objective = "jump", in place of the walk stage):
+//   fitness = apex - fall_penalty * (control steps with the head low after the apex
+//                                    + control steps of landing_seconds after it the episode
+//                                      does not show)
+// where apex is the highest the robot's lowest point rises above the ground (m, at least 0:
+// control/step_terms.h's clearance, its largest value over the episode). A jump that lands on
+// its feet and stands scores its height; one that falls after it, or comes at the episode's
+// end where its landing cannot be seen, pays as a fall does. The crouch before the take-off
+// may lower the head freely. end_on_fall and slip_cost are the walk's.
+//
 // A physics blow-up (SimulationError: a non-finite State) ends the episode with -infinity, the
 // worst fitness, not the fitness so far: a genome that wins by breaking the engine (bodies
 // flung forward) must not be rewarded. The evaluator counts these as failures.
@@ -56,12 +66,14 @@
 
 namespace gaitlab {
 
-enum class Stage { kStand, kWalk };
+enum class Stage { kStand, kWalk, kJump };
 
-// "stand" / "walk".
+// "stand" / "walk" / "jump".
 std::string_view stage_name(Stage stage);
-// kStand for generation < stand_generations, else kWalk.
+// kStand for generation < stand_generations, else the objective's stage.
 Stage stage_for_generation(const FitnessConfig& config, int generation);
+// The stage after the stand stage: kWalk or kJump.
+Stage objective_stage(const FitnessConfig& config);
 
 // The step terms the fitness counts with, from its config.
 StepTermsConfig step_terms_config(const FitnessConfig& config);
@@ -90,8 +102,11 @@ class FitnessTracker final : public EpisodeObserver {
   double planted_progress() const { return planted_progress_; }  // m
   double step_length() const { return step_length_; }            // m, all steps together
   double energy() const { return energy_; }                      // J
+  double apex() const { return apex_; }  // m, jump: the highest the lowest point rose
 
  private:
+  void observe_jump(const StepTerms& t);
+
   FitnessConfig config_;
   Stage stage_;
   double control_dt_;
@@ -108,6 +123,9 @@ class FitnessTracker final : public EpisodeObserver {
   double planted_progress_ = 0.0;
   double step_length_ = 0.0;
   double energy_ = 0.0;
+  double apex_ = 0.0;
+  int steps_since_apex_ = 0;
+  int low_since_apex_ = 0;
 };
 
 }  // namespace gaitlab

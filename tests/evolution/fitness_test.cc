@@ -70,6 +70,77 @@ TEST(Stage, SwitchesAtGenerationSixty) {
   EXPECT_EQ(stage_name(Stage::kWalk), "walk");
 }
 
+TEST(Stage, TheJumpObjectiveTakesTheWalksPlace) {
+  FitnessConfig c;
+  c.objective = Objective::kJump;
+  EXPECT_EQ(stage_for_generation(c, 59), Stage::kStand);
+  EXPECT_EQ(stage_for_generation(c, 60), Stage::kJump);
+  EXPECT_EQ(objective_stage(c), Stage::kJump);
+  EXPECT_EQ(stage_name(Stage::kJump), "jump");
+}
+
+// The three bodies as boxes: the head 0.2 m square, the feet 0.2 x 0.1 m; `lift` raises the
+// whole robot, feet standing on the ground at lift 0.
+RobotDescription three_boxes() {
+  RobotDescription r = three_bodies();
+  r.bodies[0].shape.half_extents = {0.1, 0.1};
+  r.bodies[1].shape.half_extents = r.bodies[2].shape.half_extents = {0.1, 0.05};
+  return r;
+}
+State lifted(double lift, double head_y = 1.5) {
+  State s = pose(head_y + lift, 0.0, 0.0);
+  s.bodies[1].y = s.bodies[2].y = 0.05 + lift;
+  return s;
+}
+
+// Jumps of the scripted robot: up to `apex` in 10 steps and down again, then `after` steps
+// standing with the head at head_y (1.5: high; 1.0: below 90% of it).
+double jump_fitness(const FitnessConfig& c, double apex, int after, double head_y = 1.5) {
+  const RobotDescription robot = three_boxes();
+  Feed t(robot, c, Stage::kJump);
+  t.begin(lifted(0.0));
+  for (int k = 1; k <= 10; ++k) t.observe(lifted(apex * k / 10.0));
+  for (int k = 9; k >= 0; --k) t.observe(lifted(apex * k / 10.0));
+  for (int k = 0; k < after; ++k) EXPECT_TRUE(t.observe(lifted(0.0, head_y)));
+  EXPECT_NEAR(t.tracker().apex(), apex, 1e-12);
+  return t.fitness();
+}
+
+TEST(JumpFitness, TheApexOfTheLowestPointWhenItLandsAndStands) {
+  FitnessConfig c;
+  c.objective = Objective::kJump;
+  c.landing_seconds = 1.0;  // 60 control steps after the apex
+  // 10 steps down from the apex and 50 standing: the whole landing seen, the head high.
+  EXPECT_NEAR(jump_fitness(c, 0.3, 50), 0.3, 1e-12);
+  EXPECT_NEAR(jump_fitness(c, 0.3, 500), 0.3, 1e-12);
+  // Standing still: nothing.
+  EXPECT_NEAR(jump_fitness(c, 0.0, 100), 0.0, 1e-12);
+}
+
+TEST(JumpFitness, AFallAfterTheApexOrALandingNotSeenPaysAsAFall) {
+  FitnessConfig c;
+  c.objective = Objective::kJump;
+  c.landing_seconds = 1.0;
+  c.fall_penalty = 0.01;
+  // Landed with the head low for the last 50 steps.
+  EXPECT_NEAR(jump_fitness(c, 0.3, 50, 1.0), 0.3 - 0.01 * 50, 1e-12);
+  // The episode ends 10 + 20 steps after the apex: the other 30 of the landing are unseen.
+  EXPECT_NEAR(jump_fitness(c, 0.3, 20), 0.3 - 0.01 * 30, 1e-12);
+}
+
+TEST(JumpFitness, TheCrouchBeforeTheTakeOffIsFree) {
+  const RobotDescription robot = three_boxes();
+  FitnessConfig c;
+  c.objective = Objective::kJump;
+  c.landing_seconds = 0.5;
+  Feed t(robot, c, Stage::kJump);
+  t.begin(lifted(0.0));
+  for (int k = 0; k < 20; ++k) t.observe(lifted(0.0, 1.0));  // crouched: the head low
+  t.observe(lifted(0.25));
+  for (int k = 0; k < 30; ++k) t.observe(lifted(0.0));
+  EXPECT_NEAR(t.fitness(), 0.25, 1e-12);
+}
+
 TEST(StandFitness, TimeUntilTheHeadFirstDropsBelowNinetyPercent) {
   const RobotDescription robot = three_bodies();
   Feed t(robot, FitnessConfig{}, Stage::kStand);

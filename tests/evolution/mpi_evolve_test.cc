@@ -134,9 +134,8 @@ class MpiEvolve : public ::testing::Test {
   std::vector<std::string> run_args(const fs::path& out, std::vector<std::string> extra,
                                     const fs::path& config = {}) const {
     const fs::path& c = config.empty() ? config_ : config;
-    std::vector<std::string> a = {"--robot", kHumanoid,    "--backend",
-                                  "box2d",   "--config",   c.string(),
-                                  "--out",   out.string(), "--no-report"};
+    std::vector<std::string> a = {"--robot",  kHumanoid, "--backend",  "box2d",      "--config",
+                                  c.string(), "--out",   out.string(), "--no-report"};
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }
@@ -312,8 +311,8 @@ TEST_F(MpiEvolve, CtrlCOnMpirunDropsTheGenerationAndTheFolderResumes) {
   const ProgramResult r = p->finish();
   EXPECT_EQ(r.exit_code, 1) << r.err;
   const int done = rows(out / "log.csv");
-  const std::string between =
-      "\nevolve: stopped after generation " + std::to_string(done - 1) + "; continue with --resume\n";
+  const std::string between = "\nevolve: stopped after generation " + std::to_string(done - 1) +
+                              "; continue with --resume\n";
   EXPECT_TRUE(r.out.find(interrupted_line("interrupted by SIGTERM", done, out)) !=
                   std::string::npos ||
               r.out.find(between) != std::string::npos)

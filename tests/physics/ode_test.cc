@@ -621,8 +621,9 @@ TEST(OdeMessages, ErrorsThrowInsteadOfEndingTheProcess) {
 // from the destructor before the fix). Now: the step's error, the world put aside, and the
 // backend resets, fails again the same way and goes away.
 TEST(OdeMessages, AnAssertionHalfWayThroughAStepEndsTheEpisodeAndTheWorldGoesAway) {
-  const RobotDescription robot = load_robot(std::filesystem::path(GAITLAB_SOURCE_DIR) /
-                                            "tests/fuzz/corpus/robot/crash_ode_assertion_mid_step.toml");
+  const RobotDescription robot =
+      load_robot(std::filesystem::path(GAITLAB_SOURCE_DIR) /
+                 "tests/fuzz/corpus/robot/crash_ode_assertion_mid_step.toml");
   const std::string error =
       "backend ode: ODE internal error 1: assertion \"!bSafeNormalize4Fault\" failed in "
       "dxNormalize4() [odemath.h:53]";
