@@ -121,6 +121,10 @@
 extern "C" const char* __lsan_default_suppressions() {
   return "leak:dxtemplateThreadingImplementation\n";
 }
+// Without the table of suppressions used at exit, which would follow a program's one error line.
+extern "C" const char* __lsan_default_options() {
+  return "print_suppressions=0";
+}
 #endif
 
 namespace gaitlab {
