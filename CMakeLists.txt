@@ -74,6 +74,7 @@ add_subdirectory(robots)
 add_subdirectory(physics)
 add_subdirectory(control)
 add_subdirectory(evolution)
+add_subdirectory(learning)
 
 add_subdirectory(apps)
 add_subdirectory(benchmarks)

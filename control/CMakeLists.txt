@@ -1,5 +1,6 @@
 # Control: features, the neural network, actuation, controllers and controller files.
 add_library(gaitlab_control
+  action_ascent.cc
   actuation.cc
   controller.cc
   controller_file.cc
@@ -7,6 +8,8 @@ add_library(gaitlab_control
   features.cc
   mirror.cc
   network.cc
+  q_network.cc
+  q_policy.cc
   start_pose.cc
   step_terms.cc
 )

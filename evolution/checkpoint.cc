@@ -1,7 +1,7 @@
 #include "evolution/checkpoint.h"
 
 #include "util/atomic_file.h"
-#include "util/hash.h"
+#include "util/framed_bytes.h"
 #include "util/read_file.h"
 
 namespace gaitlab {
@@ -25,40 +25,13 @@ std::string encode_checkpoint(const Checkpoint& c) {
   payload.str(c.optimizer);
   payload.str(c.optimizer_state);
 
-  ByteWriter out;
-  out.raw(kMagic);
-  out.u32(kVersion);
-  out.u64(payload.bytes().size());
-  out.raw(payload.bytes());
-  out.u64(fnv1a64(payload.bytes()));
-  return out.take();
+  return frame_bytes(kMagic, kVersion, payload.bytes());
 }
 
 Checkpoint decode_checkpoint(std::string_view bytes, std::string_view source) {
   const std::string at = std::string(source) + ": ";
   try {
-    ByteReader in(bytes);
-    if (bytes.size() < kMagic.size() || in.raw(kMagic.size()) != kMagic) {
-      throw CheckpointError("not a gaitlab checkpoint (bad magic)");
-    }
-    const std::uint32_t version = in.u32();
-    if (version != kVersion) {
-      throw CheckpointError("checkpoint format version " + std::to_string(version) +
-                            " is not supported (this build reads version " +
-                            std::to_string(kVersion) + ")");
-    }
-    const std::uint64_t length = in.u64();
-    if (length > in.remaining() || in.remaining() - length != 8) {
-      throw CheckpointError("truncated or padded: the header says " + std::to_string(length) +
-                            " payload bytes, the file holds " + std::to_string(in.remaining()) +
-                            " bytes after the header (expected payload + 8 checksum bytes)");
-    }
-    const std::string_view payload_bytes = in.raw(length);
-    const std::uint64_t checksum = in.u64();
-    if (checksum != fnv1a64(payload_bytes)) {
-      throw CheckpointError("checksum mismatch: the checkpoint is corrupt");
-    }
-    ByteReader p(payload_bytes);
+    ByteReader p(unframe_bytes(bytes, kMagic, kVersion));
     Checkpoint c;
     c.config_hash = p.u64();
     c.robot_name = p.str();

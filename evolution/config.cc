@@ -2,8 +2,10 @@
 
 #include <cmath>
 
+#include "control/episode_schema.h"
 #include "control/features.h"
 #include "control/network.h"
+#include "physics/physics_table.h"
 #include "physics/registry.h"
 #include "physics/world.h"
 #include "util/random.h"
@@ -265,24 +267,7 @@ Schema<FitnessConfig> make_fitness_schema() {
 Schema<EpisodeConfig> make_episode_schema() {
   using E = EpisodeConfig;
   Schema<E> s("episode");
-  s.real(
-      "seconds", [](E& e) -> double& { return e.seconds; }, {0.0, 1e6, true, false},
-      "simulated seconds per episode");
-  s.real(
-      "state_noise", [](E& e) -> double& { return e.state_noise; }, Range::at_least(0.0),
-      "std dev of the noise on every body state the controller sees");
-  s.real(
-      "feature_noise", [](E& e) -> double& { return e.feature_noise; }, Range::at_least(0.0),
-      "std dev of the noise on each feature");
-  s.real(
-      "torque_noise", [](E& e) -> double& { return e.torque_noise; }, Range::at_least(0.0),
-      "N m, std dev of a disturbance torque per joint and control step");
-  s.real(
-      "pose_noise", [](E& e) -> double& { return e.pose_noise; }, Range::between(0.0, 1.0),
-      "rad, std dev of the whole robot's initial tilt");
-  s.real(
-      "stride", [](E& e) -> double& { return e.stride; }, Range::between(-1.0, 1.0),
-      "rad, start with the hips at +-stride/2 (0: the description's pose)");
+  add_episode_settings_keys(s, [](E& e) -> EpisodeSettings& { return e; });
   s.integer("episodes", &E::episodes, 1, 1000, "episodes per genome and generation");
   s.choice("aggregate", &E::aggregate,
            std::vector<std::pair<std::string, Aggregate>>{{"mean", Aggregate::kMean},
@@ -416,51 +401,8 @@ void read_table(const TomlTable& root, const Schema<T>& schema, T& out) {
   schema.apply(out, settings_of(*t, root.source()), schema.name());
 }
 
-// [physics] and its [physics.ENGINE] tables, checked against a default world.
-std::vector<Setting> read_physics(const TomlTable& root) {
-  const toml::table* t = root.table("physics");
-  if (t == nullptr) return {};
-  std::vector<Setting> out = settings_of(*t, root.source());
-  std::vector<std::string> keys = world_schema().keys();
-  keys.insert(keys.end(), backend_names().begin(), backend_names().end());
-  TomlTable(*t, root.source(), "physics").check_keys(keys);  // at the key's own position
-  for (auto&& [key, node] : *t) {
-    const toml::table* engine = node.as_table();
-    if (engine == nullptr) continue;
-    TomlTable(*engine, root.source(), "physics." + std::string(key.str()))
-        .check_keys(engine_option_schema(key.str())->keys());
-    const std::vector<Setting> more =
-        settings_of(*engine, root.source(), std::string(key.str()) + ".");
-    out.insert(out.end(), more.begin(), more.end());
-  }
-  WorldSettings check;
-  apply_world_settings(check, out, "physics");
-  return out;
-}
-
 RunKeys run_keys(const EvolutionConfig& c) {
   return {c.seed, c.generations, c.threads};
-}
-
-// The world of config.physics alone (on WorldSettings' defaults).
-WorldSettings physics_world(const EvolutionConfig& config) {
-  WorldSettings w;
-  apply_world_settings(w, config.physics, "physics");
-  return w;
-}
-
-std::string engine_options_toml(const WorldSettings& w) {
-  std::string out;
-  std::string engine;
-  for (const Setting& s : w.engine.all()) {
-    const std::size_t dot = s.key.find('.');
-    if (s.key.substr(0, dot) != engine) {
-      engine = s.key.substr(0, dot);
-      out += "\n[physics." + engine + "]\n";
-    }
-    out += s.key.substr(dot + 1) + " = " + to_toml_text(s.value) + "\n";
-  }
-  return out;
 }
 
 }  // namespace
@@ -498,7 +440,7 @@ EvolutionConfig parse_config(std::string_view text, std::string_view source) {
     read_table(root, episode_schema(), c.episode);
     read_table(root, network_schema(), c.network);
     read_table(root, terrain_schema(), c.terrain);
-    c.physics = read_physics(root);
+    c.physics = read_physics_table(root);
     return c;
   } catch (const TomlError& e) {
     throw ConfigError(e.what());
@@ -518,20 +460,19 @@ EvolutionConfig load_config(const std::filesystem::path& path) {
 }
 
 WorldSettings world_settings(const EvolutionConfig& config, const RobotDescription& robot) {
-  WorldSettings w = world_for(robot);
   try {
-    apply_world_settings(w, config.physics, "physics");
+    return physics_world(robot, config.physics);
   } catch (const SettingError& e) {
     throw ConfigError(e.what());
   }
-  return w;
 }
 
 void resolve_physics(EvolutionConfig& config, const RobotDescription& robot) {
-  const WorldSettings w = world_settings(config, robot);
-  std::vector<Setting> all = world_schema().settings(w);
-  all.insert(all.end(), w.engine.all().begin(), w.engine.all().end());
-  config.physics = std::move(all);
+  try {
+    config.physics = resolved_physics(robot, config.physics);
+  } catch (const SettingError& e) {
+    throw ConfigError(e.what());
+  }
 }
 
 double terrain_amplitude(const TerrainConfig& t, int generation) {
@@ -590,14 +531,10 @@ std::string to_toml(const EvolutionConfig& c, bool without_run_keys) {
   s += "\n[fitness]\n" + fitness_schema().to_toml(c.fitness);
   s += "\n[episode]\n" + episode_schema().to_toml(c.episode);
   s += "\n[network]\n" + network_schema().to_toml(c.network);
-  const WorldSettings w = physics_world(c);
   // Only what the config sets: a resolved config sets every key (resolve_physics).
-  s += "\n[physics]\n";
-  for (const Setting& p : c.physics) {
-    if (p.key.find('.') == std::string::npos) s += p.key + " = " + to_toml_text(p.value) + "\n";
-  }
+  s += "\n[physics]\n" + physics_keys_toml(c.physics);
   s += "\n[terrain]\n" + terrain_schema().to_toml(c.terrain);
-  s += engine_options_toml(w);
+  s += physics_engine_tables_toml(c.physics);
   return s;
 }
 
@@ -618,12 +555,7 @@ std::uint64_t config_hash(const EvolutionConfig& c) {
   table("network");
   network_schema().hash(h, c.network);
   table("physics");
-  const WorldSettings w = physics_world(c);
-  world_schema().hash(h, w);
-  for (const Setting& s : w.engine.all()) {
-    h.str(s.key);
-    h.str(to_toml_text(s.value));
-  }
+  hash_physics(h, c.physics);
   table("terrain");
   terrain_schema().hash(h, c.terrain);
   return h.value();

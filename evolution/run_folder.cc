@@ -9,6 +9,7 @@
 
 #include "evolution/run.h"
 #include "util/atomic_file.h"
+#include "util/csv_log.h"
 #include "util/format.h"
 #include "util/read_file.h"
 
@@ -26,48 +27,20 @@ std::string num(double v) {
   return format_double(v);
 }
 
-// The file with `text` added at its end, replaced atomically, so that a kill or a full disk
-// leaves the old file or the new one, never half a row. Rewriting a log of a few hundred rows
-// costs microseconds against a generation's seconds.
 void append_text(const fs::path& path, const std::string& text) {
   try {
-    write_file_atomically(path, read_file(path) + text);
+    append_to_file(path, text);
   } catch (const Error& e) {
     throw EvolveError(e.what());
   }
 }
 
-// Keeps the header and the complete rows of generations < next (a CSV whose first column is
-// the generation); errors if rows are missing.
 void cut_csv(const fs::path& path, const char* header, int next) {
-  const std::string text = read_file(path);
-  if (text.rfind(header, 0) != 0) {
-    throw EvolveError(path.string() + ": not the header this run writes; cannot resume");
+  try {
+    cut_csv_rows(path, header, next, "generation", "generations");
+  } catch (const Error& e) {
+    throw EvolveError(e.what());
   }
-  std::string kept = header;
-  std::size_t pos = std::string(header).size();
-  int expected = 0;  // rows cover generations 0, 1, ... in order
-  while (pos < text.size()) {
-    const std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) break;  // a half-written last line
-    const std::string line = text.substr(pos, end + 1 - pos);
-    pos = end + 1;
-    int g = -1;
-    std::from_chars(line.data(), line.data() + line.size(), g);
-    if (g >= next) break;
-    if (g != expected) {
-      throw EvolveError(path.string() + ": expected the row of generation " +
-                        std::to_string(expected) + "; cannot resume");
-    }
-    ++expected;
-    kept += line;
-  }
-  if (expected != next) {
-    throw EvolveError(path.string() + ": holds " + std::to_string(expected) +
-                      " generations, the checkpoint expects " + std::to_string(next) +
-                      "; cannot resume");
-  }
-  write_file_atomically(path, kept);
 }
 
 }  // namespace
@@ -119,13 +92,9 @@ void RunFolder::set_up(int first, bool resuming, std::string_view config_toml,
   if (robot_text) write_file_atomically(robot_copy(), *robot_text);
 }
 
-// Temporaries of a killed session's atomic writes ("NAME.tmp.PID") are never complete.
+// Temporaries of a killed session's atomic writes are never complete.
 void RunFolder::remove_temporaries() const {
-  for (const auto& entry : fs::directory_iterator(dir_)) {
-    if (entry.path().filename().string().find(".tmp.") != std::string::npos) {
-      fs::remove(entry.path());
-    }
-  }
+  remove_atomic_temporaries(dir_);
 }
 
 void RunFolder::append(const GenerationRecord& r) const {

@@ -20,5 +20,5 @@ add_subdirectory(ode)
 add_subdirectory(bullet)
 add_subdirectory(mujoco)
 
-add_library(gaitlab_physics registry.cc world.cc)
+add_library(gaitlab_physics physics_table.cc registry.cc world.cc)
 target_link_libraries(gaitlab_physics PUBLIC gaitlab_physics_core PRIVATE gaitlab_box2d gaitlab_ode gaitlab_bullet gaitlab_mujoco)

@@ -1,5 +1,5 @@
 # Small utilities every layer may use (below robots/ in the dependency order): errors, atomic
 # writes, bounded reads, interrupts, number formatting, hashing, TOML reading, settings and their schemas.
-add_library(gaitlab_util atomic_file.cc bytes.cc format.cc interrupt.cc random.cc read_file.cc schema.cc
+add_library(gaitlab_util atomic_file.cc bytes.cc csv_log.cc format.cc framed_bytes.cc interrupt.cc random.cc read_file.cc schema.cc
                         thread_pool.cc toml_table.cc value.cc)
 target_link_libraries(gaitlab_util PUBLIC tomlplusplus::tomlplusplus Threads::Threads)

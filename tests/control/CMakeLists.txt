@@ -5,6 +5,7 @@ add_executable(control_test
   features_test.cc
   humanoid_test.cc
   network_test.cc
+  q_network_test.cc
 )
 target_link_libraries(control_test PRIVATE gaitlab_control gaitlab_robots gaitlab_allocation_counter
                       GTest::gtest_main)

@@ -1,0 +1,63 @@
+// The greedy policy of a learned Q-network (learning/q_learner.h learns one): each control step,
+// the action that maximises Q(features, action), found by control/action_ascent.h, drives the
+// springs. A controller file of kind "qnet" (control/controller_file.h) holds one.
+//
+// What an action drives (ActionSpec): one value per joint, a in [0, 1], is the spring's rest
+// angle through control/actuation.h's map (0 the lower limit, 0.5 the start pose's angle, 1 the
+// upper limit), at a fixed stiffness, the fraction `stiffness` of the joint's max_stiffness
+// (0.5 by default: the stiffness at which the humanoid holds its start pose, actuation.h). So
+// the humanoid's Q-network has the seed paper's 26 + 13 = 39 inputs.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <span>
+#include <vector>
+
+#include "control/action_ascent.h"
+#include "control/episode.h"
+#include "control/features.h"
+#include "control/q_network.h"
+#include "robots/description.h"
+
+namespace gaitlab {
+
+struct ActionSpec {
+  double stiffness = 0.5;  // fraction of each joint's max_stiffness
+  friend bool operator==(const ActionSpec&, const ActionSpec&) = default;
+};
+
+// Springs from actions (one per joint): joint j gets stiffness * max_stiffness and the rest
+// angle of action[j]. `outputs` is scratch of 2 * joints values. No allocation.
+void actions_to_springs(std::span<const double> action, const ActionSpec& spec,
+                        std::span<const JointDesc> joints, std::span<double> outputs,
+                        std::span<SpringCommand> springs);
+
+// The greedy policy. The ascent's random restarts draw from a generator seeded with `seed` at
+// each episode's reset (set_ground), so every episode of the same policy acts alike. No
+// allocation in act().
+class QPolicy final : public Policy {
+ public:
+  // `network` must have the robot's feature count + joint count inputs (else ControllerError).
+  QPolicy(const RobotDescription& robot, FeatureSet features, QNetwork network,
+          const ActionSpec& action, const AscentParams& ascent, std::uint64_t seed);
+
+  int feature_count() const override { return features_.size(); }
+  void set_ground(const WorldSettings& settings) override;
+  void act(const State& seen, std::span<SpringCommand> springs,
+           std::span<const double> feature_noise) override;
+
+  const QNetwork& network() const { return network_; }
+
+ private:
+  FeatureExtractor features_;
+  QNetwork network_;
+  ActionSpec action_;
+  ActionAscent ascent_;
+  std::uint64_t seed_;
+  std::mt19937_64 rng_;
+  std::vector<JointDesc> joints_;
+  std::vector<double> state_, actions_, outputs_;
+};
+
+}  // namespace gaitlab

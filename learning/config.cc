@@ -1,0 +1,315 @@
+#include "learning/config.h"
+
+#include <limits>
+
+#include "control/episode_schema.h"
+#include "learning/error.h"
+#include "physics/physics_table.h"
+#include "util/schema.h"
+#include "util/thread_pool.h"
+#include "util/toml_table.h"
+
+namespace gaitlab {
+namespace {
+
+// The top level's own keys (the tables are read by their schemas).
+struct RunKeys {
+  std::uint64_t seed = 1;
+  int episodes = LearnConfig{}.episodes;
+  int batch = LearnConfig{}.batch;
+  int threads = 0;
+  Method method = Method::kQNet;
+};
+
+Schema<RunKeys> make_run_schema() {
+  Schema<RunKeys> s("");
+  s.integer("seed", &RunKeys::seed, 0, std::numeric_limits<std::int64_t>::max(),
+            "the run seed: every random draw derives from it (util/random.h)");
+  s.integer("episodes", &RunKeys::episodes, 0, kMaxEpisodes, "episodes to learn from, in all");
+  s.integer("batch", &RunKeys::batch, 1, 100'000,
+            "episodes per row of log.csv, per checkpoint and per policy file");
+  s.integer("threads", &RunKeys::threads, 0, kMaxThreads,
+            "worker threads, 0 = all cores; the result does not depend on it");
+  s.choice("method", &RunKeys::method,
+           std::vector<std::pair<std::string, Method>>{{"qnet", Method::kQNet}},
+           "the learner: qnet, the network Q-learner ([qnet])");
+  return s;
+}
+
+Schema<QNetConfig> make_qnet_schema() {
+  using Q = QNetConfig;
+  Schema<Q> s("qnet");
+  FieldSpec hidden = spec("hidden", FieldKind::kIntegerArray,
+                          "hidden layer sizes (the paper's controller: one of 74)");
+  hidden.min_integer = 1;
+  hidden.max_integer = 100000;
+  hidden.min_size = 1;
+  hidden.max_size = 16;
+  s.field(
+      hidden,
+      [](const Q& q) {
+        ValueList l;
+        for (int h : q.learner.hidden) l.push_back({static_cast<std::int64_t>(h)});
+        return Value{l};
+      },
+      [](Q& q, const Value& v) {
+        q.learner.hidden.clear();
+        for (const Value& h : std::get<ValueList>(v.v)) {
+          q.learner.hidden.push_back(static_cast<int>(std::get<std::int64_t>(h.v)));
+        }
+      });
+  s.choice(
+      "activation", [](Q& q) -> Activation& { return q.learner.activation; },
+      std::vector<std::pair<std::string, Activation>>{{"tanh", Activation::kTanh},
+                                                      {"sigmoid", Activation::kSigmoid}},
+      "the hidden neurons' activation (the output is linear)");
+  s.choice("features", &Q::features,
+           std::vector<std::pair<std::string, FeatureSet>>{
+               {"seed26", FeatureSet::kSeed26}, {"seed26_terrain", FeatureSet::kSeed26Terrain}},
+           "the state features, the network's first inputs (control/features.h)");
+  s.real(
+      "gamma", [](Q& q) -> double& { return q.learner.gamma; }, Range::between(0.0, 1.0),
+      "discount per control step (0.99: a horizon of about 100 steps, 1.7 s at 60 Hz)");
+  s.choice(
+      "optimizer", [](Q& q) -> StepRule& { return q.learner.step.rule; },
+      std::vector<std::pair<std::string, StepRule>>{{"adam", StepRule::kAdam},
+                                                    {"sgd", StepRule::kSgd}},
+      "the gradient step: adam, or sgd (plain backpropagation, the paper's)");
+  s.real(
+      "learning_rate", [](Q& q) -> double& { return q.learner.step.learning_rate; },
+      {0.0, 1.0, true, false}, "the step size");
+  s.real(
+      "td_clip", [](Q& q) -> double& { return q.learner.td_clip; }, Range::at_least(0.0),
+      "Huber threshold of the TD error (Mnih et al.'s clipping to 1); 0 = the squared error");
+  s.flag(
+      "replay", [](Q& q) -> bool& { return q.learner.replay; },
+      "experience replay (Mnih et al. 2015); false = the paper's online update on each step");
+  s.integer(
+      "replay_capacity", [](Q& q) -> int& { return q.learner.replay_capacity; }, 1, 10'000'000,
+      "transitions the replay keeps (the oldest replaced)");
+  s.integer(
+      "replay_start", [](Q& q) -> int& { return q.learner.replay_start; }, 1, 10'000'000,
+      "transitions stored before the first update");
+  s.integer(
+      "batch_size", [](Q& q) -> int& { return q.learner.batch_size; }, 1, 100'000,
+      "transitions per update, drawn uniformly from the replay");
+  s.integer(
+      "train_every", [](Q& q) -> int& { return q.learner.train_every; }, 1, 100'000,
+      "control steps per update");
+  s.flag(
+      "target_network", [](Q& q) -> bool& { return q.learner.target_network; },
+      "targets from a periodic copy of the network (Mnih et al. 2015); false = the network");
+  s.integer(
+      "target_period", [](Q& q) -> int& { return q.learner.target_period; }, 1, 100'000'000,
+      "updates between copies of the network into the target network");
+  s.integer(
+      "ascent_restarts", [](Q& q) -> int& { return q.learner.ascent.restarts; }, 1, 1000,
+      "starting points of the gradient ascent on the action (the first: every action 0.5)");
+  s.integer(
+      "ascent_steps", [](Q& q) -> int& { return q.learner.ascent.steps; }, 0, 10'000,
+      "gradient steps from each starting point");
+  s.real(
+      "ascent_rate", [](Q& q) -> double& { return q.learner.ascent.rate; },
+      Range::between(0.0, 1.0), "the first ascent step, in units of an action's range");
+  s.real(
+      "exploration_sigma", [](Q& q) -> double& { return q.learner.exploration_sigma; },
+      Range::between(0.0, 10.0),
+      "std dev of the Gaussian noise on each greedy action value while learning");
+  s.rule({"replay_start", "replay_capacity"}, [](const Q& q) -> std::string {
+    if (!q.learner.replay || q.learner.replay_start <= q.learner.replay_capacity) return "";
+    return "replay_start " + std::to_string(q.learner.replay_start) + " is more than " +
+           "replay_capacity " + std::to_string(q.learner.replay_capacity);
+  });
+  return s;
+}
+
+Schema<ActionSpec> make_action_schema() {
+  Schema<ActionSpec> s("action");
+  s.real("stiffness", &ActionSpec::stiffness, Range::between(0.0, 1.0),
+         "each joint's spring stiffness, a fraction of its max_stiffness; an action value in "
+         "[0, 1] drives the joint's rest angle (0 the lower limit, 0.5 the start pose's angle, "
+         "1 the upper limit; control/actuation.h)");
+  return s;
+}
+
+Schema<LearnConfig> make_reward_schema() {
+  using L = LearnConfig;
+  Schema<L> s("reward");
+  s.real(
+      "fall_penalty", [](L& l) -> double& { return l.reward.fall_penalty; }, Range::at_least(0.0),
+      "subtracted from the reward (the change of the least x of any body, m) at each step "
+      "with the head low");
+  s.flag(
+      "end_on_fall", [](L& l) -> bool& { return l.reward.end_on_fall; },
+      "a fall ends the episode as a terminal state");
+  s.real("head_height_fraction", &L::head_height_fraction, {0.0, 1.0, true, false},
+         "a fall: the head below this fraction of its start height (the evolver's 90%)");
+  return s;
+}
+
+Schema<EpisodeSettings> make_episode_schema() {
+  Schema<EpisodeSettings> s("episode");
+  add_episode_settings_keys(s, [](EpisodeSettings& e) -> EpisodeSettings& { return e; });
+  return s;
+}
+
+const Schema<RunKeys>& run_schema() {
+  static const Schema<RunKeys> s = make_run_schema();
+  return s;
+}
+const Schema<QNetConfig>& qnet_schema() {
+  static const Schema<QNetConfig> s = make_qnet_schema();
+  return s;
+}
+const Schema<ActionSpec>& action_schema() {
+  static const Schema<ActionSpec> s = make_action_schema();
+  return s;
+}
+const Schema<LearnConfig>& reward_schema() {
+  static const Schema<LearnConfig> s = make_reward_schema();
+  return s;
+}
+const Schema<EpisodeSettings>& episode_schema() {
+  static const Schema<EpisodeSettings> s = make_episode_schema();
+  return s;
+}
+
+// One table of the config through its schema (absent: all defaults).
+template <class T>
+void read_table(const TomlTable& root, const Schema<T>& schema, T& out) {
+  const toml::table* t = root.table(schema.name());
+  if (t == nullptr) return;
+  const TomlTable table(*t, root.source(), schema.name());
+  table.check_keys(schema.keys());
+  for (auto&& [key, node] : *t) {
+    if (node.is_table()) table.fail_at(node, key.str(), "expected a value, got a table");
+  }
+  schema.apply(out, settings_of(*t, root.source()), schema.name());
+}
+
+RunKeys run_keys(const LearnConfig& c) {
+  return {c.seed, c.episodes, c.batch, c.threads, c.method};
+}
+
+}  // namespace
+
+std::string_view to_string(Method method) {
+  switch (method) {
+    case Method::kQNet:
+      break;
+  }
+  return "qnet";
+}
+
+LearnConfig parse_learn_config(std::string_view text, std::string_view source) {
+  try {
+    const toml::table doc = parse_toml(text, source);
+    const TomlTable root(doc, source, "");
+    std::vector<std::string> keys = run_schema().keys();
+    for (const char* table : {"qnet", "action", "reward", "episode", "physics"}) {
+      keys.emplace_back(table);
+    }
+    root.check_keys(keys);
+    std::vector<Setting> top;
+    for (const Setting& s : settings_of(doc, source)) {
+      if (run_schema().find(s.key) != nullptr) top.push_back(s);
+    }
+    RunKeys run;
+    run_schema().apply(run, top, "");
+    LearnConfig c;
+    c.seed = run.seed;
+    c.episodes = run.episodes;
+    c.batch = run.batch;
+    c.threads = run.threads;
+    c.method = run.method;
+    read_table(root, qnet_schema(), c.qnet);
+    read_table(root, action_schema(), c.action);
+    read_table(root, reward_schema(), c);
+    read_table(root, episode_schema(), c.episode);
+    c.physics = read_physics_table(root);
+    return c;
+  } catch (const TomlError& e) {
+    throw LearnError(e.what());
+  } catch (const SettingError& e) {
+    throw LearnError(e.what());
+  }
+}
+
+LearnConfig load_learn_config(const std::filesystem::path& path) {
+  std::string text;
+  try {
+    text = read_text_file(path.string(), "a learn config (.toml)");
+  } catch (const TomlError& e) {
+    throw LearnError(e.what());
+  }
+  return parse_learn_config(text, path.string());
+}
+
+WorldSettings world_settings(const LearnConfig& config, const RobotDescription& robot) {
+  try {
+    return physics_world(robot, config.physics);
+  } catch (const SettingError& e) {
+    throw LearnError(e.what());
+  }
+}
+
+void resolve_physics(LearnConfig& config, const RobotDescription& robot) {
+  try {
+    config.physics = resolved_physics(robot, config.physics);
+  } catch (const SettingError& e) {
+    throw LearnError(e.what());
+  }
+}
+
+std::string to_toml(const LearnConfig& c, bool without_run_keys) {
+  RunKeys run = run_keys(c);
+  std::string s = "# gaitlab learn config (resolved: every value)\n";
+  s += "seed = " + std::to_string(c.seed) + "\n";
+  if (!without_run_keys) {
+    s += "episodes = " + std::to_string(c.episodes) + "\n";
+    s += "threads = " + std::to_string(c.threads) + "\n";
+  }
+  s += "batch = " + std::to_string(run.batch) + "\n";
+  s += "method = \"" + std::string(to_string(run.method)) + "\"\n";
+  s += "\n[qnet]\n" + qnet_schema().to_toml(c.qnet);
+  s += "\n[action]\n" + action_schema().to_toml(c.action);
+  s += "\n[reward]\n" + reward_schema().to_toml(c);
+  s += "\n[episode]\n" + episode_schema().to_toml(c.episode);
+  s += "\n[physics]\n" + physics_keys_toml(c.physics);
+  s += physics_engine_tables_toml(c.physics);
+  return s;
+}
+
+std::uint64_t config_hash(const LearnConfig& c) {
+  Fnv1a h;
+  h.str("gaitlab-learn-config/1");
+  RunKeys run = run_keys(c);
+  run.episodes = RunKeys{}.episodes;
+  run.threads = RunKeys{}.threads;
+  run_schema().hash(h, run);
+  h.str("qnet");
+  qnet_schema().hash(h, c.qnet);
+  h.str("action");
+  action_schema().hash(h, c.action);
+  h.str("reward");
+  reward_schema().hash(h, c);
+  h.str("episode");
+  episode_schema().hash(h, c.episode);
+  h.str("physics");
+  hash_physics(h, c.physics);
+  return h.value();
+}
+
+std::string describe_learn_config() {
+  std::string out = run_schema().describe();
+  out += "\n[qnet]\n" + qnet_schema().describe();
+  out += "\n[action]\n" + action_schema().describe();
+  out += "\n[reward]\n" + reward_schema().describe();
+  out += "\n[episode]\n" + episode_schema().describe();
+  out +=
+      "\n[physics]  (a robot file's [world] takes the same keys, and [physics.ENGINE] an "
+      "engine's options: see evolve --help-config)\n";
+  return out;
+}
+
+}  // namespace gaitlab

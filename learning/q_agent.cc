@@ -1,0 +1,68 @@
+#include "learning/q_agent.h"
+
+#include <string>
+
+#include "learning/error.h"
+
+namespace gaitlab {
+
+QAgent::QAgent(const RobotDescription& robot, FeatureSet features, QLearner& learner,
+               const ActionSpec& action, const RewardSpec& reward, double control_dt)
+    : features_(robot, features),
+      learner_(learner),
+      action_(action),
+      reward_(reward),
+      control_dt_(control_dt),
+      has_head_(robot.body_with_role(BodyRole::kHead) >= 0),
+      joints_(robot.joints),
+      state_(static_cast<std::size_t>(features_.size()), 0.0),
+      next_state_(static_cast<std::size_t>(features_.size()), 0.0),
+      actions_(robot.joints.size(), 0.0),
+      outputs_(2 * robot.joints.size(), 0.0) {
+  if (learner.state_size() != features_.size() ||
+      learner.action_size() != static_cast<int>(robot.joints.size())) {
+    throw LearnError("a Q-learner for " + std::to_string(learner.state_size()) + " features and " +
+                     std::to_string(learner.action_size()) + " actions on robot '" + robot.name +
+                     "', which has " + std::to_string(features_.size()) + " and " +
+                     std::to_string(robot.joints.size()));
+  }
+}
+
+void QAgent::act(const State& seen, std::span<SpringCommand> springs,
+                 std::span<const double> feature_noise) {
+  features_.compute(seen, state_);
+  for (std::size_t i = 0; i < feature_noise.size(); ++i) state_[i] += feature_noise[i];
+  learner_.act(state_, actions_, true, rng_);
+  actions_to_springs(actions_, action_, joints_, outputs_, springs);
+}
+
+void QAgent::begin(const State& /*initial*/, const StepTerms& terms) {
+  start_min_x_ = last_min_x_ = terms.min_x;
+  td_sum_ = 0.0;
+  result_ = {};
+}
+
+bool QAgent::observe(const EpisodeStep& step) {
+  const StepTerms& terms = step.terms;
+  const bool fell = has_head_ && terms.head_low;
+  double reward = terms.min_x - last_min_x_;
+  last_min_x_ = terms.min_x;
+  if (fell) reward -= reward_.fall_penalty;
+  // The next state without the episode's noise (the transition's state is as the policy saw it,
+  // noise and all; without noise the two agree with what the next act() computes).
+  features_.compute(step.state, next_state_);
+  const bool terminal = fell && reward_.end_on_fall;
+  if (learner_.learn({state_, actions_, reward, next_state_, terminal}, rng_)) {
+    ++result_.updates;
+    td_sum_ += learner_.last_td_error();
+  }
+  result_.reward += reward;
+  result_.distance = terms.min_x - start_min_x_;
+  result_.steps = step.index + 1;
+  if (!result_.fell && !fell) result_.upright_s = result_.steps * control_dt_;
+  result_.fell = result_.fell || fell;
+  result_.td_error = result_.updates > 0 ? td_sum_ / result_.updates : 0.0;
+  return !terminal;
+}
+
+}  // namespace gaitlab

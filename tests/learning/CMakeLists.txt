@@ -1,0 +1,7 @@
+add_executable(learning_test
+  q_learner_test.cc
+  replay_buffer_test.cc
+)
+target_link_libraries(learning_test PRIVATE gaitlab_learning gaitlab_allocation_counter
+                      GTest::gtest_main)
+gtest_discover_tests(learning_test)

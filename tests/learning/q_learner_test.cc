@@ -1,0 +1,195 @@
+#include "learning/q_learner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "tests/support/allocation_counter.h"
+#include "util/random.h"
+
+namespace gaitlab {
+namespace {
+
+// A point mass on a line, a tiny known problem with no physics engine. It starts at x0, the
+// action a in [0, 1] moves it by 0.25 (2a - 1), every step costs 0.1, and reaching the goal,
+// |x - 1| <= 0.125, ends the episode (terminal); an episode that has not got there ends after 30
+// steps (a return of -3). The learner sees x alone. From x0 the best policy (full speed towards
+// the goal) needs ceil((|x0 - 1| - 0.125) / 0.25) steps; from the test starts -1, -0.5, ..., 3
+// that is 8, 6, 4, 2, 2, 4, 6, 8 steps, a mean return of -0.5. Any policy that does not look at
+// x (an untrained network's often does not) goes one way from every start and misses half.
+struct PointMass {
+  static constexpr int kMaxSteps = 30;
+  static constexpr double kStepCost = 0.1;
+  static constexpr double kGoal = 1.0;
+  static constexpr double kGoalRadius = 0.125;
+};
+
+constexpr double kTestStarts[] = {-1.0, -0.5, 0.0, 0.5, 1.5, 2.0, 2.5, 3.0};
+
+// One episode of `learner` from x0; returns its return. Learns (and explores) when `learn`.
+double run_point_mass(QLearner& learner, double x0, bool learn, std::mt19937_64& rng) {
+  std::vector<double> state = {x0};
+  std::vector<double> next(1), action(1);
+  double total = 0.0;
+  for (int step = 0; step < PointMass::kMaxSteps; ++step) {
+    learner.act(state, action, learn, rng);
+    next[0] = state[0] + 0.25 * (2.0 * action[0] - 1.0);
+    const bool done = std::abs(next[0] - PointMass::kGoal) <= PointMass::kGoalRadius;
+    total -= PointMass::kStepCost;
+    if (learn) learner.learn({state, action, -PointMass::kStepCost, next, done}, rng);
+    state = next;
+    if (done) break;
+  }
+  return total;
+}
+
+// `episodes` episodes of learning from starts uniform in [-1, 3].
+void train_point_mass(QLearner& learner, std::uint64_t seed, int from, int to) {
+  for (int episode = from; episode < to; ++episode) {
+    std::mt19937_64 rng(derive_seed(seed, SeedStream::kEpisode, 0, episode));
+    run_point_mass(learner, -1.0 + 4.0 * uniform01(rng), true, rng);
+  }
+}
+
+// The greedy policy's returns from the test starts.
+std::vector<double> greedy_returns(QLearner& learner) {
+  std::vector<double> out;
+  for (double x0 : kTestStarts) {
+    std::mt19937_64 rng(1);
+    out.push_back(run_point_mass(learner, x0, false, rng));
+  }
+  return out;
+}
+
+double mean(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  return sum / static_cast<double>(v.size());
+}
+
+// Solved: the goal reached from every test start, and a mean return of at least -0.6 (at most
+// one step more than the best on average).
+void expect_solved(QLearner& learner, const std::string& what) {
+  const std::vector<double> returns = greedy_returns(learner);
+  for (std::size_t i = 0; i < returns.size(); ++i) {
+    EXPECT_GT(returns[i], -3.0 + 1e-9) << what << ": start " << kTestStarts[i];
+  }
+  EXPECT_GE(mean(returns), -0.6 - 1e-9) << what;
+}
+
+QLearnerParams point_mass_params() {
+  QLearnerParams p;
+  p.hidden = {16};
+  p.gamma = 0.95;
+  p.step.learning_rate = 3e-3;
+  p.replay_capacity = 5000;
+  p.replay_start = 64;
+  p.batch_size = 16;
+  p.target_period = 50;
+  p.exploration_sigma = 0.3;
+  return p;
+}
+
+// The untrained network does not solve it (the test tells learning from luck).
+TEST(QLearnerTest, AnUntrainedNetworkDoesNotSolveThePointMass) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    QLearner learner(point_mass_params(), 1, 1, seed);
+    EXPECT_LT(mean(greedy_returns(learner)), -1.0) << "seed " << seed;
+  }
+}
+
+// The fixed learner (replay and a target network) solves it after 300 episodes, on each of
+// three seeds.
+TEST(QLearnerTest, SolvesThePointMassWithReplayAndATargetNetwork) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    QLearner learner(point_mass_params(), 1, 1, seed);
+    train_point_mass(learner, seed, 0, 300);
+    expect_solved(learner, "seed " + std::to_string(seed));
+  }
+}
+
+// The paper's plain online version (no replay, no target) on the same problem.
+TEST(QLearnerTest, ThePapersOnlineVersionSolvesThePointMass) {
+  QLearnerParams p = point_mass_params();
+  p.replay = false;
+  p.target_network = false;
+  QLearner learner(p, 1, 1, 4);
+  train_point_mass(learner, 4, 0, 600);
+  expect_solved(learner, "online");
+}
+
+// Updates happen every train_every transitions once the replay holds replay_start; the target
+// is copied when made and every target_period updates.
+TEST(QLearnerTest, UpdatesAndTargetCopiesHappenWhenConfigured) {
+  QLearnerParams p = point_mass_params();
+  p.replay_start = 10;
+  p.train_every = 3;
+  p.target_period = 4;
+  QLearner learner(p, 1, 1, 1);
+  std::mt19937_64 rng(9);
+  const std::vector<double> s = {0.0}, a = {0.5}, next = {0.1};
+  EXPECT_EQ(learner.target_copies(), 1u);
+  int expected_updates = 0;
+  for (int k = 1; k <= 100; ++k) {
+    const bool updated = learner.learn({s, a, -0.1, next, false}, rng);
+    const bool due = k % 3 == 0 && k >= 10;
+    EXPECT_EQ(updated, due) << "transition " << k;
+    expected_updates += due ? 1 : 0;
+    EXPECT_EQ(learner.updates(), static_cast<std::uint64_t>(expected_updates));
+    EXPECT_EQ(learner.target_copies(), 1u + static_cast<std::uint64_t>(expected_updates / 4));
+  }
+  EXPECT_EQ(learner.transitions(), 100u);
+
+  // Without replay every due transition is an update at once; without a target, no copies.
+  p.replay = false;
+  p.target_network = false;
+  QLearner online(p, 1, 1, 1);
+  for (int k = 1; k <= 9; ++k) online.learn({s, a, -0.1, next, false}, rng);
+  EXPECT_EQ(online.updates(), 3u);
+  EXPECT_EQ(online.target_copies(), 0u);
+}
+
+// The same seeds and transitions give the same bits; a learner saved half-way and loaded into a
+// fresh one ends exactly where the uninterrupted one does.
+TEST(QLearnerTest, RerunsAndResumesBitIdentically) {
+  const QLearnerParams p = point_mass_params();
+  const auto train = [](QLearner& learner, int from, int to) {
+    train_point_mass(learner, 5, from, to);
+  };
+  QLearner a(p, 1, 1, 5), b(p, 1, 1, 5);
+  train(a, 0, 30);
+  train(b, 0, 15);
+  ByteWriter saved;
+  b.save(saved);
+  QLearner c(p, 1, 1, 99);  // other initial weights: all replaced by the load
+  ByteReader in(saved.bytes());
+  c.load(in);
+  EXPECT_TRUE(in.at_end());
+  train(c, 15, 30);
+  ByteWriter end_a, end_c;
+  a.save(end_a);
+  c.save(end_c);
+  EXPECT_GT(a.updates(), 0u);
+  EXPECT_EQ(end_a.bytes(), end_c.bytes());
+}
+
+TEST(QLearnerTest, ActingAndLearningDoNotAllocate) {
+  QLearnerParams p;  // the default: 74 hidden, replay and target
+  p.replay_capacity = 100;
+  p.replay_start = 4;
+  p.batch_size = 4;
+  QLearner learner(p, 26, 13, 1);
+  std::vector<double> s(26, 0.1), next(26, 0.2), action(13);
+  std::mt19937_64 rng(3);
+  for (int k = 0; k < 4; ++k) learner.learn({s, action, 0.0, next, false}, rng);
+  testing::AllocationCounter counter;
+  learner.act(s, action, true, rng);
+  learner.learn({s, action, 0.01, next, false}, rng);
+  EXPECT_EQ(counter.count(), 0u);
+}
+
+}  // namespace
+}  // namespace gaitlab
