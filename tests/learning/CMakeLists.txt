@@ -1,4 +1,5 @@
 add_executable(learning_test
+  config_test.cc
   q_learner_test.cc
   replay_buffer_test.cc
 )

@@ -1,0 +1,124 @@
+// The learn config: documented defaults, strict parsing, the resolved round trip.
+#include "learning/config.h"
+
+#include <gtest/gtest.h>
+
+#include "learning/error.h"
+
+namespace gaitlab {
+namespace {
+
+std::string error_of(std::string_view text) {
+  try {
+    parse_learn_config(text, "learn.toml");
+  } catch (const LearnError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(LearnConfig, DefaultsAreThePapersWithMnihsFixes) {
+  const LearnConfig c = parse_learn_config("", "empty.toml");
+  EXPECT_EQ(c.method, Method::kQNet);
+  EXPECT_EQ(c.qnet.learner.hidden, std::vector<int>{74});
+  EXPECT_EQ(c.qnet.features, FeatureSet::kSeed26);
+  EXPECT_TRUE(c.qnet.learner.replay);
+  EXPECT_TRUE(c.qnet.learner.target_network);
+  EXPECT_EQ(c.qnet.learner.td_clip, 1.0);
+  EXPECT_EQ(c.action.stiffness, 0.5);
+  EXPECT_EQ(c.reward.fall_penalty, 1.0);
+  EXPECT_EQ(c.episode.seconds, 40.0);
+  EXPECT_TRUE(c.physics.empty());
+}
+
+TEST(LearnConfig, ReadsEveryTable) {
+  const LearnConfig c = parse_learn_config(R"(
+seed = 5
+episodes = 40
+batch = 4
+threads = 2
+method = "qnet"
+[qnet]
+hidden = [16, 8]
+activation = "sigmoid"
+gamma = 0.9
+optimizer = "sgd"
+learning_rate = 0.01
+td_clip = 0
+replay = false
+target_network = false
+target_period = 7
+ascent_restarts = 2
+ascent_steps = 3
+ascent_rate = 0.5
+exploration_sigma = 0.2
+[action]
+stiffness = 0.75
+[reward]
+fall_penalty = 2
+end_on_fall = false
+[episode]
+seconds = 5
+[physics]
+substeps = 4
+)",
+                                           "learn.toml");
+  EXPECT_EQ(c.seed, 5u);
+  EXPECT_EQ(c.episodes, 40);
+  EXPECT_EQ(c.batch, 4);
+  EXPECT_EQ(c.threads, 2);
+  EXPECT_EQ(c.qnet.learner.hidden, (std::vector<int>{16, 8}));
+  EXPECT_EQ(c.qnet.learner.activation, Activation::kSigmoid);
+  EXPECT_EQ(c.qnet.learner.step.rule, StepRule::kSgd);
+  EXPECT_EQ(c.qnet.learner.step.learning_rate, 0.01);
+  EXPECT_FALSE(c.qnet.learner.replay);
+  EXPECT_FALSE(c.qnet.learner.target_network);
+  EXPECT_EQ(c.qnet.learner.target_period, 7);
+  EXPECT_EQ(c.qnet.learner.ascent.restarts, 2);
+  EXPECT_EQ(c.qnet.learner.ascent.steps, 3);
+  EXPECT_EQ(c.qnet.learner.ascent.rate, 0.5);
+  EXPECT_EQ(c.action.stiffness, 0.75);
+  EXPECT_EQ(c.reward.fall_penalty, 2.0);
+  EXPECT_FALSE(c.reward.end_on_fall);
+  EXPECT_EQ(c.episode.seconds, 5.0);
+  ASSERT_EQ(c.physics.size(), 1u);
+  EXPECT_EQ(c.physics[0].key, "substeps");
+}
+
+TEST(LearnConfig, RefusesUnknownKeysAndBadValuesWithTheirPlace) {
+  EXPECT_NE(error_of("[qnet]\nreplay_size = 5\n")
+                .find("learn.toml:2:1: qnet: replay_size: unknown key; expected one of hidden,"),
+            std::string::npos);
+  EXPECT_NE(error_of("[qnet]\ngamma = 1.5\n").find("learn.toml:2:9: qnet: gamma:"),
+            std::string::npos);
+  EXPECT_NE(error_of("[action]\nstiffness = -1\n").find("learn.toml:2:13: action: stiffness:"),
+            std::string::npos);
+  EXPECT_NE(error_of("method = \"qtree\"\n").find("learn.toml:1:10: method:"), std::string::npos);
+  EXPECT_EQ(error_of("[rewards]\n"),
+            "learn.toml:1:2: rewards: unknown key (did you mean 'reward'?)");
+  EXPECT_NE(error_of("[qnet]\nreplay_start = 10\nreplay_capacity = 5\n")
+                .find("replay_start 10 is more than replay_capacity 5"),
+            std::string::npos);
+}
+
+TEST(LearnConfig, TheResolvedConfigReadsBackToTheSameValues) {
+  LearnConfig c = parse_learn_config("seed = 3\n[qnet]\nhidden = [20]\n[physics]\nsubsteps = 4\n",
+                                     "learn.toml");
+  resolve_physics(c, RobotDescription{});
+  const std::string text = to_toml(c);
+  LearnConfig back = parse_learn_config(text, "config.toml");
+  resolve_physics(back, RobotDescription{});  // as --resume reads a run folder's config
+  EXPECT_EQ(to_toml(back), text);
+  EXPECT_EQ(config_hash(back), config_hash(c));
+  // episodes and threads do not change the hash (a run may be resumed with more episodes);
+  // a learning value does.
+  LearnConfig more = c;
+  more.episodes += 10;
+  more.threads = 2;
+  EXPECT_EQ(config_hash(more), config_hash(c));
+  more.qnet.learner.gamma = 0.5;
+  EXPECT_NE(config_hash(more), config_hash(c));
+}
+
+}  // namespace
+}  // namespace gaitlab
