@@ -24,6 +24,7 @@ struct AscentParams {
   int restarts = 4;    // starting points (>= 1)
   int steps = 10;      // gradient steps from each (>= 0)
   double rate = 0.25;  // the first step's size, in units of the action's range
+  friend bool operator==(const AscentParams&, const AscentParams&) = default;
 };
 
 class ActionAscent {

@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -85,6 +86,10 @@ void check_checksum(const TomlTable& root, std::string_view text) {
   }
 }
 
+const std::vector<int>& hidden_of(const ControllerFile& file) {
+  return file.kind == ControllerKind::kQNet ? file.qnet.hidden : file.spec.hidden;
+}
+
 std::string render(const ControllerFile& file, const fs::path& path) {
   for (std::size_t i = 0; i < file.weights.size(); ++i) {
     if (!std::isfinite(file.weights[i])) {
@@ -102,32 +107,46 @@ std::string render(const ControllerFile& file, const fs::path& path) {
     }
     const bool fits =
         file.layers.size() >= 2 &&
-        std::vector<int>(file.layers.begin() + 1, file.layers.end() - 1) == file.spec.hidden;
+        std::vector<int>(file.layers.begin() + 1, file.layers.end() - 1) == hidden_of(file);
     if (!fits) {
       throw ControllerError(path.string() + ": network layers " + shape_text(file.layers) +
-                            " disagree with the hidden layers " + shape_text(file.spec.hidden));
+                            " disagree with the hidden layers " + shape_text(hidden_of(file)));
     }
   }
 
+  const bool qnet = file.kind == ControllerKind::kQNet;
   std::string out;
   out.reserve(32 * file.weights.size() + 1024);
-  out += "# gaitlab controller: a neural network and the robot it was made for.\n";
+  out += qnet
+             ? "# gaitlab controller: a learned Q-network (its greedy policy) and the robot it was "
+               "made for.\n"
+             : "# gaitlab controller: a neural network and the robot it was made for.\n";
   out += "# Weights are decimal, in the shortest form that reads back to the same double.\n";
   out += "format = " + std::to_string(kControllerFormatVersion) + "\n";
+  if (qnet) out += "kind = \"qnet\"\n";
   const std::size_t checksum_at = out.size();
   out += "\n[robot]\n";
   out += "name = " + to_toml_text(Value{file.robot_name}) + "\n";
   out += "hash = \"" + format_hex64(file.robot_hash) + "\"\n\n";
-  out += "[network]\n";
-  if (has_layers) {
-    out += "layers = " + shape_text(file.layers) + "  # input, hidden..., output\n";
-  }
-  out += "hidden = " + shape_text(file.spec.hidden) + "\n";
-  out += "activation = \"" + std::string(to_string(file.spec.activation)) + "\"\n";
-  out += "features = \"" + std::string(to_string(file.spec.features)) + "\"\n";
-  out += std::string("mirrored = ") + (file.spec.mirrored ? "true" : "false") + "\n";
-  if (file.spec.clock_period > 0.0) {
-    out += "clock_period = " + format_toml_double(file.spec.clock_period) + "  # s\n";
+  if (qnet) {
+    out += "[qnet]\n";
+    if (has_layers) {
+      out += "layers = " + shape_text(file.layers) +
+             "  # features + one action per joint, hidden..., Q\n";
+    }
+    out += q_policy_spec_schema().to_toml(file.qnet);
+  } else {
+    out += "[network]\n";
+    if (has_layers) {
+      out += "layers = " + shape_text(file.layers) + "  # input, hidden..., output\n";
+    }
+    out += "hidden = " + shape_text(file.spec.hidden) + "\n";
+    out += "activation = \"" + std::string(to_string(file.spec.activation)) + "\"\n";
+    out += "features = \"" + std::string(to_string(file.spec.features)) + "\"\n";
+    out += std::string("mirrored = ") + (file.spec.mirrored ? "true" : "false") + "\n";
+    if (file.spec.clock_period > 0.0) {
+      out += "clock_period = " + format_toml_double(file.spec.clock_period) + "  # s\n";
+    }
   }
   out += "\n";
   out += "[weights]\n";
@@ -219,42 +238,62 @@ void read_robot(const TomlTable& root, ControllerFile& file) {
   }
 }
 
-// [network]: every key of the ControllerSpec (none is left to a default: a file says what it
-// was made with) but clock_period, which a network without a clock leaves out (so the files
-// written before the clock existed read as they did, and new files of such networks are the
-// same bytes), and optionally the whole shape as layers.
-void read_network(const TomlTable& root, ControllerFile& file) {
-  const toml::table* t = root.table("network");
-  if (t == nullptr) root.fail_missing("network", "a [network] table");
-  const TomlTable network(*t, root.source(), "network");
-  const Schema<ControllerSpec>& schema = controller_spec_schema();
+// The optional `layers` of a [network] or [qnet] table: the whole shape, which must agree with
+// the table's hidden layers.
+void read_layers(const TomlTable& table, ControllerFile& file) {
+  const toml::node* n = table.get("layers");
+  if (n == nullptr) return;
+  const toml::array* a = n->as_array();
+  if (a == nullptr || a->size() < 2) {
+    table.fail_at(*n, "layers", "expected [inputs, hidden..., outputs], got " + type_name(*n));
+  }
+  for (const toml::node& e : *a) {
+    file.layers.push_back(static_cast<int>(table.integer(e, "layers", 1, 1'000'000)));
+  }
+  const bool fits =
+      std::vector<int>(file.layers.begin() + 1, file.layers.end() - 1) == hidden_of(file);
+  if (!fits) {
+    table.fail_at(
+        *n, "layers",
+        shape_text(file.layers) + " disagrees with hidden " + shape_text(hidden_of(file)));
+  }
+}
+
+// A spec table ([network] or [qnet]) through its schema: every key required (a file says what it
+// was made with) but those in `optional`, and optionally the whole shape as layers.
+template <class T>
+void read_spec_table(const TomlTable& root, const Schema<T>& schema, T& out,
+                     std::initializer_list<std::string_view> optional, ControllerFile& file) {
+  const std::string name = schema.name();
+  const toml::table* t = root.table(name);
+  if (t == nullptr) root.fail_missing(name, "a [" + name + "] table");
+  const TomlTable table(*t, root.source(), name);
   std::vector<std::string> keys = schema.keys();
   keys.push_back("layers");
-  network.check_keys(keys);
+  table.check_keys(keys);
   for (const FieldSpec& f : schema.fields()) {
-    if (f.key != "clock_period") network.required(f.key, expected_text(f));
+    if (std::find(optional.begin(), optional.end(), f.key) == optional.end()) {
+      table.required(f.key, expected_text(f));
+    }
   }
   std::vector<Setting> settings;
   for (Setting& s : settings_of(*t, root.source())) {
     if (s.key != "layers") settings.push_back(std::move(s));
   }
-  schema.apply(file.spec, settings, "network");
-  if (const toml::node* n = network.get("layers")) {
-    const toml::array* a = n->as_array();
-    if (a == nullptr || a->size() < 2) {
-      network.fail_at(*n, "layers", "expected [inputs, hidden..., outputs], got " + type_name(*n));
-    }
-    for (const toml::node& e : *a) {
-      file.layers.push_back(static_cast<int>(network.integer(e, "layers", 1, 1'000'000)));
-    }
-    const bool fits =
-        std::vector<int>(file.layers.begin() + 1, file.layers.end() - 1) == file.spec.hidden;
-    if (!fits) {
-      network.fail_at(
-          *n, "layers",
-          shape_text(file.layers) + " disagrees with hidden " + shape_text(file.spec.hidden));
-    }
-  }
+  schema.apply(out, settings, name);
+  read_layers(table, file);
+}
+
+// The kind line: absent (an evolved network, as every file before the kinds), "network" or
+// "qnet".
+ControllerKind read_kind(const TomlTable& root) {
+  const toml::node* node = root.get("kind");
+  if (node == nullptr) return ControllerKind::kNetwork;
+  const std::string kind = root.string(*node, "kind");
+  if (kind == "network") return ControllerKind::kNetwork;
+  if (kind == "qnet") return ControllerKind::kQNet;
+  root.fail_at(*node, "kind",
+               "expected \"network\" or \"qnet\", got " + quote_for_message(kind, '"'));
 }
 
 ControllerFile parse_controller_text(std::string_view text, const std::string& name) {
@@ -271,10 +310,19 @@ ControllerFile parse_controller_text(std::string_view text, const std::string& n
                  "version " + std::to_string(version) + " is not supported (this gaitlab reads " +
                      std::to_string(kControllerFormatVersion) + ")");
   }
-  root.check_keys({"format", "checksum", "robot", "network", "weights"});
   ControllerFile file;
+  file.kind = read_kind(root);
+  const bool qnet = file.kind == ControllerKind::kQNet;
+  root.check_keys({"format", "kind", "checksum", "robot", qnet ? "qnet" : "network", "weights"});
   read_robot(root, file);
-  read_network(root, file);
+  if (qnet) {
+    read_spec_table(root, q_policy_spec_schema(), file.qnet, {}, file);
+  } else {
+    // clock_period may be left out: a network without a clock does (so the files written
+    // before the clock existed read as they did, and new files of such networks are the same
+    // bytes).
+    read_spec_table(root, controller_spec_schema(), file.spec, {"clock_period"}, file);
+  }
   file.weights = read_weights(root);
   // Last, so that a truncated or mistyped file is reported for what is wrong with it.
   check_checksum(root, text);
@@ -290,6 +338,18 @@ ControllerFile make_controller_file(const Controller& controller, const RobotDes
   file.robot_hash = robot.hash;
   file.weights.assign(controller.parameters().begin(), controller.parameters().end());
   file.layers = controller.layer_sizes();
+  return file;
+}
+
+ControllerFile make_controller_file(const QPolicySpec& spec, std::span<const double> weights,
+                                    const RobotDescription& robot) {
+  ControllerFile file;
+  file.kind = ControllerKind::kQNet;
+  file.qnet = spec;
+  file.robot_name = robot.name;
+  file.robot_hash = robot.hash;
+  file.weights.assign(weights.begin(), weights.end());
+  file.layers = q_network_shape(robot, spec);
   return file;
 }
 
@@ -334,7 +394,8 @@ ControllerFile load_controller(const fs::path& path, const RobotDescription& rob
   }
   std::vector<int> shape;
   try {
-    shape = network_shape(robot, file.spec);
+    shape = file.kind == ControllerKind::kQNet ? q_network_shape(robot, file.qnet)
+                                               : network_shape(robot, file.spec);
   } catch (const ControllerError& e) {
     throw ControllerError(name + ": " + e.what());
   }
@@ -353,9 +414,20 @@ ControllerFile load_controller(const fs::path& path, const RobotDescription& rob
 }
 
 Controller make_controller(const ControllerFile& file, const RobotDescription& robot) {
+  if (file.kind == ControllerKind::kQNet) {
+    throw ControllerError(
+        "a Q-network policy (kind \"qnet\") where an evolved network controller is needed");
+  }
   Controller controller(robot, file.spec);
   controller.set_parameters(file.weights);
   return controller;
+}
+
+std::unique_ptr<Policy> make_policy(const ControllerFile& file, const RobotDescription& robot) {
+  if (file.kind == ControllerKind::kQNet) {
+    return std::make_unique<QPolicy>(robot, file.qnet, file.weights);
+  }
+  return std::make_unique<Controller>(make_controller(file, robot));
 }
 
 }  // namespace gaitlab

@@ -24,6 +24,29 @@
 //     ...
 //   ]
 //
+// A second kind, a learned Q-network's greedy policy (control/q_policy.h), says so in a `kind`
+// line after the format and has a [qnet] table in place of [network]; its weights are the
+// Q-network's, in the same layout, and the same checksum rule applies:
+//
+//   format = 1
+//   kind = "qnet"
+//   checksum = "fnv1a64:..."
+//   [robot] ...
+//   [qnet]
+//   layers = [39, 74, 1]            # optional: features + one action per joint, hidden..., 1
+//   hidden = [74]
+//   activation = "tanh"
+//   features = "seed26"
+//   stiffness = 0.5                 # and the greedy ascent's keys (control/q_policy.h)
+//   ascent_restarts = 4
+//   ascent_steps = 10
+//   ascent_rate = 0.25
+//   ascent_seed = 1
+//   [weights] ...
+//
+// A file without a kind line is an evolved network's ("network"), read exactly as before the
+// kinds existed.
+//
 // Weights are written in decimal in the shortest form that reads back to the same double, so
 // they round-trip bit for bit. Non-finite weights are refused.
 //
@@ -35,20 +58,28 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "control/controller.h"
 #include "control/error.h"
+#include "control/q_policy.h"
 #include "robots/description.h"
 
 namespace gaitlab {
 
 inline constexpr int kControllerFormatVersion = 1;
 
+// What a controller file holds: an evolved network (control/controller.h) or a learned
+// Q-network's greedy policy (control/q_policy.h).
+enum class ControllerKind { kNetwork, kQNet };
+
 struct ControllerFile {
-  ControllerSpec spec;
+  ControllerKind kind = ControllerKind::kNetwork;
+  ControllerSpec spec;  // kNetwork
+  QPolicySpec qnet;     // kQNet
   std::string robot_name;
   std::uint64_t robot_hash = 0;
   std::vector<double> weights;
@@ -59,6 +90,10 @@ struct ControllerFile {
 
 // Everything needed to save `controller`, which was built for `robot`.
 ControllerFile make_controller_file(const Controller& controller, const RobotDescription& robot);
+// The same for a Q-network policy of `spec` and `weights` (control/q_network.h's layout) for
+// `robot` (kind kQNet).
+ControllerFile make_controller_file(const QPolicySpec& spec, std::span<const double> weights,
+                                    const RobotDescription& robot);
 
 // Writes atomically: a temporary file in the same directory, flushed and fsync'ed, then
 // renamed over `path`, so a reader never sees half a file. Throws ControllerError naming the
@@ -79,7 +114,11 @@ ControllerFile read_controller_file(const std::filesystem::path& path);
 // The same from a file's text; `source` names it in messages.
 ControllerFile parse_controller_file(std::string_view text, const std::string& source);
 
-// Builds a controller from a loaded file: Controller(robot, file.spec) with the file's weights.
+// Builds a controller from a loaded file of kind kNetwork: Controller(robot, file.spec) with the
+// file's weights. A Q-network file throws ControllerError (make_policy takes either).
 Controller make_controller(const ControllerFile& file, const RobotDescription& robot);
+
+// The policy of a loaded file of either kind: a Controller or a QPolicy.
+std::unique_ptr<Policy> make_policy(const ControllerFile& file, const RobotDescription& robot);
 
 }  // namespace gaitlab

@@ -19,6 +19,7 @@
 #include "control/features.h"
 #include "control/q_network.h"
 #include "robots/description.h"
+#include "util/schema.h"
 
 namespace gaitlab {
 
@@ -27,34 +28,56 @@ struct ActionSpec {
   friend bool operator==(const ActionSpec&, const ActionSpec&) = default;
 };
 
+// Everything a Q-network policy is but its weights: the network's hidden layers and activation,
+// the features it reads, what its actions drive, and the greedy ascent (its restarts seeded by
+// ascent_seed). A controller file of kind "qnet" stores it as its [qnet] table; the learner
+// (learning/q_learner.h) learns such a network.
+struct QPolicySpec {
+  std::vector<int> hidden = {74};  // the seed paper's controller had one layer of 74
+  Activation activation = Activation::kTanh;
+  FeatureSet features = FeatureSet::kSeed26;
+  ActionSpec action;
+  AscentParams ascent;
+  std::uint64_t ascent_seed = 1;
+  friend bool operator==(const QPolicySpec&, const QPolicySpec&) = default;
+};
+
+// The keys of a QPolicySpec (a controller file's [qnet], and a learn config's): hidden,
+// activation, features, stiffness, ascent_restarts, ascent_steps, ascent_rate, ascent_seed.
+const Schema<QPolicySpec>& q_policy_spec_schema();
+
+// The Q-network's shape for a robot: {features + joints, hidden..., 1}. Throws ControllerError
+// if the robot lacks what the features need or has no joint.
+std::vector<int> q_network_shape(const RobotDescription& robot, const QPolicySpec& spec);
+
 // Springs from actions (one per joint): joint j gets stiffness * max_stiffness and the rest
 // angle of action[j]. `outputs` is scratch of 2 * joints values. No allocation.
 void actions_to_springs(std::span<const double> action, const ActionSpec& spec,
                         std::span<const JointDesc> joints, std::span<double> outputs,
                         std::span<SpringCommand> springs);
 
-// The greedy policy. The ascent's random restarts draw from a generator seeded with `seed` at
-// each episode's reset (set_ground), so every episode of the same policy acts alike. No
-// allocation in act().
+// The greedy policy. The ascent's random restarts draw from a generator seeded with
+// spec.ascent_seed at each episode's reset (set_ground), so every episode of the same policy
+// acts alike. No allocation in act().
 class QPolicy final : public Policy {
  public:
-  // `network` must have the robot's feature count + joint count inputs (else ControllerError).
-  QPolicy(const RobotDescription& robot, FeatureSet features, QNetwork network,
-          const ActionSpec& action, const AscentParams& ascent, std::uint64_t seed);
+  // `weights` in control/q_network.h's layout for q_network_shape(robot, spec) (else
+  // ControllerError).
+  QPolicy(const RobotDescription& robot, const QPolicySpec& spec, std::span<const double> weights);
 
   int feature_count() const override { return features_.size(); }
   void set_ground(const WorldSettings& settings) override;
   void act(const State& seen, std::span<SpringCommand> springs,
            std::span<const double> feature_noise) override;
 
+  const QPolicySpec& spec() const { return spec_; }
   const QNetwork& network() const { return network_; }
 
  private:
+  QPolicySpec spec_;
   FeatureExtractor features_;
   QNetwork network_;
-  ActionSpec action_;
   ActionAscent ascent_;
-  std::uint64_t seed_;
   std::mt19937_64 rng_;
   std::vector<JointDesc> joints_;
   std::vector<double> state_, actions_, outputs_;

@@ -36,99 +36,54 @@ Schema<RunKeys> make_run_schema() {
   return s;
 }
 
-Schema<QNetConfig> make_qnet_schema() {
-  using Q = QNetConfig;
+// [qnet]'s learning keys (the policy's are control/q_policy.h's q_policy_spec_schema()).
+Schema<QLearnerParams> make_learner_schema() {
+  using Q = QLearnerParams;
   Schema<Q> s("qnet");
-  FieldSpec hidden = spec("hidden", FieldKind::kIntegerArray,
-                          "hidden layer sizes (the paper's controller: one of 74)");
-  hidden.min_integer = 1;
-  hidden.max_integer = 100000;
-  hidden.min_size = 1;
-  hidden.max_size = 16;
-  s.field(
-      hidden,
-      [](const Q& q) {
-        ValueList l;
-        for (int h : q.learner.hidden) l.push_back({static_cast<std::int64_t>(h)});
-        return Value{l};
-      },
-      [](Q& q, const Value& v) {
-        q.learner.hidden.clear();
-        for (const Value& h : std::get<ValueList>(v.v)) {
-          q.learner.hidden.push_back(static_cast<int>(std::get<std::int64_t>(h.v)));
-        }
-      });
-  s.choice(
-      "activation", [](Q& q) -> Activation& { return q.learner.activation; },
-      std::vector<std::pair<std::string, Activation>>{{"tanh", Activation::kTanh},
-                                                      {"sigmoid", Activation::kSigmoid}},
-      "the hidden neurons' activation (the output is linear)");
-  s.choice("features", &Q::features,
-           std::vector<std::pair<std::string, FeatureSet>>{
-               {"seed26", FeatureSet::kSeed26}, {"seed26_terrain", FeatureSet::kSeed26Terrain}},
-           "the state features, the network's first inputs (control/features.h)");
   s.real(
-      "gamma", [](Q& q) -> double& { return q.learner.gamma; }, Range::between(0.0, 1.0),
+      "gamma", [](Q& q) -> double& { return q.gamma; }, Range::between(0.0, 1.0),
       "discount per control step (0.99: a horizon of about 100 steps, 1.7 s at 60 Hz)");
   s.choice(
-      "optimizer", [](Q& q) -> StepRule& { return q.learner.step.rule; },
+      "optimizer", [](Q& q) -> StepRule& { return q.step.rule; },
       std::vector<std::pair<std::string, StepRule>>{{"adam", StepRule::kAdam},
                                                     {"sgd", StepRule::kSgd}},
       "the gradient step: adam, or sgd (plain backpropagation, the paper's)");
   s.real(
-      "learning_rate", [](Q& q) -> double& { return q.learner.step.learning_rate; },
+      "learning_rate", [](Q& q) -> double& { return q.step.learning_rate; },
       {0.0, 1.0, true, false}, "the step size");
   s.real(
-      "td_clip", [](Q& q) -> double& { return q.learner.td_clip; }, Range::at_least(0.0),
+      "td_clip", [](Q& q) -> double& { return q.td_clip; }, Range::at_least(0.0),
       "Huber threshold of the TD error (Mnih et al.'s clipping to 1); 0 = the squared error");
   s.flag(
-      "replay", [](Q& q) -> bool& { return q.learner.replay; },
+      "replay", [](Q& q) -> bool& { return q.replay; },
       "experience replay (Mnih et al. 2015); false = the paper's online update on each step");
   s.integer(
-      "replay_capacity", [](Q& q) -> int& { return q.learner.replay_capacity; }, 1, 10'000'000,
+      "replay_capacity", [](Q& q) -> int& { return q.replay_capacity; }, 1, 10'000'000,
       "transitions the replay keeps (the oldest replaced)");
   s.integer(
-      "replay_start", [](Q& q) -> int& { return q.learner.replay_start; }, 1, 10'000'000,
+      "replay_start", [](Q& q) -> int& { return q.replay_start; }, 1, 10'000'000,
       "transitions stored before the first update");
   s.integer(
-      "batch_size", [](Q& q) -> int& { return q.learner.batch_size; }, 1, 100'000,
+      "batch_size", [](Q& q) -> int& { return q.batch_size; }, 1, 100'000,
       "transitions per update, drawn uniformly from the replay");
   s.integer(
-      "train_every", [](Q& q) -> int& { return q.learner.train_every; }, 1, 100'000,
+      "train_every", [](Q& q) -> int& { return q.train_every; }, 1, 100'000,
       "control steps per update");
   s.flag(
-      "target_network", [](Q& q) -> bool& { return q.learner.target_network; },
+      "target_network", [](Q& q) -> bool& { return q.target_network; },
       "targets from a periodic copy of the network (Mnih et al. 2015); false = the network");
   s.integer(
-      "target_period", [](Q& q) -> int& { return q.learner.target_period; }, 1, 100'000'000,
+      "target_period", [](Q& q) -> int& { return q.target_period; }, 1, 100'000'000,
       "updates between copies of the network into the target network");
-  s.integer(
-      "ascent_restarts", [](Q& q) -> int& { return q.learner.ascent.restarts; }, 1, 1000,
-      "starting points of the gradient ascent on the action (the first: every action 0.5)");
-  s.integer(
-      "ascent_steps", [](Q& q) -> int& { return q.learner.ascent.steps; }, 0, 10'000,
-      "gradient steps from each starting point");
   s.real(
-      "ascent_rate", [](Q& q) -> double& { return q.learner.ascent.rate; },
-      Range::between(0.0, 1.0), "the first ascent step, in units of an action's range");
-  s.real(
-      "exploration_sigma", [](Q& q) -> double& { return q.learner.exploration_sigma; },
+      "exploration_sigma", [](Q& q) -> double& { return q.exploration_sigma; },
       Range::between(0.0, 10.0),
       "std dev of the Gaussian noise on each greedy action value while learning");
   s.rule({"replay_start", "replay_capacity"}, [](const Q& q) -> std::string {
-    if (!q.learner.replay || q.learner.replay_start <= q.learner.replay_capacity) return "";
-    return "replay_start " + std::to_string(q.learner.replay_start) + " is more than " +
-           "replay_capacity " + std::to_string(q.learner.replay_capacity);
+    if (!q.replay || q.replay_start <= q.replay_capacity) return "";
+    return "replay_start " + std::to_string(q.replay_start) + " is more than " +
+           "replay_capacity " + std::to_string(q.replay_capacity);
   });
-  return s;
-}
-
-Schema<ActionSpec> make_action_schema() {
-  Schema<ActionSpec> s("action");
-  s.real("stiffness", &ActionSpec::stiffness, Range::between(0.0, 1.0),
-         "each joint's spring stiffness, a fraction of its max_stiffness; an action value in "
-         "[0, 1] drives the joint's rest angle (0 the lower limit, 0.5 the start pose's angle, "
-         "1 the upper limit; control/actuation.h)");
   return s;
 }
 
@@ -157,12 +112,8 @@ const Schema<RunKeys>& run_schema() {
   static const Schema<RunKeys> s = make_run_schema();
   return s;
 }
-const Schema<QNetConfig>& qnet_schema() {
-  static const Schema<QNetConfig> s = make_qnet_schema();
-  return s;
-}
-const Schema<ActionSpec>& action_schema() {
-  static const Schema<ActionSpec> s = make_action_schema();
+const Schema<QLearnerParams>& learner_schema() {
+  static const Schema<QLearnerParams> s = make_learner_schema();
   return s;
 }
 const Schema<LearnConfig>& reward_schema() {
@@ -187,6 +138,25 @@ void read_table(const TomlTable& root, const Schema<T>& schema, T& out) {
   schema.apply(out, settings_of(*t, root.source()), schema.name());
 }
 
+// [qnet]: the policy's keys and the learner's in one table.
+void read_qnet(const TomlTable& root, LearnConfig& c) {
+  const toml::table* t = root.table("qnet");
+  if (t == nullptr) return;
+  const TomlTable table(*t, root.source(), "qnet");
+  std::vector<std::string> keys = q_policy_spec_schema().keys();
+  for (const std::string& k : learner_schema().keys()) keys.push_back(k);
+  table.check_keys(keys);
+  for (auto&& [key, node] : *t) {
+    if (node.is_table()) table.fail_at(node, key.str(), "expected a value, got a table");
+  }
+  std::vector<Setting> policy, learner;
+  for (Setting& s : settings_of(*t, root.source())) {
+    (q_policy_spec_schema().find(s.key) != nullptr ? policy : learner).push_back(std::move(s));
+  }
+  q_policy_spec_schema().apply(c.policy, policy, "qnet");
+  learner_schema().apply(c.learner, learner, "qnet");
+}
+
 RunKeys run_keys(const LearnConfig& c) {
   return {c.seed, c.episodes, c.batch, c.threads, c.method};
 }
@@ -206,7 +176,7 @@ LearnConfig parse_learn_config(std::string_view text, std::string_view source) {
     const toml::table doc = parse_toml(text, source);
     const TomlTable root(doc, source, "");
     std::vector<std::string> keys = run_schema().keys();
-    for (const char* table : {"qnet", "action", "reward", "episode", "physics"}) {
+    for (const char* table : {"qnet", "reward", "episode", "physics"}) {
       keys.emplace_back(table);
     }
     root.check_keys(keys);
@@ -222,8 +192,7 @@ LearnConfig parse_learn_config(std::string_view text, std::string_view source) {
     c.batch = run.batch;
     c.threads = run.threads;
     c.method = run.method;
-    read_table(root, qnet_schema(), c.qnet);
-    read_table(root, action_schema(), c.action);
+    read_qnet(root, c);
     read_table(root, reward_schema(), c);
     read_table(root, episode_schema(), c.episode);
     c.physics = read_physics_table(root);
@@ -271,8 +240,8 @@ std::string to_toml(const LearnConfig& c, bool without_run_keys) {
   }
   s += "batch = " + std::to_string(run.batch) + "\n";
   s += "method = \"" + std::string(to_string(run.method)) + "\"\n";
-  s += "\n[qnet]\n" + qnet_schema().to_toml(c.qnet);
-  s += "\n[action]\n" + action_schema().to_toml(c.action);
+  s +=
+      "\n[qnet]\n" + q_policy_spec_schema().to_toml(c.policy) + learner_schema().to_toml(c.learner);
   s += "\n[reward]\n" + reward_schema().to_toml(c);
   s += "\n[episode]\n" + episode_schema().to_toml(c.episode);
   s += "\n[physics]\n" + physics_keys_toml(c.physics);
@@ -288,9 +257,8 @@ std::uint64_t config_hash(const LearnConfig& c) {
   run.threads = RunKeys{}.threads;
   run_schema().hash(h, run);
   h.str("qnet");
-  qnet_schema().hash(h, c.qnet);
-  h.str("action");
-  action_schema().hash(h, c.action);
+  q_policy_spec_schema().hash(h, c.policy);
+  learner_schema().hash(h, c.learner);
   h.str("reward");
   reward_schema().hash(h, c);
   h.str("episode");
@@ -302,8 +270,7 @@ std::uint64_t config_hash(const LearnConfig& c) {
 
 std::string describe_learn_config() {
   std::string out = run_schema().describe();
-  out += "\n[qnet]\n" + qnet_schema().describe();
-  out += "\n[action]\n" + action_schema().describe();
+  out += "\n[qnet]\n" + q_policy_spec_schema().describe() + learner_schema().describe();
   out += "\n[reward]\n" + reward_schema().describe();
   out += "\n[episode]\n" + episode_schema().describe();
   out +=

@@ -6,8 +6,8 @@
 // defaults; episodes and threads left out) is what --resume checks.
 //
 //   seed, episodes, batch, threads
-//   [qnet]     the network Q-learner (learning/q_learner.h), its features, the greedy ascent
-//   [action]   what an action value drives (control/q_policy.h, ActionSpec)
+//   [qnet]     the Q-network policy (control/q_policy.h: its network, features, what an action
+//              value drives, the greedy ascent) and its learner (learning/q_learner.h)
 //   [reward]   the paper's reward and the fall (learning/q_agent.h, RewardSpec)
 //   [episode]  length, noise, start pose (control/episode.h, EpisodeSettings)
 //   [physics]  the world: a robot file's [world] keys, and [physics.ENGINE]
@@ -40,20 +40,14 @@ std::string_view to_string(Method method);  // "qnet"
 // The most episodes a run may have (config episodes, --episodes).
 inline constexpr int kMaxEpisodes = 100'000'000;
 
-// [qnet]: the learner's parameters and the features its network reads.
-struct QNetConfig {
-  QLearnerParams learner;
-  FeatureSet features = FeatureSet::kSeed26;
-};
-
 struct LearnConfig {
   std::uint64_t seed = 1;
   int episodes = 1000;  // episodes to learn from, in all
   int batch = 10;       // episodes per row of log.csv, per checkpoint and per policy file
   int threads = 0;      // 0 = all cores; does not change the result
   Method method = Method::kQNet;
-  QNetConfig qnet;
-  ActionSpec action;
+  QPolicySpec policy;      // [qnet]: the policy learned
+  QLearnerParams learner;  // [qnet]: how
   RewardSpec reward;
   double head_height_fraction = 0.9;  // [reward]: a fall is the head below this of its start
   EpisodeSettings episode;

@@ -6,11 +6,11 @@
 
 namespace gaitlab {
 
-QAgent::QAgent(const RobotDescription& robot, FeatureSet features, QLearner& learner,
-               const ActionSpec& action, const RewardSpec& reward, double control_dt)
-    : features_(robot, features),
+QAgent::QAgent(const RobotDescription& robot, const QPolicySpec& policy, QLearner& learner,
+               const RewardSpec& reward, double control_dt)
+    : features_(robot, policy.features),
       learner_(learner),
-      action_(action),
+      action_(policy.action),
       reward_(reward),
       control_dt_(control_dt),
       has_head_(robot.body_with_role(BodyRole::kHead) >= 0),

@@ -44,8 +44,8 @@ class QAgent final : public Policy, public EpisodeObserver {
  public:
   // `learner` must outlive the agent and have the robot's feature and joint counts (else
   // LearnError).
-  QAgent(const RobotDescription& robot, FeatureSet features, QLearner& learner,
-         const ActionSpec& action, const RewardSpec& reward, double control_dt);
+  QAgent(const RobotDescription& robot, const QPolicySpec& policy, QLearner& learner,
+         const RewardSpec& reward, double control_dt);
 
   // Seeds the episode's draws (the ascent's restarts, the exploration, the replay's batches);
   // call before each Episode::run.

@@ -10,7 +10,7 @@
 namespace gaitlab {
 namespace {
 
-std::vector<int> shape(const QLearnerParams& p, int state_size, int action_size) {
+std::vector<int> shape(const QPolicySpec& p, int state_size, int action_size) {
   std::vector<int> layers = {state_size + action_size};
   layers.insert(layers.end(), p.hidden.begin(), p.hidden.end());
   layers.push_back(1);
@@ -30,14 +30,14 @@ void check(const QLearnerParams& p) {
 
 }  // namespace
 
-QLearner::QLearner(const QLearnerParams& params, int state_size, int action_size,
-                   std::uint64_t init_seed)
+QLearner::QLearner(const QPolicySpec& policy, const QLearnerParams& params, int state_size,
+                   int action_size, std::uint64_t init_seed)
     : params_(params),
       state_size_(state_size),
       action_size_(action_size),
-      network_(shape(params, state_size, action_size), params.activation),
+      network_(shape(policy, state_size, action_size), policy.activation),
       step_(params.step, network_.parameter_count()),
-      ascent_(params.ascent, state_size, action_size),
+      ascent_(policy.ascent, state_size, action_size),
       gradient_(static_cast<std::size_t>(network_.parameter_count()), 0.0),
       next_action_(static_cast<std::size_t>(action_size), 0.0),
       noise_(static_cast<std::size_t>(action_size), 0.0),

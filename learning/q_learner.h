@@ -33,15 +33,16 @@
 
 #include "control/action_ascent.h"
 #include "control/q_network.h"
+#include "control/q_policy.h"
 #include "learning/gradient_step.h"
 #include "learning/replay_buffer.h"
 #include "util/bytes.h"
 
 namespace gaitlab {
 
+// The learning's parameters; the network's shape and the greedy ascent are the policy's
+// (control/q_policy.h, QPolicySpec).
 struct QLearnerParams {
-  std::vector<int> hidden = {74};  // hidden layer sizes (the paper's controller had one of 74)
-  Activation activation = Activation::kTanh;
   double gamma = 0.99;  // discount per control step
   GradientStepParams step;
   double td_clip = 1.0;  // Huber threshold of the TD error; 0 = the squared error
@@ -52,15 +53,17 @@ struct QLearnerParams {
   int train_every = 1;            // control steps per update
   bool target_network = true;
   int target_period = 1'000;  // updates between copies of the network into the target
-  AscentParams ascent;
   double exploration_sigma = 0.1;
 };
 
 class QLearner {
  public:
-  // Throws LearnError on unusable parameters or sizes. `init_seed` seeds the network's initial
-  // weights.
-  QLearner(const QLearnerParams& params, int state_size, int action_size, std::uint64_t init_seed);
+  // A network of `policy`'s hidden layers and activation on state_size + action_size inputs,
+  // maximised by `policy`'s ascent (its features, action and ascent_seed are not the learner's
+  // business). Throws LearnError on unusable parameters or sizes. `init_seed` seeds the
+  // network's initial weights.
+  QLearner(const QPolicySpec& policy, const QLearnerParams& params, int state_size, int action_size,
+           std::uint64_t init_seed);
 
   const QLearnerParams& params() const { return params_; }
   int state_size() const { return state_size_; }

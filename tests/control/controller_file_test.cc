@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "tests/control/test_robot.h"
+#include "tests/support/expect_error.h"
 #include "tests/support/files.h"
 
 namespace gaitlab {
@@ -416,6 +417,119 @@ TEST_F(ControllerFileTest, MissingFileIsNamed) {
             p.string() +
                 ":1:1: file: cannot open (No such file or directory); expected a controller "
                 "file (.controller.toml)");
+}
+
+// The second kind: a Q-network's greedy policy (control/q_policy.h).
+class QPolicyFileTest : public ControllerFileTest {
+ protected:
+  static QPolicySpec spec() {
+    QPolicySpec q;
+    q.hidden = {12};
+    q.action.stiffness = 0.625;
+    q.ascent = {.restarts = 3, .steps = 5, .rate = 0.3};
+    q.ascent_seed = 77;
+    return q;
+  }
+  static ControllerFile sample_qnet() {
+    const RobotDescription robot = test_humanoid();
+    const std::vector<int> shape = q_network_shape(robot, spec());
+    QNetwork net(shape, Activation::kTanh);
+    net.initialize(5);
+    return make_controller_file(spec(), net.parameters(), robot);
+  }
+  static State standing(const RobotDescription& robot) {
+    State s;
+    for (const BodyDesc& body : robot.bodies) {
+      s.bodies.push_back({body.position.x, body.position.y});
+    }
+    s.joints.resize(robot.joints.size());
+    return s;
+  }
+};
+
+TEST_F(QPolicyFileTest, RoundTripIsBitExactAndSaysItsKind) {
+  const ControllerFile saved = sample_qnet();
+  EXPECT_EQ(saved.layers, (std::vector<int>{39, 12, 1}));  // the paper's 26 + 13 inputs
+  save_controller(path("q.toml"), saved);
+  const std::string text = read(path("q.toml"));
+  EXPECT_NE(text.find("\nformat = 1\nkind = \"qnet\"\nchecksum = \"fnv1a64:"), std::string::npos)
+      << text.substr(0, 300);
+  EXPECT_NE(text.find("\n[qnet]\nlayers = [39, 12, 1]"), std::string::npos);
+  EXPECT_NE(text.find("\nstiffness = 0.625\n"), std::string::npos);
+  EXPECT_NE(text.find("\nascent_seed = 77\n"), std::string::npos);
+  const ControllerFile loaded = load_controller(path("q.toml"), test_humanoid());
+  EXPECT_EQ(loaded.kind, ControllerKind::kQNet);
+  EXPECT_EQ(loaded.qnet, spec());
+  EXPECT_EQ(loaded.layers, saved.layers);
+  expect_bit_exact(saved.weights, loaded.weights);
+}
+
+TEST_F(QPolicyFileTest, TheChecksumCoversIt) {
+  save_controller(path("q.toml"), sample_qnet());
+  std::string text = read(path("q.toml"));
+  const std::size_t at = text.find("ascent_steps = 5");
+  ASSERT_NE(at, std::string::npos);
+  text[at + 15] = '6';
+  write(path("q.toml"), text);
+  EXPECT_THROW_MESSAGE(load_controller(path("q.toml"), test_humanoid()), ControllerError,
+                       "the file does not match its checksum");
+}
+
+TEST_F(QPolicyFileTest, TheLoadedPolicyActsLikeTheSavedOneEveryEpisode) {
+  const RobotDescription robot = test_humanoid();
+  const ControllerFile saved = sample_qnet();
+  save_controller(path("q.toml"), saved);
+  const std::unique_ptr<Policy> a = make_policy(saved, robot);
+  const std::unique_ptr<Policy> b = make_policy(load_controller(path("q.toml"), robot), robot);
+  EXPECT_EQ(a->feature_count(), 26);
+  const State s = standing(robot);
+  std::vector<SpringCommand> sa(13), sb(13), again(13);
+  a->set_ground(WorldSettings{});
+  b->set_ground(WorldSettings{});
+  a->act(s, sa, {});
+  b->act(s, sb, {});
+  a->set_ground(WorldSettings{});  // a new episode: the restarts draw the same again
+  a->act(s, again, {});
+  for (int j = 0; j < 13; ++j) {
+    EXPECT_EQ(sa[j].rest, sb[j].rest);
+    EXPECT_EQ(sa[j].rest, again[j].rest);
+    EXPECT_EQ(sa[j].stiffness, 0.625 * robot.joints[j].max_stiffness);
+  }
+}
+
+TEST_F(QPolicyFileTest, IsNotAnEvolvedController) {
+  EXPECT_THROW_MESSAGE(make_controller(sample_qnet(), test_humanoid()), ControllerError,
+                       "a Q-network policy (kind \"qnet\") where an evolved network controller");
+  // An evolved controller's file is still a Controller through make_policy.
+  const std::unique_ptr<Policy> p = make_policy(sample(), test_humanoid());
+  EXPECT_NE(dynamic_cast<Controller*>(p.get()), nullptr);
+}
+
+TEST_F(QPolicyFileTest, AnUnknownKindOrTheOtherKindsTableIsRefused) {
+  save_controller(path("q.toml"), sample_qnet());
+  std::string text = read(path("q.toml"));
+  text = std::regex_replace(text, std::regex("checksum = .*\n"), "");
+  write(path("kind.toml"), std::regex_replace(text, std::regex("kind = \"qnet\""), "kind = \"x\""));
+  EXPECT_THROW_MESSAGE(read_controller_file(path("kind.toml")), ControllerError,
+                       "kind: expected \"network\" or \"qnet\", got \"x\"");
+  write(path("table.toml"), std::regex_replace(text, std::regex("\\[qnet\\]"), "[network]"));
+  EXPECT_THROW_MESSAGE(read_controller_file(path("table.toml")), ControllerError,
+                       "network: unknown key");
+}
+
+TEST_F(QPolicyFileTest, ANetworkOfAnotherShapeIsRefused) {
+  // Made with the terrain features (32 + 13 inputs), then edited to say seed26 (26 + 13).
+  QPolicySpec terrain = spec();
+  terrain.features = FeatureSet::kSeed26Terrain;
+  const RobotDescription robot = test_humanoid();
+  QNetwork net(q_network_shape(robot, terrain), Activation::kTanh);
+  save_controller(path("q.toml"), make_controller_file(terrain, net.parameters(), robot));
+  std::string text = read(path("q.toml"));
+  text = std::regex_replace(text, std::regex("checksum = .*\n"), "");
+  write(path("q.toml"), std::regex_replace(text, std::regex("seed26_terrain"), "seed26"));
+  EXPECT_THROW_MESSAGE(load_controller(path("q.toml"), robot), ControllerError,
+                       "network [45, 12, 1] does not fit robot 'test_humanoid', which needs "
+                       "[39, 12, 1]");
 }
 
 }  // namespace

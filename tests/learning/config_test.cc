@@ -20,12 +20,12 @@ std::string error_of(std::string_view text) {
 TEST(LearnConfig, DefaultsAreThePapersWithMnihsFixes) {
   const LearnConfig c = parse_learn_config("", "empty.toml");
   EXPECT_EQ(c.method, Method::kQNet);
-  EXPECT_EQ(c.qnet.learner.hidden, std::vector<int>{74});
-  EXPECT_EQ(c.qnet.features, FeatureSet::kSeed26);
-  EXPECT_TRUE(c.qnet.learner.replay);
-  EXPECT_TRUE(c.qnet.learner.target_network);
-  EXPECT_EQ(c.qnet.learner.td_clip, 1.0);
-  EXPECT_EQ(c.action.stiffness, 0.5);
+  EXPECT_EQ(c.policy.hidden, std::vector<int>{74});
+  EXPECT_EQ(c.policy.features, FeatureSet::kSeed26);
+  EXPECT_TRUE(c.learner.replay);
+  EXPECT_TRUE(c.learner.target_network);
+  EXPECT_EQ(c.learner.td_clip, 1.0);
+  EXPECT_EQ(c.policy.action.stiffness, 0.5);
   EXPECT_EQ(c.reward.fall_penalty, 1.0);
   EXPECT_EQ(c.episode.seconds, 40.0);
   EXPECT_TRUE(c.physics.empty());
@@ -52,7 +52,6 @@ ascent_restarts = 2
 ascent_steps = 3
 ascent_rate = 0.5
 exploration_sigma = 0.2
-[action]
 stiffness = 0.75
 [reward]
 fall_penalty = 2
@@ -67,17 +66,17 @@ substeps = 4
   EXPECT_EQ(c.episodes, 40);
   EXPECT_EQ(c.batch, 4);
   EXPECT_EQ(c.threads, 2);
-  EXPECT_EQ(c.qnet.learner.hidden, (std::vector<int>{16, 8}));
-  EXPECT_EQ(c.qnet.learner.activation, Activation::kSigmoid);
-  EXPECT_EQ(c.qnet.learner.step.rule, StepRule::kSgd);
-  EXPECT_EQ(c.qnet.learner.step.learning_rate, 0.01);
-  EXPECT_FALSE(c.qnet.learner.replay);
-  EXPECT_FALSE(c.qnet.learner.target_network);
-  EXPECT_EQ(c.qnet.learner.target_period, 7);
-  EXPECT_EQ(c.qnet.learner.ascent.restarts, 2);
-  EXPECT_EQ(c.qnet.learner.ascent.steps, 3);
-  EXPECT_EQ(c.qnet.learner.ascent.rate, 0.5);
-  EXPECT_EQ(c.action.stiffness, 0.75);
+  EXPECT_EQ(c.policy.hidden, (std::vector<int>{16, 8}));
+  EXPECT_EQ(c.policy.activation, Activation::kSigmoid);
+  EXPECT_EQ(c.learner.step.rule, StepRule::kSgd);
+  EXPECT_EQ(c.learner.step.learning_rate, 0.01);
+  EXPECT_FALSE(c.learner.replay);
+  EXPECT_FALSE(c.learner.target_network);
+  EXPECT_EQ(c.learner.target_period, 7);
+  EXPECT_EQ(c.policy.ascent.restarts, 2);
+  EXPECT_EQ(c.policy.ascent.steps, 3);
+  EXPECT_EQ(c.policy.ascent.rate, 0.5);
+  EXPECT_EQ(c.policy.action.stiffness, 0.75);
   EXPECT_EQ(c.reward.fall_penalty, 2.0);
   EXPECT_FALSE(c.reward.end_on_fall);
   EXPECT_EQ(c.episode.seconds, 5.0);
@@ -91,7 +90,7 @@ TEST(LearnConfig, RefusesUnknownKeysAndBadValuesWithTheirPlace) {
             std::string::npos);
   EXPECT_NE(error_of("[qnet]\ngamma = 1.5\n").find("learn.toml:2:9: qnet: gamma:"),
             std::string::npos);
-  EXPECT_NE(error_of("[action]\nstiffness = -1\n").find("learn.toml:2:13: action: stiffness:"),
+  EXPECT_NE(error_of("[qnet]\nstiffness = -1\n").find("learn.toml:2:13: qnet: stiffness:"),
             std::string::npos);
   EXPECT_NE(error_of("method = \"qtree\"\n").find("learn.toml:1:10: method:"), std::string::npos);
   EXPECT_EQ(error_of("[rewards]\n"),
@@ -116,7 +115,7 @@ TEST(LearnConfig, TheResolvedConfigReadsBackToTheSameValues) {
   more.episodes += 10;
   more.threads = 2;
   EXPECT_EQ(config_hash(more), config_hash(c));
-  more.qnet.learner.gamma = 0.5;
+  more.learner.gamma = 0.5;
   EXPECT_NE(config_hash(more), config_hash(c));
 }
 

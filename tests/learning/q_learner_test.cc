@@ -80,9 +80,14 @@ void expect_solved(QLearner& learner, const std::string& what) {
   EXPECT_GE(mean(returns), -0.6 - 1e-9) << what;
 }
 
+QPolicySpec point_mass_network() {
+  QPolicySpec n;
+  n.hidden = {16};
+  return n;
+}
+
 QLearnerParams point_mass_params() {
   QLearnerParams p;
-  p.hidden = {16};
   p.gamma = 0.95;
   p.step.learning_rate = 3e-3;
   p.replay_capacity = 5000;
@@ -96,7 +101,7 @@ QLearnerParams point_mass_params() {
 // The untrained network does not solve it (the test tells learning from luck).
 TEST(QLearnerTest, AnUntrainedNetworkDoesNotSolveThePointMass) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
-    QLearner learner(point_mass_params(), 1, 1, seed);
+    QLearner learner(point_mass_network(), point_mass_params(), 1, 1, seed);
     EXPECT_LT(mean(greedy_returns(learner)), -1.0) << "seed " << seed;
   }
 }
@@ -105,7 +110,7 @@ TEST(QLearnerTest, AnUntrainedNetworkDoesNotSolveThePointMass) {
 // three seeds.
 TEST(QLearnerTest, SolvesThePointMassWithReplayAndATargetNetwork) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
-    QLearner learner(point_mass_params(), 1, 1, seed);
+    QLearner learner(point_mass_network(), point_mass_params(), 1, 1, seed);
     train_point_mass(learner, seed, 0, 300);
     expect_solved(learner, "seed " + std::to_string(seed));
   }
@@ -116,7 +121,7 @@ TEST(QLearnerTest, ThePapersOnlineVersionSolvesThePointMass) {
   QLearnerParams p = point_mass_params();
   p.replay = false;
   p.target_network = false;
-  QLearner learner(p, 1, 1, 4);
+  QLearner learner(point_mass_network(), p, 1, 1, 4);
   train_point_mass(learner, 4, 0, 600);
   expect_solved(learner, "online");
 }
@@ -128,7 +133,7 @@ TEST(QLearnerTest, UpdatesAndTargetCopiesHappenWhenConfigured) {
   p.replay_start = 10;
   p.train_every = 3;
   p.target_period = 4;
-  QLearner learner(p, 1, 1, 1);
+  QLearner learner(point_mass_network(), p, 1, 1, 1);
   std::mt19937_64 rng(9);
   const std::vector<double> s = {0.0}, a = {0.5}, next = {0.1};
   EXPECT_EQ(learner.target_copies(), 1u);
@@ -146,7 +151,7 @@ TEST(QLearnerTest, UpdatesAndTargetCopiesHappenWhenConfigured) {
   // Without replay every due transition is an update at once; without a target, no copies.
   p.replay = false;
   p.target_network = false;
-  QLearner online(p, 1, 1, 1);
+  QLearner online(point_mass_network(), p, 1, 1, 1);
   for (int k = 1; k <= 9; ++k) online.learn({s, a, -0.1, next, false}, rng);
   EXPECT_EQ(online.updates(), 3u);
   EXPECT_EQ(online.target_copies(), 0u);
@@ -159,12 +164,12 @@ TEST(QLearnerTest, RerunsAndResumesBitIdentically) {
   const auto train = [](QLearner& learner, int from, int to) {
     train_point_mass(learner, 5, from, to);
   };
-  QLearner a(p, 1, 1, 5), b(p, 1, 1, 5);
+  QLearner a(point_mass_network(), p, 1, 1, 5), b(point_mass_network(), p, 1, 1, 5);
   train(a, 0, 30);
   train(b, 0, 15);
   ByteWriter saved;
   b.save(saved);
-  QLearner c(p, 1, 1, 99);  // other initial weights: all replaced by the load
+  QLearner c(point_mass_network(), p, 1, 1, 99);  // other initial weights: all replaced by the load
   ByteReader in(saved.bytes());
   c.load(in);
   EXPECT_TRUE(in.at_end());
@@ -177,11 +182,11 @@ TEST(QLearnerTest, RerunsAndResumesBitIdentically) {
 }
 
 TEST(QLearnerTest, ActingAndLearningDoNotAllocate) {
-  QLearnerParams p;  // the default: 74 hidden, replay and target
+  QLearnerParams p;  // the defaults (replay and target) on the paper's 39-74-1 network
   p.replay_capacity = 100;
   p.replay_start = 4;
   p.batch_size = 4;
-  QLearner learner(p, 26, 13, 1);
+  QLearner learner(QPolicySpec{}, p, 26, 13, 1);
   std::vector<double> s(26, 0.1), next(26, 0.2), action(13);
   std::mt19937_64 rng(3);
   for (int k = 0; k < 4; ++k) learner.learn({s, action, 0.0, next, false}, rng);
