@@ -25,3 +25,6 @@ target_link_libraries(evaluate PRIVATE gaitlab_cli gaitlab_evolution nlohmann_js
 add_executable(robustness robustness.cc)
 target_link_libraries(robustness PRIVATE gaitlab_cli gaitlab_control gaitlab_evolution gaitlab_util
                       gaitlab_report_html nlohmann_json::nlohmann_json)
+
+add_executable(learn learn.cc)
+target_link_libraries(learn PRIVATE gaitlab_cli gaitlab_learning)

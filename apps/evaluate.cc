@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -97,8 +98,8 @@ void run(const Options& o) {
   WorldSettings world = world_settings(config, robot);
   apply_engine_options(o.engine_options, world);
   if (o.anchoring) world.anchoring.enabled = *o.anchoring;
-  const ControllerFile file = load_controller(o.controller, robot);
-  Controller controller = make_controller(file, robot);
+  const std::unique_ptr<Policy> controller =
+      make_policy(load_controller(o.controller, robot), robot);
   StepTermsConfig terms = step_terms_config(config.fitness);
   if (o.hysteresis) terms.foot_hysteresis = *o.hysteresis;
   // The episode as evolution runs it, without its noise: one deterministic episode.
@@ -111,7 +112,7 @@ void run(const Options& o) {
   for (const std::string& backend : backends) {
     Episode loop(robot, make_backend(backend), terms);
     rows.push_back(
-        {backend, world.anchoring.enabled, score_episode(loop, controller, world, episode)});
+        {backend, world.anchoring.enabled, score_episode(loop, *controller, world, episode)});
   }
   if (o.json) {
     nlohmann::ordered_json out = nlohmann::ordered_json::array();
@@ -145,7 +146,7 @@ int main(int argc, char** argv) {
       "evaluate"};
   app.add_option("--robot", o.robot, "Robot file (TOML)")->required()->check(CLI::ExistingFile);
   add_backend_option(app, o.backend, true);
-  app.add_option("--controller", o.controller, "Controller file (from evolve)")
+  app.add_option("--controller", o.controller, "Controller file (from evolve or learn)")
       ->required()
       ->check(CLI::ExistingFile);
   add_seconds_option(app, o.seconds, "Simulated seconds (default 40, the paper's episode)");

@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
                            ->check(CLI::ExistingFile);
   CLI::Option* controller =
       app.add_option("--controller", o.controller,
-                     "Controller file (from evolve); without it the robot is passive")
+                     "Controller file (from evolve or learn); without it the robot is passive")
           ->check(CLI::ExistingFile);
   CLI::Option* backend = add_backend_option(app, o.backend, true)->required(false);
   // Every state of the episode is held for the frames: an hour of them is 216,000 frames.

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -165,12 +166,8 @@ void run(const Options& o) {
   settings.anchoring.enabled = o.anchoring;
   apply_terrain(o.terrain, settings);
 
-  std::optional<Controller> controller;
-  if (!o.controller.empty()) {
-    const ControllerFile file = load_controller(o.controller, robot);
-    controller.emplace(robot, file.spec);
-    controller->set_parameters(file.weights);
-  }
+  std::unique_ptr<Policy> controller;
+  if (!o.controller.empty()) controller = make_policy(load_controller(o.controller, robot), robot);
 
   Episode episode(robot, make_backend(o.backend));
   EpisodeSettings length;
@@ -179,8 +176,7 @@ void run(const Options& o) {
   std::vector<EpisodeObserver*> observers;
   if (!o.trajectory.empty()) observers.push_back(&writer);
   const auto start = std::chrono::steady_clock::now();
-  const EpisodeOutcome outcome =
-      episode.run(controller ? &*controller : nullptr, settings, length, 0, observers);
+  const EpisodeOutcome outcome = episode.run(controller.get(), settings, length, 0, observers);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (outcome.failed) throw SimulationError(outcome.error);
@@ -212,7 +208,7 @@ int main(int argc, char** argv) {
   CLI::Option* seconds =
       add_seconds_option(app, o.seconds, "Simulated time in seconds (at most 1e6)")->required();
   app.add_option("--controller", o.controller,
-                 "Controller file (from evolve); without it the robot is passive")
+                 "Controller file (from evolve or learn); without it the robot is passive")
       ->check(CLI::ExistingFile);
   add_anchoring_option(app, o.anchoring);
   add_engine_options(app, o.engine_options);

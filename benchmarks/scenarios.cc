@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <random>
@@ -706,10 +707,9 @@ void pendulum(RunResult& r, const WorldSettings& settings, const ScenarioOptions
 
 void gait(RunResult& r, const RobotDescription& robot, const WorldSettings& settings,
           const ScenarioOptions& o) {
-  std::optional<Controller> controller;
+  std::unique_ptr<Policy> controller;
   if (!o.controller.empty()) {
-    const ControllerFile file = load_controller(o.controller, robot);
-    controller.emplace(make_controller(file, robot));
+    controller = make_policy(load_controller(o.controller, robot), robot);
   } else {
     std::vector<SpringCommand> check(robot.joints.size());
     gait_pattern(robot, 0.0, check);  // a missing joint is an error before any world is made
@@ -719,7 +719,7 @@ void gait(RunResult& r, const RobotDescription& robot, const WorldSettings& sett
       [&](Simulation& sim, int) {
         if (controller) {
           controller->set_ground(sim.settings());  // cheap: the terrain's heights are shared
-          controller->act(sim.state(), sim.springs());
+          controller->act(sim.state(), sim.springs(), {});
         } else {
           gait_pattern(robot, sim.state().time, sim.springs());
         }

@@ -6,21 +6,9 @@
 #include <ostream>
 #include <sstream>
 
+#include "util/format.h"
+
 namespace gaitlab {
-
-namespace {
-
-std::string duration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const long s = std::lround(seconds);
-  std::ostringstream o;
-  if (s >= 3600) o << s / 3600 << "h";
-  if (s >= 60) o << (s / 60) % 60 << "m";
-  o << s % 60 << "s";
-  return o.str();
-}
-
-}  // namespace
 
 std::string short_number(double v) {
   if (std::isnan(v)) return "nan";
@@ -50,7 +38,7 @@ void ProgressLine::show(const GenerationRecord& r, double seconds, int genomes,
       line << std::defaultfloat << std::setprecision(4) << *conditions.anchor_force << " N";
     }
   }
-  line << " | left " << duration(left);
+  line << " | left " << format_duration(left);
   if (live_) {
     out_ << '\r' << line.str() << "\033[K" << std::flush;
   } else {

@@ -1,5 +1,6 @@
 #include "learning/q_agent.h"
 
+#include <cmath>
 #include <string>
 
 #include "learning/error.h"
@@ -51,6 +52,11 @@ bool QAgent::observe(const EpisodeStep& step) {
   // The next state without the episode's noise (the transition's state is as the policy saw it,
   // noise and all; without noise the two agree with what the next act() computes).
   features_.compute(step.state, next_state_);
+  // A state the physics made non-finite would poison the network for good: not learnt from,
+  // and the episode ends (the loop reports the blow-up itself when it sees it).
+  bool finite = std::isfinite(reward);
+  for (double v : next_state_) finite = finite && std::isfinite(v);
+  if (!finite) return false;
   const bool terminal = fell && reward_.end_on_fall;
   if (learner_.learn({state_, actions_, reward, next_state_, terminal}, rng_)) {
     ++result_.updates;

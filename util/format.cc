@@ -68,4 +68,13 @@ std::string format_hex64(std::uint64_t value) {
   return "0x" + std::string(16 - digits.size(), '0') + digits;
 }
 
+std::string format_duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = std::lround(seconds);
+  std::string out;
+  if (s >= 3600) out += std::to_string(s / 3600) + "h";
+  if (s >= 60) out += std::to_string((s / 60) % 60) + "m";
+  return out + std::to_string(s % 60) + "s";
+}
+
 }  // namespace gaitlab

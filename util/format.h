@@ -17,6 +17,9 @@ std::string format_toml_double(double value);
 std::string format_json_double(double value);
 // "0x00000000deadbeef": 16 hex digits.
 std::string format_hex64(std::uint64_t value);
+// A time for a progress line in whole seconds ("42s", "3m7s", "1h0m5s"); "?" when not
+// finite or negative.
+std::string format_duration(double seconds);
 
 // Text from a file or the command line (a name, a key, a string value) as a message may echo
 // it: every byte that is not printable ASCII is escaped (\x1b, \n, \t, \r; an ESC

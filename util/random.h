@@ -29,6 +29,7 @@ enum class SeedStream : std::uint64_t {
   kMutation = 2,  // the Gaussian noise and the crossover choices of one genome
   kEpisode = 3,   // anything random inside one episode (state, feature, torque, pose noise)
   kTerrain = 4,   // the terrains of one generation (evolution/config.h, TerrainConfig)
+  kLearner = 5,   // a learner's draws in one episode (ascent restarts, exploration, batches)
 };
 
 // seed = splitmix64(splitmix64(splitmix64(splitmix64(run) ^ stream) ^ generation) ^ index).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 
@@ -125,15 +126,14 @@ Track record_track(const RobotDescription& robot, const WorldSettings& settings,
   track.control_dt = settings.control_dt;
   track.ground_height = settings.ground_height;
   track.terrain = settings.terrain;
-  std::optional<Controller> brain;
-  if (controller != nullptr) brain.emplace(make_controller(*controller, robot));
+  std::unique_ptr<Policy> brain;
+  if (controller != nullptr) brain = make_policy(*controller, robot);
   Episode episode(track.robot, make_backend(backend));
   EpisodeSettings length;
   length.seconds = seconds;
   track.states.reserve(static_cast<std::size_t>(std::lround(seconds / settings.control_dt)) + 1);
   StateRecorder recorder(track.states);
-  const EpisodeOutcome outcome =
-      episode.run(brain ? &*brain : nullptr, settings, length, 0, {&recorder});
+  const EpisodeOutcome outcome = episode.run(brain.get(), settings, length, 0, {&recorder});
   if (outcome.failed) {
     if (track.states.empty()) throw SimulationError(outcome.error);
     char when[32];
