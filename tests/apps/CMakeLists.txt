@@ -20,3 +20,12 @@ target_link_libraries(evaluate_test PRIVATE gaitlab_evolution gaitlab_physics ga
 target_compile_definitions(evaluate_test PRIVATE GAITLAB_EVALUATE="$<TARGET_FILE:evaluate>")
 add_dependencies(evaluate_test evaluate)
 gtest_discover_tests(evaluate_test DISCOVERY_TIMEOUT 60)
+
+# The learn program, run as a user runs it (its policy file run by simulate).
+add_executable(learn_test learn_test.cc)
+target_link_libraries(learn_test PRIVATE gaitlab_learning gaitlab_test_support nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
+target_compile_definitions(learn_test PRIVATE GAITLAB_LEARN="$<TARGET_FILE:learn>"
+                                              GAITLAB_SIMULATE="$<TARGET_FILE:simulate>")
+add_dependencies(learn_test learn simulate)
+gtest_discover_tests(learn_test DISCOVERY_TIMEOUT 60)

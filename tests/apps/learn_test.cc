@@ -1,0 +1,190 @@
+// The learn program as a user runs it: its run folder, its policy file read by simulate,
+// thread-count independence, SIGKILL + --resume ending byte-identical, its errors.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <thread>
+
+#include "learning/checkpoint.h"
+#include "tests/support/files.h"
+#include "tests/support/subprocess.h"
+
+namespace gaitlab {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::log_without_wall;
+using testing::read;
+using testing::run_program;
+
+const std::string kLearn = GAITLAB_LEARN;
+const std::string kSimulate = GAITLAB_SIMULATE;
+const std::string kHumanoid = std::string(GAITLAB_SOURCE_DIR) + "/robots/models/humanoid.toml";
+
+// A small learner on 1 s episodes that go on after a fall: about 10 ms an episode.
+constexpr const char* kTinyConfig = R"(episodes = 12
+batch = 3
+[qnet]
+hidden = [8]
+replay_start = 20
+batch_size = 4
+target_period = 25
+ascent_restarts = 2
+ascent_steps = 3
+[reward]
+end_on_fall = false
+[episode]
+seconds = 1
+)";
+
+int rows(const fs::path& log) {
+  const std::string text = read(log);
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n')) - 1;  // the header
+}
+
+class LearnProgram : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    root_ = fs::path(::testing::TempDir()) /
+            ("gaitlab_learn_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    config_ = root_ / "tiny.toml";
+    std::ofstream(config_) << kTinyConfig;
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  std::vector<std::string> args(const fs::path& out, std::vector<std::string> more = {}) const {
+    std::vector<std::string> a = {kLearn,  "--robot",  kHumanoid,   "--backend",
+                                  "box2d", "--method", "qnet",      "--config",
+                                  config_, "--out",    out.string()};
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  }
+
+  // Every file of two run folders the same, but log.csv's wall_s column, the checkpoint's wall
+  // time and config.toml's threads line (the count asked for, which changes nothing).
+  static void expect_same_run(const fs::path& a, const fs::path& b) {
+    EXPECT_EQ(read(a / "robot.toml"), read(b / "robot.toml"));
+    EXPECT_EQ(read(a / "policy.controller.toml"), read(b / "policy.controller.toml"));
+    EXPECT_EQ(log_without_wall(a / "log.csv"), log_without_wall(b / "log.csv"));
+    const auto without_threads = [](const fs::path& p) {
+      return std::regex_replace(read(p), std::regex("\nthreads = [0-9]+\n"), "\n");
+    };
+    EXPECT_EQ(without_threads(a / "config.toml"), without_threads(b / "config.toml"));
+    LearnCheckpoint ca = read_learn_checkpoint(a / "checkpoint.bin");
+    LearnCheckpoint cb = read_learn_checkpoint(b / "checkpoint.bin");
+    ca.wall_s = cb.wall_s = 0.0;
+    EXPECT_EQ(encode_learn_checkpoint(ca), encode_learn_checkpoint(cb));  // the learner's state
+    EXPECT_GT(ca.learner.size(), 1000u);
+  }
+
+  fs::path root_, config_;
+};
+
+TEST_F(LearnProgram, WritesItsRunFolderAndAPolicySimulateRuns) {
+  const fs::path out = root_ / "run";
+  const auto r = run_program(args(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  // One progress line per batch (not a terminal: plain lines).
+  EXPECT_NE(r.out.find("episode 3/12 | return "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("episode 12/12 | return "), std::string::npos) << r.out;
+  for (const char* file :
+       {"config.toml", "robot.toml", "log.csv", "policy.controller.toml", "checkpoint.bin"}) {
+    EXPECT_TRUE(fs::exists(out / file)) << file;
+  }
+  EXPECT_EQ(read(out / "robot.toml"), read(kHumanoid));
+  const std::string log = read(out / "log.csv");
+  EXPECT_EQ(log.substr(0, log.find('\n')),
+            "batch,episodes,return,distance,distance_max,upright_s,td_error,updates,failed,wall_s");
+  EXPECT_EQ(rows(out / "log.csv"), 4);
+  EXPECT_NE(log.find("\n3,12,"), std::string::npos) << log;
+  const std::string config = read(out / "config.toml");
+  EXPECT_NE(config.find("\nhidden = [8]\n"), std::string::npos);
+  EXPECT_NE(config.find("\nstiffness = 0.5\n"), std::string::npos);
+  EXPECT_NE(config.find("\nsubsteps = "), std::string::npos);  // resolved: every value
+
+  const auto sim =
+      run_program({kSimulate, "--robot", kHumanoid, "--backend", "box2d", "--seconds", "1",
+                   "--controller", (out / "policy.controller.toml").string(), "--json"});
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  EXPECT_EQ(nlohmann::json::parse(sim.out)["steps"], 60);
+}
+
+TEST_F(LearnProgram, ThreadCountsGiveIdenticalRunFolders) {
+  ASSERT_EQ(run_program(args(root_ / "one", {"--threads", "1"})).exit_code, 0);
+  ASSERT_EQ(run_program(args(root_ / "two", {"--threads", "2"})).exit_code, 0);
+  expect_same_run(root_ / "one", root_ / "two");
+}
+
+TEST_F(LearnProgram, KilledAndResumedEndsIdenticalToUninterrupted) {
+  const std::vector<std::string> more = {"--episodes", "150"};
+  ASSERT_EQ(run_program(args(root_ / "whole", more)).exit_code, 0);
+
+  const fs::path out = root_ / "killed";
+  testing::StartedProgram run(args(out, more), root_);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (rows(out / "log.csv") < 5 && !run.has_ended() &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(run.pid(), SIGKILL);
+  ASSERT_EQ(run.finish().exit_code, 128 + SIGKILL) << "the run ended before it could be killed";
+  EXPECT_LT(rows(out / "log.csv"), 50);
+
+  const auto resumed = run_program({kLearn, "--resume", out.string(), "--episodes", "150"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  expect_same_run(root_ / "whole", out);
+  EXPECT_EQ(rows(out / "log.csv"), 50);
+}
+
+TEST_F(LearnProgram, AResumeOfAnotherRunsConfigOrBackendIsRefused) {
+  const fs::path out = root_ / "run";
+  ASSERT_EQ(run_program(args(out)).exit_code, 0);
+  const auto backend =
+      run_program({kLearn, "--resume", out.string(), "--backend", "ode", "--episodes", "15"});
+  EXPECT_EQ(backend.exit_code, 1);
+  EXPECT_EQ(backend.err, "learn: cannot resume " + out.string() +
+                             ": it was made with backend 'box2d', not 'ode'; leave --backend out "
+                             "to use the run's\n");
+  const auto seed = run_program({kLearn, "--resume", out.string(), "--seed", "9"});
+  EXPECT_EQ(seed.exit_code, 1);
+  EXPECT_NE(seed.err.find("it was made with seed 1, not 9"), std::string::npos) << seed.err;
+}
+
+TEST_F(LearnProgram, UsageErrorsAreOneLineAndExitTwo) {
+  auto r = run_program(
+      {kLearn, "--robot", kHumanoid, "--backend", "box2d", "--out", (root_ / "x").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--method is required"), std::string::npos) << r.err;
+  r = run_program(args(root_ / "x", {"--episodes", "nan"}));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST_F(LearnProgram, BadConfigsAndTheUnbuiltMethodAreOneLineErrors) {
+  std::ofstream(config_) << "[qnet]\ngamma = 2\n";
+  auto r = run_program(args(root_ / "x"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err.rfind("learn: " + config_.string() + ":2:9: qnet: gamma: ", 0), 0u) << r.err;
+  EXPECT_FALSE(fs::exists(root_ / "x"));  // nothing written
+
+  std::ofstream(config_) << kTinyConfig;
+  std::vector<std::string> a = args(root_ / "x");
+  a[6] = "qtree";
+  r = run_program(a);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--method qtree: not built yet"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(root_ / "x"));
+}
+
+}  // namespace
+}  // namespace gaitlab
