@@ -119,5 +119,17 @@ TEST(LearnConfig, TheResolvedConfigReadsBackToTheSameValues) {
   EXPECT_NE(config_hash(more), config_hash(c));
 }
 
+// The paper's version: the fixes off, the rest as the defaults but where it says otherwise.
+TEST(LearnConfig, ThePapersConfigTurnsTheFixesOff) {
+  const LearnConfig c =
+      load_learn_config(std::string(GAITLAB_SOURCE_DIR) + "/learning/configs/paper.toml");
+  EXPECT_FALSE(c.learner.replay);
+  EXPECT_FALSE(c.learner.target_network);
+  EXPECT_EQ(c.learner.td_clip, 0.0);
+  EXPECT_EQ(c.learner.step.rule, StepRule::kSgd);
+  EXPECT_EQ(c.policy, QPolicySpec{});
+  EXPECT_EQ(c.episode.seconds, 40.0);
+}
+
 }  // namespace
 }  // namespace gaitlab
