@@ -18,6 +18,7 @@ struct RunKeys {
   int episodes = LearnConfig{}.episodes;
   int batch = LearnConfig{}.batch;
   int threads = 0;
+  bool evaluate = LearnConfig{}.evaluate;
   Method method = Method::kQNet;
 };
 
@@ -30,6 +31,9 @@ Schema<RunKeys> make_run_schema() {
             "episodes per row of log.csv, per checkpoint and per policy file");
   s.integer("threads", &RunKeys::threads, 0, kMaxThreads,
             "worker threads, 0 = all cores; the result does not depend on it");
+  s.flag("evaluate", &RunKeys::evaluate,
+         "after each batch, one episode of the greedy policy (no exploration, no learning; not "
+         "counted in episodes), logged as greedy_distance and greedy_upright_s");
   s.choice("method", &RunKeys::method,
            std::vector<std::pair<std::string, Method>>{{"qnet", Method::kQNet}},
            "the learner: qnet, the network Q-learner ([qnet])");
@@ -158,7 +162,7 @@ void read_qnet(const TomlTable& root, LearnConfig& c) {
 }
 
 RunKeys run_keys(const LearnConfig& c) {
-  return {c.seed, c.episodes, c.batch, c.threads, c.method};
+  return {c.seed, c.episodes, c.batch, c.threads, c.evaluate, c.method};
 }
 
 }  // namespace
@@ -191,6 +195,7 @@ LearnConfig parse_learn_config(std::string_view text, std::string_view source) {
     c.episodes = run.episodes;
     c.batch = run.batch;
     c.threads = run.threads;
+    c.evaluate = run.evaluate;
     c.method = run.method;
     read_qnet(root, c);
     read_table(root, reward_schema(), c);
@@ -239,6 +244,7 @@ std::string to_toml(const LearnConfig& c, bool without_run_keys) {
     s += "threads = " + std::to_string(c.threads) + "\n";
   }
   s += "batch = " + std::to_string(run.batch) + "\n";
+  s += std::string("evaluate = ") + (run.evaluate ? "true" : "false") + "\n";
   s += "method = \"" + std::string(to_string(run.method)) + "\"\n";
   s +=
       "\n[qnet]\n" + q_policy_spec_schema().to_toml(c.policy) + learner_schema().to_toml(c.learner);

@@ -5,7 +5,7 @@
 // robot's [world]) is what a run folder keeps; its hash (of the values that differ from the
 // defaults; episodes and threads left out) is what --resume checks.
 //
-//   seed, episodes, batch, threads
+//   seed, episodes, batch, threads, evaluate, method
 //   [qnet]     the Q-network policy (control/q_policy.h: its network, features, what an action
 //              value drives, the greedy ascent) and its learner (learning/q_learner.h)
 //   [reward]   the paper's reward and the fall (learning/q_agent.h, RewardSpec)
@@ -45,6 +45,9 @@ struct LearnConfig {
   int episodes = 1000;  // episodes to learn from, in all
   int batch = 10;       // episodes per row of log.csv, per checkpoint and per policy file
   int threads = 0;      // 0 = all cores; does not change the result
+  // After each batch, one episode of the greedy policy (no exploration, no learning), logged:
+  // what the policy file does, beside what the learning episodes did. Not counted in episodes.
+  bool evaluate = true;
   Method method = Method::kQNet;
   QPolicySpec policy;      // [qnet]: the policy learned
   QLearnerParams learner;  // [qnet]: how

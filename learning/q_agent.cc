@@ -7,14 +7,39 @@
 
 namespace gaitlab {
 
+RewardTracker::RewardTracker(const RobotDescription& robot, const RewardSpec& reward,
+                             double control_dt)
+    : reward_(reward),
+      control_dt_(control_dt),
+      has_head_(robot.body_with_role(BodyRole::kHead) >= 0) {}
+
+void RewardTracker::begin(const State& /*initial*/, const StepTerms& terms) {
+  start_min_x_ = last_min_x_ = terms.min_x;
+  last_reward_ = 0.0;
+  terminal_ = false;
+  result_ = {};
+}
+
+bool RewardTracker::observe(const EpisodeStep& step) {
+  const StepTerms& terms = step.terms;
+  const bool fell = has_head_ && terms.head_low;
+  last_reward_ = terms.min_x - last_min_x_ - (fell ? reward_.fall_penalty : 0.0);
+  last_min_x_ = terms.min_x;
+  terminal_ = fell && reward_.end_on_fall;
+  result_.reward += last_reward_;
+  result_.distance = terms.min_x - start_min_x_;
+  result_.steps = step.index + 1;
+  if (!result_.fell && !fell) result_.upright_s = result_.steps * control_dt_;
+  result_.fell = result_.fell || fell;
+  return !terminal_;
+}
+
 QAgent::QAgent(const RobotDescription& robot, const QPolicySpec& policy, QLearner& learner,
                const RewardSpec& reward, double control_dt)
     : features_(robot, policy.features),
       learner_(learner),
       action_(policy.action),
-      reward_(reward),
-      control_dt_(control_dt),
-      has_head_(robot.body_with_role(BodyRole::kHead) >= 0),
+      tracker_(robot, reward, control_dt),
       joints_(robot.joints),
       state_(static_cast<std::size_t>(features_.size()), 0.0),
       next_state_(static_cast<std::size_t>(features_.size()), 0.0),
@@ -37,38 +62,33 @@ void QAgent::act(const State& seen, std::span<SpringCommand> springs,
   actions_to_springs(actions_, action_, joints_, outputs_, springs);
 }
 
-void QAgent::begin(const State& /*initial*/, const StepTerms& terms) {
-  start_min_x_ = last_min_x_ = terms.min_x;
+void QAgent::begin(const State& initial, const StepTerms& terms) {
+  tracker_.begin(initial, terms);
   td_sum_ = 0.0;
   result_ = {};
 }
 
 bool QAgent::observe(const EpisodeStep& step) {
-  const StepTerms& terms = step.terms;
-  const bool fell = has_head_ && terms.head_low;
-  double reward = terms.min_x - last_min_x_;
-  last_min_x_ = terms.min_x;
-  if (fell) reward -= reward_.fall_penalty;
+  const bool going_on = tracker_.observe(step);
+  const int updates = result_.updates;
+  result_ = tracker_.result();
+  result_.updates = updates;
+  result_.td_error = updates > 0 ? td_sum_ / updates : 0.0;
   // The next state without the episode's noise (the transition's state is as the policy saw it,
   // noise and all; without noise the two agree with what the next act() computes).
   features_.compute(step.state, next_state_);
   // A state the physics made non-finite would poison the network for good: not learnt from,
   // and the episode ends (the loop reports the blow-up itself when it sees it).
-  bool finite = std::isfinite(reward);
+  bool finite = std::isfinite(tracker_.last_reward());
   for (double v : next_state_) finite = finite && std::isfinite(v);
   if (!finite) return false;
-  const bool terminal = fell && reward_.end_on_fall;
-  if (learner_.learn({state_, actions_, reward, next_state_, terminal}, rng_)) {
+  if (learner_.learn({state_, actions_, tracker_.last_reward(), next_state_, tracker_.terminal()},
+                     rng_)) {
     ++result_.updates;
     td_sum_ += learner_.last_td_error();
+    result_.td_error = td_sum_ / result_.updates;
   }
-  result_.reward += reward;
-  result_.distance = terms.min_x - start_min_x_;
-  result_.steps = step.index + 1;
-  if (!result_.fell && !fell) result_.upright_s = result_.steps * control_dt_;
-  result_.fell = result_.fell || fell;
-  result_.td_error = result_.updates > 0 ? td_sum_ / result_.updates : 0.0;
-  return !terminal;
+  return going_on;
 }
 
 }  // namespace gaitlab

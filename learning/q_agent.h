@@ -29,15 +29,39 @@ struct RewardSpec {
   bool end_on_fall = true;    // a fall ends the episode (a terminal state)
 };
 
-// What one episode of the agent came to.
+// What one episode came to.
 struct EpisodeReturn {
   double reward = 0.0;     // the sum of the rewards (undiscounted)
   double distance = 0.0;   // m: the least x at the end minus at the start
   double upright_s = 0.0;  // s until the first fall (the whole episode without one)
-  double td_error = 0.0;   // mean |TD error| of the episode's updates (0 without any)
+  double td_error = 0.0;   // the agent's: mean |TD error| of the episode's updates (0: none)
   int steps = 0;           // control steps
-  int updates = 0;         // updates made
+  int updates = 0;         // the agent's: updates made
   bool fell = false;
+};
+
+// The paper's reward of each control step and what the episode comes to, as an observer of the
+// episode loop: the agent's, and on its own the greedy policy's evaluation (learning/run.h).
+// Its observe() ends the episode at a fall when end_on_fall.
+class RewardTracker final : public EpisodeObserver {
+ public:
+  RewardTracker(const RobotDescription& robot, const RewardSpec& reward, double control_dt);
+
+  void begin(const State& initial, const StepTerms& terms) override;
+  bool observe(const EpisodeStep& step) override;
+
+  double last_reward() const { return last_reward_; }
+  // The last step was a fall that ends the episode (a terminal state).
+  bool terminal() const { return terminal_; }
+  const EpisodeReturn& result() const { return result_; }
+
+ private:
+  RewardSpec reward_;
+  double control_dt_;
+  bool has_head_;
+  double start_min_x_ = 0.0, last_min_x_ = 0.0, last_reward_ = 0.0;
+  bool terminal_ = false;
+  EpisodeReturn result_;
 };
 
 class QAgent final : public Policy, public EpisodeObserver {
@@ -64,13 +88,11 @@ class QAgent final : public Policy, public EpisodeObserver {
   FeatureExtractor features_;
   QLearner& learner_;
   ActionSpec action_;
-  RewardSpec reward_;
-  double control_dt_;
-  bool has_head_;
+  RewardTracker tracker_;
   std::mt19937_64 rng_;
   std::vector<JointDesc> joints_;
   std::vector<double> state_, next_state_, actions_, outputs_;
-  double start_min_x_ = 0.0, last_min_x_ = 0.0, td_sum_ = 0.0;
+  double td_sum_ = 0.0;
   EpisodeReturn result_;
 };
 

@@ -11,6 +11,7 @@
 
 #include "control/controller_file.h"
 #include "control/episode.h"
+#include "control/q_policy.h"
 #include "learning/checkpoint.h"
 #include "learning/config.h"
 #include "learning/error.h"
@@ -31,7 +32,8 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr std::string_view kLogHeader =
-    "batch,episodes,return,distance,distance_max,upright_s,td_error,updates,failed,wall_s\n";
+    "batch,episodes,return,distance,distance_max,upright_s,td_error,updates,failed,"
+    "greedy_distance,greedy_upright_s,wall_s\n";
 
 struct Folder {
   fs::path dir;
@@ -177,13 +179,21 @@ struct BatchSums {
   double mean_td() const { return updated > 0 ? td_error / updated : 0.0; }
 };
 
+// What the greedy policy did in the batch's evaluation episode (NaN without one).
+struct Greedy {
+  double distance = std::numeric_limits<double>::quiet_NaN();
+  double upright_s = std::numeric_limits<double>::quiet_NaN();
+};
+
 std::string log_row(int batch, int episodes, const BatchSums& b, std::uint64_t updates,
-                    double wall_s) {
+                    const Greedy& greedy, double wall_s) {
   std::ostringstream row;
   row << batch << ',' << episodes << ',' << format_double(b.mean(b.reward)) << ','
       << format_double(b.mean(b.distance)) << ',' << format_double(b.distance_max) << ','
       << format_double(b.mean(b.upright_s)) << ',' << format_double(b.mean_td()) << ',' << updates
-      << ',' << b.failed << ',' << format_double(std::round(wall_s * 1000.0) / 1000.0) << '\n';
+      << ',' << b.failed << ',' << format_double(greedy.distance) << ','
+      << format_double(greedy.upright_s) << ','
+      << format_double(std::round(wall_s * 1000.0) / 1000.0) << '\n';
   return row.str();
 }
 
@@ -191,7 +201,7 @@ class Progress {
  public:
   Progress(std::ostream& out, bool live, int total) : out_(out), live_(live), total_(total) {}
 
-  void show(int done, const BatchSums& b, double batch_seconds) {
+  void show(int done, const BatchSums& b, const Greedy& greedy, double batch_seconds) {
     const double per_episode = batch_seconds / b.episodes;
     std::ostringstream line;
     line << std::fixed << std::setprecision(3) << "episode " << done << "/" << total_
@@ -200,6 +210,10 @@ class Progress {
          << " s | td " << std::setprecision(4) << b.mean_td() << " | " << std::setprecision(2)
          << 1.0 / std::max(per_episode, 1e-9) << " episodes/s | left "
          << format_duration(per_episode * (total_ - done));
+    if (!std::isnan(greedy.distance)) {
+      line << " | greedy " << std::setprecision(3) << greedy.distance << " m, upright "
+           << std::setprecision(1) << greedy.upright_s << " s";
+    }
     if (b.failed > 0) line << " | " << b.failed << " failed";
     if (live_) {
       out_ << '\r' << line.str() << "\x1b[K" << std::flush;
@@ -266,18 +280,28 @@ int learn(const Inputs& in, bool live, std::ostream& out) {
       }
       state.episodes += n;
       state.failures += static_cast<std::uint64_t>(sums.failed);
+      Greedy greedy;
+      if (c.evaluate) {
+        // Its noise from the last learning episode's index, stream index 1 (theirs is 0).
+        QPolicy policy(in.robot, c.policy, learner.network().parameters());
+        RewardTracker watch(in.robot, c.reward, world.control_dt);
+        const auto last = static_cast<std::uint64_t>(state.episodes - 1);
+        episode.run(&policy, world, c.episode, derive_seed(c.seed, SeedStream::kEpisode, last, 1),
+                    {&watch});
+        greedy = {watch.result().distance, watch.result().upright_s};
+      }
       save_controller(in.folder.policy(),
                       make_controller_file(c.policy, learner.network().parameters(), in.robot));
       state.wall_s = wall_now();
-      append_to_file(in.folder.log(),
-                     log_row(state.batches, state.episodes, sums, learner.updates(), state.wall_s));
+      append_to_file(in.folder.log(), log_row(state.batches, state.episodes, sums,
+                                              learner.updates(), greedy, state.wall_s));
       ++state.batches;
       ByteWriter bytes;
       learner.save(bytes);
       state.learner = bytes.take();
       write_learn_checkpoint(in.folder.checkpoint(), state);
       progress.show(
-          state.episodes, sums,
+          state.episodes, sums, greedy,
           std::chrono::duration<double>(std::chrono::steady_clock::now() - batch_start).count());
     }
   } catch (const InterruptedError& e) {

@@ -4,12 +4,15 @@
 //   robot.toml                  the robot file the run was started with, its exact bytes
 //   log.csv                     one row per batch of episodes ([batch] of the config):
 //                               batch,episodes,return,distance,distance_max,upright_s,
-//                               td_error,updates,failed,wall_s
+//                               td_error,updates,failed,greedy_distance,greedy_upright_s,wall_s
 //                               (return, distance (m, the least x's advance), upright_s (s before
 //                               the first fall) and td_error (mean |TD error| of the updates):
 //                               means over the batch's episodes, which learn and explore;
 //                               distance_max the batch's best; episodes, updates: so far;
-//                               failed: the batch's episodes the physics blew up; wall_s: wall
+//                               failed: the batch's episodes the physics blew up;
+//                               greedy_*: the greedy policy's episode after the batch (config
+//                               evaluate; nan without), no exploration, no learning, its noise
+//                               from derive_seed(seed, kEpisode, last episode, 1); wall_s: wall
 //                               seconds since the run began, over every session)
 //   policy.controller.toml      the greedy policy after the last batch (control/controller_file.h
 //                               kind "qnet": simulate, evaluate, render and bench-physics take it)

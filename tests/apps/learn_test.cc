@@ -97,6 +97,7 @@ TEST_F(LearnProgram, WritesItsRunFolderAndAPolicySimulateRuns) {
   // One progress line per batch (not a terminal: plain lines).
   EXPECT_NE(r.out.find("episode 3/12 | return "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("episode 12/12 | return "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" | greedy "), std::string::npos) << r.out;
   for (const char* file :
        {"config.toml", "robot.toml", "log.csv", "policy.controller.toml", "checkpoint.bin"}) {
     EXPECT_TRUE(fs::exists(out / file)) << file;
@@ -104,7 +105,8 @@ TEST_F(LearnProgram, WritesItsRunFolderAndAPolicySimulateRuns) {
   EXPECT_EQ(read(out / "robot.toml"), read(kHumanoid));
   const std::string log = read(out / "log.csv");
   EXPECT_EQ(log.substr(0, log.find('\n')),
-            "batch,episodes,return,distance,distance_max,upright_s,td_error,updates,failed,wall_s");
+            "batch,episodes,return,distance,distance_max,upright_s,td_error,updates,failed,"
+            "greedy_distance,greedy_upright_s,wall_s");
   EXPECT_EQ(rows(out / "log.csv"), 4);
   EXPECT_NE(log.find("\n3,12,"), std::string::npos) << log;
   const std::string config = read(out / "config.toml");

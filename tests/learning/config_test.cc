@@ -20,6 +20,7 @@ std::string error_of(std::string_view text) {
 TEST(LearnConfig, DefaultsAreThePapersWithMnihsFixes) {
   const LearnConfig c = parse_learn_config("", "empty.toml");
   EXPECT_EQ(c.method, Method::kQNet);
+  EXPECT_TRUE(c.evaluate);
   EXPECT_EQ(c.policy.hidden, std::vector<int>{74});
   EXPECT_EQ(c.policy.features, FeatureSet::kSeed26);
   EXPECT_TRUE(c.learner.replay);
@@ -37,6 +38,7 @@ seed = 5
 episodes = 40
 batch = 4
 threads = 2
+evaluate = false
 method = "qnet"
 [qnet]
 hidden = [16, 8]
@@ -66,6 +68,7 @@ substeps = 4
   EXPECT_EQ(c.episodes, 40);
   EXPECT_EQ(c.batch, 4);
   EXPECT_EQ(c.threads, 2);
+  EXPECT_FALSE(c.evaluate);
   EXPECT_EQ(c.policy.hidden, (std::vector<int>{16, 8}));
   EXPECT_EQ(c.policy.activation, Activation::kSigmoid);
   EXPECT_EQ(c.learner.step.rule, StepRule::kSgd);
