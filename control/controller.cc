@@ -47,7 +47,9 @@ Schema<ControllerSpec> make_controller_spec_schema() {
            "the network's activation");
   s.choice("features", &N::features,
            std::vector<std::pair<std::string, FeatureSet>>{
-               {"seed26", FeatureSet::kSeed26}, {"seed26_terrain", FeatureSet::kSeed26Terrain}},
+               {"seed26", FeatureSet::kSeed26},
+               {"seed26_terrain", FeatureSet::kSeed26Terrain},
+               {"bodies", FeatureSet::kBodies}},
            "the feature set (control/features.h)");
   s.flag("mirrored", &N::mirrored, "one policy for both legs (the paper's lost enhancement)");
   s.real("clock_period", &N::clock_period, Range::between(0.0, 1000.0),
@@ -72,6 +74,11 @@ Controller::Controller(const RobotDescription& robot, const ControllerSpec& spec
       features_(robot, spec.features, spec.clock_period),
       network_(shape_of(features_, robot, spec), spec.activation),
       joints_(robot.joints) {
+  if (spec.mirrored && spec.features == FeatureSet::kBodies) {
+    throw ControllerError(robot_label(robot) +
+                          ": mirrored control needs feature set seed26 or seed26_terrain, not "
+                          "bodies");
+  }
   features_a_.assign(features_.size(), 0.0);
   features_b_.assign(features_.size(), 0.0);
   outputs_a_.assign(network_.output_size(), 0.0);

@@ -28,6 +28,8 @@ std::string_view to_string(FeatureSet set) {
       return "seed26";
     case FeatureSet::kSeed26Terrain:
       return "seed26_terrain";
+    case FeatureSet::kBodies:
+      return "bodies";
   }
   return "unknown";
 }
@@ -35,11 +37,12 @@ std::string_view to_string(FeatureSet set) {
 std::optional<FeatureSet> parse_feature_set(std::string_view name) {
   if (name == "seed26") return FeatureSet::kSeed26;
   if (name == "seed26_terrain") return FeatureSet::kSeed26Terrain;
+  if (name == "bodies") return FeatureSet::kBodies;
   return std::nullopt;
 }
 
 std::string_view feature_set_names() {
-  return "seed26, seed26_terrain";
+  return "seed26, seed26_terrain, bodies";
 }
 
 void FeatureExtractor::set_ground(const WorldSettings& settings) {
@@ -54,9 +57,11 @@ FeatureExtractor::FeatureExtractor(const RobotDescription& robot, FeatureSet set
     throw ControllerError(robot_label(robot) + ": clock period " + format_double(clock_period) +
                           " s: must be 0 (no clock) or a positive number of seconds");
   }
-  head_ = require_role(robot, BodyRole::kHead, "head");
-  left_foot_ = require_role(robot, BodyRole::kLeftFoot, "left_foot");
-  right_foot_ = require_role(robot, BodyRole::kRightFoot, "right_foot");
+  if (set != FeatureSet::kBodies) {
+    head_ = require_role(robot, BodyRole::kHead, "head");
+    left_foot_ = require_role(robot, BodyRole::kLeftFoot, "left_foot");
+    right_foot_ = require_role(robot, BodyRole::kRightFoot, "right_foot");
+  }
   bodies_.resize(robot.bodies.size());
   for (std::size_t i = 0; i < robot.bodies.size(); ++i) {
     const BodyDesc& b = robot.bodies[i];
@@ -68,11 +73,31 @@ FeatureExtractor::FeatureExtractor(const RobotDescription& robot, FeatureSet set
     throw ControllerError(robot_label(robot) +
                           ": the centre of mass is undefined, the movable bodies have no mass");
   }
-  for (const JointDesc& j : robot.joints) names_.push_back("angle:" + j.name);
-  for (const char* name : {"com_vx", "com_vy", "com_y", "right_foot_x", "right_foot_y",
-                           "right_foot_angle", "left_foot_x", "left_foot_y", "left_foot_angle",
-                           "head_x", "head_y", "head_vx", "head_vy"}) {
-    names_.emplace_back(name);
+  for (const JointDesc& j : robot.joints) limited_.push_back(j.limited);
+  if (set == FeatureSet::kBodies) {
+    for (const JointDesc& j : robot.joints) {
+      if (j.limited) {
+        names_.push_back("angle:" + j.name);
+      } else {
+        names_.push_back("sin:" + j.name);
+        names_.push_back("cos:" + j.name);
+      }
+      names_.push_back("rate:" + j.name);
+    }
+    for (const char* name : {"com_vx", "com_vy", "com_y"}) names_.emplace_back(name);
+    for (std::size_t i = 0; i < robot.bodies.size(); ++i) {
+      if (bodies_[i].mass == 0.0) continue;
+      for (const char* what : {"sin:", "cos:", "omega:", "y:"}) {
+        names_.push_back(what + robot.bodies[i].name);
+      }
+    }
+  } else {
+    for (const JointDesc& j : robot.joints) names_.push_back("angle:" + j.name);
+    for (const char* name : {"com_vx", "com_vy", "com_y", "right_foot_x", "right_foot_y",
+                             "right_foot_angle", "left_foot_x", "left_foot_y", "left_foot_angle",
+                             "head_x", "head_y", "head_vx", "head_vy"}) {
+      names_.emplace_back(name);
+    }
   }
   if (set == FeatureSet::kSeed26Terrain) {
     for (double d : kTerrainSampleOffsets) {
@@ -107,8 +132,54 @@ FeatureExtractor::Point FeatureExtractor::centre_of(const State& state, int body
   return {{s.x + r.x, s.y + r.y}, {s.vx - s.omega * r.y, s.vy + s.omega * r.x}, s.angle};
 }
 
+std::size_t FeatureExtractor::fill_bodies(const State& state, std::span<double> out) const {
+  std::size_t k = 0;
+  for (std::size_t j = 0; j < limited_.size(); ++j) {
+    const double a = state.joints[j].angle;
+    if (limited_[j]) {
+      out[k++] = a;
+    } else {
+      out[k++] = std::sin(a);
+      out[k++] = std::cos(a);
+    }
+    out[k++] = state.joints[j].rate;
+  }
+  Vec2 com;
+  Vec2 com_velocity;
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    if (bodies_[i].mass == 0.0) continue;
+    const Point p = centre_of(state, static_cast<int>(i));
+    com = com + bodies_[i].mass * p.position;
+    com_velocity = com_velocity + bodies_[i].mass * p.velocity;
+  }
+  out[k++] = com_velocity.x / total_mass_;
+  out[k++] = com_velocity.y / total_mass_;
+  out[k++] = com.y / total_mass_;
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    if (bodies_[i].mass == 0.0) continue;
+    const Point p = centre_of(state, static_cast<int>(i));
+    out[k++] = std::sin(p.angle);
+    out[k++] = std::cos(p.angle);
+    out[k++] = state.bodies[i].omega;
+    out[k++] = p.position.y;
+  }
+  return k;
+}
+
 void FeatureExtractor::fill(const State& state, std::span<double> out, bool mirrored) const {
   check(state, out);
+  if (set_ == FeatureSet::kBodies) {
+    if (mirrored) {
+      throw ControllerError("features: feature set 'bodies' has no mirrored form");
+    }
+    const std::size_t k = fill_bodies(state, out);
+    if (clock_period_ > 0.0) {
+      const double phase = 2.0 * std::numbers::pi * state.time / clock_period_;
+      out[k] = std::sin(phase);
+      out[k + 1] = std::cos(phase);
+    }
+    return;
+  }
   std::size_t k = 0;
   for (std::size_t j = 0; j < mirror_.size(); ++j) {
     const int source =

@@ -18,11 +18,11 @@ namespace gaitlab {
 // Which features. kSeed26 is the seed paper's set; kSeed26Terrain adds terrain sensing (the
 // paper's lost enhancement: "a read of the height of the terrain at various points below the
 // walker").
-enum class FeatureSet { kSeed26, kSeed26Terrain };
+enum class FeatureSet { kSeed26, kSeed26Terrain, kBodies };
 
-std::string_view to_string(FeatureSet set);                          // "seed26", "seed26_terrain"
+std::string_view to_string(FeatureSet set);  // "seed26", "seed26_terrain", "bodies"
 std::optional<FeatureSet> parse_feature_set(std::string_view name);  // nullopt if unknown
-// "seed26, seed26_terrain": for messages.
+// "seed26, seed26_terrain, bodies": for messages.
 std::string_view feature_set_names();
 
 // Where kSeed26Terrain samples the ground, in metres ahead of (+) or behind (-) the centre of
@@ -54,6 +54,16 @@ inline constexpr double kTerrainSampleOffsets[] = {-0.5, -0.25, 0.0, 0.25, 0.5, 
 // a phase the network can turn into a rhythm of period T. In the mirrored features the clock is
 // half a period on (both values negated), so that in mirrored control the left leg does what
 // the right leg did T / 2 earlier: one policy, legs in antiphase, the pattern of a walk.
+// kBodies (gaitlab's, for robots without the head and feet roles the seed set needs: the
+// seed paper's wheel robot, scenes) reads every joint and body alike, in this order:
+//   per joint, in the description's order: a limited joint's angle (rad), or for a joint
+//                 without limits, whose angle grows turn after turn, sin and cos of it; then
+//                 its rate (rad/s)
+//   centre of mass vx, vy (m/s), y (m)
+//   per movable body, in the description's order: sin and cos of its angle, its angular
+//                 velocity (rad/s), the height of its centre of mass (m)
+// It has no mirrored form (compute_mirrored throws ControllerError): mirrored control needs
+// the seed sets. A clock, when asked for, comes last as with the seed sets.
 // The centre of mass is mass-weighted over the robot's non-fixed bodies, each at its own centre
 // of mass (body origin + rotate(center, angle)), with its velocity likewise (origin velocity +
 // omega x r). Feet and head are likewise taken at their bodies' centres of mass. The feet and
@@ -85,7 +95,7 @@ class FeatureExtractor {
   // Fills out (size() values). No allocation. Throws ControllerError if the State does not
   // have one entry per body and joint or out has the wrong size.
   void compute(const State& state, std::span<double> out) const;
-  // The same with left and right swapped (see above).
+  // The same with left and right swapped (see above); the seed sets only.
   void compute_mirrored(const State& state, std::span<double> out) const;
 
  private:
@@ -101,6 +111,8 @@ class FeatureExtractor {
   void check(const State& state, std::span<double> out) const;
   Point centre_of(const State& state, int body) const;
   void fill(const State& state, std::span<double> out, bool mirrored) const;
+  // kBodies' values from out[0] on (the clock aside).
+  std::size_t fill_bodies(const State& state, std::span<double> out) const;
 
   FeatureSet set_;
   double clock_period_ = 0.0;
@@ -113,6 +125,7 @@ class FeatureExtractor {
   double total_mass_ = 0.0;
   std::vector<BodyMass> bodies_;  // fixed bodies have mass 0 here
   std::vector<JointMirror> mirror_;
+  std::vector<bool> limited_;  // per joint (kBodies: an unlimited joint's angle as sin, cos)
   std::vector<std::string> names_;
 };
 

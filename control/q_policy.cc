@@ -38,7 +38,9 @@ Schema<QPolicySpec> make_q_policy_spec_schema() {
            "the hidden neurons' activation (the output, Q, is linear)");
   s.choice("features", &Q::features,
            std::vector<std::pair<std::string, FeatureSet>>{
-               {"seed26", FeatureSet::kSeed26}, {"seed26_terrain", FeatureSet::kSeed26Terrain}},
+               {"seed26", FeatureSet::kSeed26},
+               {"seed26_terrain", FeatureSet::kSeed26Terrain},
+               {"bodies", FeatureSet::kBodies}},
            "the state features, the network's first inputs; one action per joint follows");
   s.real(
       "stiffness", [](Q& q) -> double& { return q.action.stiffness; }, Range::between(0.0, 1.0),

@@ -121,6 +121,25 @@ TEST_F(LearnProgram, WritesItsRunFolderAndAPolicySimulateRuns) {
   EXPECT_EQ(nlohmann::json::parse(sim.out)["steps"], 60);
 }
 
+// The seed paper's wheel robot has no head or feet: it learns on the `bodies` features.
+TEST_F(LearnProgram, TheWheelRobotLearnsOnTheBodiesFeatures) {
+  std::ofstream(config_) << "episodes = 2\nbatch = 1\n[qnet]\nfeatures = \"bodies\"\n"
+                            "hidden = [8]\nreplay_start = 20\n[episode]\nseconds = 1\n";
+  const std::string wheel = std::string(GAITLAB_SOURCE_DIR) + "/robots/models/wheel.toml";
+  std::vector<std::string> a = args(root_ / "wheel");
+  a[2] = wheel;
+  const auto r = run_program(a);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(rows(root_ / "wheel" / "log.csv"), 2);
+  // 3 axle features (sin, cos, rate), the centre of mass, 4 per body; one action.
+  EXPECT_NE(read(root_ / "wheel" / "policy.controller.toml").find("layers = [15, 8, 1]"),
+            std::string::npos);
+  const auto sim =
+      run_program({kSimulate, "--robot", wheel, "--backend", "ode", "--seconds", "1",
+                   "--controller", (root_ / "wheel" / "policy.controller.toml").string()});
+  EXPECT_EQ(sim.exit_code, 0) << sim.err;
+}
+
 TEST_F(LearnProgram, ThreadCountsGiveIdenticalRunFolders) {
   ASSERT_EQ(run_program(args(root_ / "one", {"--threads", "1"})).exit_code, 0);
   ASSERT_EQ(run_program(args(root_ / "two", {"--threads", "2"})).exit_code, 0);

@@ -251,6 +251,55 @@ TEST(FeaturesTest, MissingRoleIsNamed) {
   }
 }
 
+// A panel with a wheel on an axle without limits, and no roles: the seed paper's wheel robot.
+RobotDescription wheel_robot() {
+  RobotDescription robot;
+  robot.name = "wheel";
+  robot.bodies.push_back(tb::make_body("panel", {-0.4, 0.08}, 2.0));
+  robot.bodies.push_back(tb::make_body("wheel", {0.0, 0.15}, 1.0, {0.0, 0.01}));
+  robot.joints.push_back(tb::make_joint("axle", 0, 1, {0.0, 0.15}, -180, 180, 100.0, false));
+  return robot;
+}
+
+TEST(FeaturesTest, TheBodiesSetNeedsNoRolesAndTurnsUnlimitedAnglesIntoSinAndCos) {
+  const RobotDescription robot = wheel_robot();
+  EXPECT_THROW(FeatureExtractor(robot, FeatureSet::kSeed26), ControllerError);  // needs roles
+  const FeatureExtractor f(robot, FeatureSet::kBodies);
+  EXPECT_EQ(f.names(),
+            (std::vector<std::string>{"sin:axle", "cos:axle", "rate:axle", "com_vx", "com_vy",
+                                      "com_y", "sin:panel", "cos:panel", "omega:panel", "y:panel",
+                                      "sin:wheel", "cos:wheel", "omega:wheel", "y:wheel"}));
+  State s = rest_state(robot);
+  s.joints[0] = {7.0, -2.0};  // more than a turn
+  s.bodies[0].vx = 0.3;
+  s.bodies[1].vx = 0.6;
+  s.bodies[1].angle = 7.0;
+  s.bodies[1].omega = -2.0;
+  std::vector<double> out(static_cast<std::size_t>(f.size()));
+  f.compute(s, out);
+  EXPECT_DOUBLE_EQ(out[0], std::sin(7.0));
+  EXPECT_DOUBLE_EQ(out[1], std::cos(7.0));
+  EXPECT_EQ(out[2], -2.0);
+  // The wheel's centre of mass is 1 cm off its origin, turned by 7 rad and moving with omega.
+  const double cy = 0.01 * std::cos(7.0);
+  EXPECT_NEAR(out[3], (2.0 * 0.3 + 1.0 * (0.6 - (-2.0) * cy)) / 3.0, 1e-15);
+  EXPECT_NEAR(out[5], (2.0 * 0.08 + 1.0 * (0.15 + cy)) / 3.0, 1e-15);
+  EXPECT_EQ(out[6], 0.0);  // the panel's angle 0
+  EXPECT_EQ(out[7], 1.0);
+  EXPECT_DOUBLE_EQ(out[10], std::sin(7.0));
+  EXPECT_EQ(out[12], -2.0);
+  EXPECT_NEAR(out[13], 0.15 + cy, 1e-15);
+  EXPECT_THROW_MESSAGE(f.compute_mirrored(s, out), ControllerError,
+                       "feature set 'bodies' has no mirrored form");
+}
+
+TEST(FeaturesTest, TheBodiesSetOfTheHumanoid) {
+  // 12 limited joints (angle, rate), the neck without limits (sin, cos, rate), the centre of
+  // mass, 14 bodies (sin, cos, omega, y).
+  EXPECT_EQ(FeatureExtractor(test_humanoid(), FeatureSet::kBodies).size(),
+            12 * 2 + 3 + 3 + 14 * 4);
+}
+
 TEST(FeaturesTest, StateOfAnotherShapeIsAnError) {
   const RobotDescription robot = test_humanoid();
   const FeatureExtractor f(robot);
