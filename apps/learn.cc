@@ -104,7 +104,8 @@ int main(int argc, char** argv) {
       "it: learn --resume DIR takes the robot (DIR/robot.toml), the backend (DIR/checkpoint.bin) "
       "and the config (DIR/config.toml) from it; --episodes and --threads may change. Ctrl-C "
       "drops the batch of episodes going on: the folder keeps the one before. The learned policy "
-      "is DIR/policy.controller.toml, which simulate, evaluate and render take as --controller. "
+      "is DIR/policy.controller.toml, which simulate, evaluate, render and bench-physics take as "
+      "--controller. "
       "Every config key with its default: learn --help-config.");
   Flags flags;
   add_options(app, flags);

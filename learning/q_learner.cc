@@ -41,7 +41,7 @@ QLearner::QLearner(const QPolicySpec& policy, const QLearnerParams& params, int 
       gradient_(static_cast<std::size_t>(network_.parameter_count()), 0.0),
       next_action_(static_cast<std::size_t>(action_size), 0.0),
       noise_(static_cast<std::size_t>(action_size), 0.0),
-      batch_(static_cast<std::size_t>(params.replay ? params.batch_size : 1), 0) {
+      batch_(static_cast<std::size_t>(params.replay ? params.batch_size : 0), 0) {
   check(params);
   network_.initialize(init_seed);
   if (params.target_network) {

@@ -109,6 +109,11 @@ void new_inputs(Inputs& in, const LearnOptions& o) {
 Inputs read_inputs(const LearnOptions& o) {
   Inputs in;
   in.folder.dir = o.out;
+  if (!o.resume && fs::exists(in.folder.checkpoint())) {
+    throw LearnError(o.out.string() +
+                     " already holds a run (checkpoint.bin); add --resume to continue it, or "
+                     "choose another --out");
+  }
   if (o.resume && fs::exists(in.folder.checkpoint())) {
     resume_inputs(in, o);
   } else {

@@ -161,6 +161,12 @@ TEST_F(LearnProgram, KilledAndResumedEndsIdenticalToUninterrupted) {
   ASSERT_EQ(run.finish().exit_code, 128 + SIGKILL) << "the run ended before it could be killed";
   EXPECT_LT(rows(out / "log.csv"), 50);
 
+  // Starting it again without --resume is refused; with it, the run completes.
+  const auto refused = run_program(args(out, more));
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.err.find("already holds a run (checkpoint.bin); add --resume"),
+            std::string::npos)
+      << refused.err;
   const auto resumed = run_program({kLearn, "--resume", out.string(), "--episodes", "150"});
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   expect_same_run(root_ / "whole", out);
