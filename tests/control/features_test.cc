@@ -296,8 +296,7 @@ TEST(FeaturesTest, TheBodiesSetNeedsNoRolesAndTurnsUnlimitedAnglesIntoSinAndCos)
 TEST(FeaturesTest, TheBodiesSetOfTheHumanoid) {
   // 12 limited joints (angle, rate), the neck without limits (sin, cos, rate), the centre of
   // mass, 14 bodies (sin, cos, omega, y).
-  EXPECT_EQ(FeatureExtractor(test_humanoid(), FeatureSet::kBodies).size(),
-            12 * 2 + 3 + 3 + 14 * 4);
+  EXPECT_EQ(FeatureExtractor(test_humanoid(), FeatureSet::kBodies).size(), 12 * 2 + 3 + 3 + 14 * 4);
 }
 
 TEST(FeaturesTest, StateOfAnotherShapeIsAnError) {
