@@ -173,6 +173,34 @@ TEST_F(LearnProgram, KilledAndResumedEndsIdenticalToUninterrupted) {
   EXPECT_EQ(rows(out / "log.csv"), 50);
 }
 
+// Ctrl-C ends the episode going on within a control step (control/episode.h) and drops its
+// batch: one line naming what the folder keeps, exit 130, and the folder resumes to the end an
+// uninterrupted run reaches.
+TEST_F(LearnProgram, CtrlCDropsTheBatchAndTheRunResumes) {
+  const std::vector<std::string> more = {"--episodes", "150"};
+  const fs::path out = root_ / "interrupted";
+  testing::StartedProgram run(args(out, more), root_);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (rows(out / "log.csv") < 5 && !run.has_ended() &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(run.pid(), SIGINT);
+  const testing::ProgramResult r = run.finish();
+  ASSERT_EQ(r.exit_code, 130) << r.out << r.err;
+  const int batches = rows(out / "log.csv");
+  EXPECT_LT(batches, 50);
+  EXPECT_NE(r.out.find("learn: interrupted by SIGINT: batch " + std::to_string(batches) +
+                       " dropped; " + out.string() + " keeps " + std::to_string(3 * batches) +
+                       " episodes (learn --resume continues)\n"),
+            std::string::npos)
+      << r.out;
+  const auto resumed = run_program({kLearn, "--resume", out.string(), "--episodes", "150"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  ASSERT_EQ(run_program(args(root_ / "whole", more)).exit_code, 0);
+  expect_same_run(root_ / "whole", out);
+}
+
 TEST_F(LearnProgram, AResumeOfAnotherRunsConfigOrBackendIsRefused) {
   const fs::path out = root_ / "run";
   ASSERT_EQ(run_program(args(out)).exit_code, 0);
