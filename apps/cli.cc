@@ -109,6 +109,19 @@ CLI::Validator writable_folder() {
   return no_throw(&check_writable_folder, "DIR");
 }
 
+void resolve_run_folder(bool resume, const CLI::Option& out_opt, const std::string& resume_dir,
+                        std::string& out) {
+  if (!resume_dir.empty() && out_opt && resume_dir != out) {
+    throw CLI::ValidationError("--resume",
+                               resume_dir + " and --out " + out + " are two run folders; give one");
+  }
+  if (!resume_dir.empty()) out = resume_dir;
+  if (resume && out.empty()) {
+    throw CLI::ValidationError("--resume", "which run? --resume DIR, or --out DIR --resume");
+  }
+  if (!resume && !out_opt) throw CLI::RequiredError("--out");
+}
+
 CLI::Option* add_backend_option(CLI::App& app, std::string& backend, bool allow_all) {
   std::vector<std::string> names = backend_names();
   if (allow_all) names.push_back("all");

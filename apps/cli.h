@@ -45,6 +45,12 @@ CLI::Validator writable_folder();
 // --backend NAME, checked against the registry (with "all" allowed when `allow_all`).
 CLI::Option* add_backend_option(CLI::App& app, std::string& backend, bool allow_all);
 
+// The run folder of a program whose runs resume (evolve, learn), once the new run's own
+// required flags are checked: --resume DIR (which becomes `out`) or --out DIR --resume, one
+// folder; a new run needs --out. Throws CLI11's errors, so the usage line and exit 2 follow.
+void resolve_run_folder(bool resume, const CLI::Option& out_opt, const std::string& resume_dir,
+                        std::string& out);
+
 // --anchoring on|off: foot anchoring, off by default.
 CLI::Option* add_anchoring_option(CLI::App& app, bool& anchoring);
 

@@ -66,15 +66,7 @@ void check_required(Flags& f) {
   if (!resume && !*f.robot_opt) throw CLI::RequiredError("--robot");
   if (!resume && !*f.backend_opt) throw CLI::RequiredError("--backend");
   if (!resume && !*f.method_opt) throw CLI::RequiredError("--method");
-  if (!f.resume_dir.empty() && *f.out_opt && f.resume_dir != f.out) {
-    throw CLI::ValidationError(
-        "--resume", f.resume_dir + " and --out " + f.out + " are two run folders; give one");
-  }
-  if (!f.resume_dir.empty()) f.out = f.resume_dir;
-  if (resume && f.out.empty()) {
-    throw CLI::ValidationError("--resume", "which run? --resume DIR, or --out DIR --resume");
-  }
-  if (!resume && !*f.out_opt) throw CLI::RequiredError("--out");
+  gaitlab::resolve_run_folder(resume, *f.out_opt, f.resume_dir, f.out);
 }
 
 gaitlab::LearnOptions learn_options(const Flags& f) {
