@@ -8,6 +8,7 @@
 #include "physics/physics_table.h"
 #include "physics/registry.h"
 #include "physics/world.h"
+#include "util/config_errors.h"
 #include "util/random.h"
 #include "util/thread_pool.h"
 #include "util/toml_table.h"
@@ -439,7 +440,7 @@ std::string_view to_string(Algorithm algorithm) {
 }
 
 EvolutionConfig parse_config(std::string_view text, std::string_view source) {
-  try {
+  return with_error_type<ConfigError>([&] {
     const toml::table doc = parse_toml(text, source);
     const TomlTable root(doc, source, "");
     root.check_keys({"seed", "generations", "threads", "algorithm", "fitness", "episode", "network",
@@ -461,37 +462,22 @@ EvolutionConfig parse_config(std::string_view text, std::string_view source) {
     read_table(root, terrain_schema(), c.terrain);
     c.physics = read_physics_table(root);
     return c;
-  } catch (const TomlError& e) {
-    throw ConfigError(e.what());
-  } catch (const SettingError& e) {
-    throw ConfigError(e.what());
-  }
+  });
 }
 
 EvolutionConfig load_config(const std::filesystem::path& path) {
-  std::string text;
-  try {
-    text = read_text_file(path.string(), "an evolution config (.toml)");
-  } catch (const TomlError& e) {
-    throw ConfigError(e.what());
-  }
+  const std::string text = with_error_type<ConfigError>(
+      [&] { return read_text_file(path.string(), "an evolution config (.toml)"); });
   return parse_config(text, path.string());
 }
 
 WorldSettings world_settings(const EvolutionConfig& config, const RobotDescription& robot) {
-  try {
-    return physics_world(robot, config.physics);
-  } catch (const SettingError& e) {
-    throw ConfigError(e.what());
-  }
+  return with_error_type<ConfigError>([&] { return physics_world(robot, config.physics); });
 }
 
 void resolve_physics(EvolutionConfig& config, const RobotDescription& robot) {
-  try {
-    config.physics = resolved_physics(robot, config.physics);
-  } catch (const SettingError& e) {
-    throw ConfigError(e.what());
-  }
+  config.physics =
+      with_error_type<ConfigError>([&] { return resolved_physics(robot, config.physics); });
 }
 
 double terrain_amplitude(const TerrainConfig& t, int generation) {

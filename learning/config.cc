@@ -5,6 +5,7 @@
 #include "control/episode_schema.h"
 #include "learning/error.h"
 #include "physics/physics_table.h"
+#include "util/config_errors.h"
 #include "util/schema.h"
 #include "util/thread_pool.h"
 #include "util/toml_table.h"
@@ -176,7 +177,7 @@ std::string_view to_string(Method method) {
 }
 
 LearnConfig parse_learn_config(std::string_view text, std::string_view source) {
-  try {
+  return with_error_type<LearnError>([&] {
     const toml::table doc = parse_toml(text, source);
     const TomlTable root(doc, source, "");
     std::vector<std::string> keys = run_schema().keys();
@@ -202,37 +203,22 @@ LearnConfig parse_learn_config(std::string_view text, std::string_view source) {
     read_table(root, episode_schema(), c.episode);
     c.physics = read_physics_table(root);
     return c;
-  } catch (const TomlError& e) {
-    throw LearnError(e.what());
-  } catch (const SettingError& e) {
-    throw LearnError(e.what());
-  }
+  });
 }
 
 LearnConfig load_learn_config(const std::filesystem::path& path) {
-  std::string text;
-  try {
-    text = read_text_file(path.string(), "a learn config (.toml)");
-  } catch (const TomlError& e) {
-    throw LearnError(e.what());
-  }
+  const std::string text = with_error_type<LearnError>(
+      [&] { return read_text_file(path.string(), "a learn config (.toml)"); });
   return parse_learn_config(text, path.string());
 }
 
 WorldSettings world_settings(const LearnConfig& config, const RobotDescription& robot) {
-  try {
-    return physics_world(robot, config.physics);
-  } catch (const SettingError& e) {
-    throw LearnError(e.what());
-  }
+  return with_error_type<LearnError>([&] { return physics_world(robot, config.physics); });
 }
 
 void resolve_physics(LearnConfig& config, const RobotDescription& robot) {
-  try {
-    config.physics = resolved_physics(robot, config.physics);
-  } catch (const SettingError& e) {
-    throw LearnError(e.what());
-  }
+  config.physics =
+      with_error_type<LearnError>([&] { return resolved_physics(robot, config.physics); });
 }
 
 std::string to_toml(const LearnConfig& c, bool without_run_keys) {
