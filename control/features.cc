@@ -144,17 +144,10 @@ std::size_t FeatureExtractor::fill_bodies(const State& state, std::span<double> 
     }
     out[k++] = state.joints[j].rate;
   }
-  Vec2 com;
-  Vec2 com_velocity;
-  for (std::size_t i = 0; i < bodies_.size(); ++i) {
-    if (bodies_[i].mass == 0.0) continue;
-    const Point p = centre_of(state, static_cast<int>(i));
-    com = com + bodies_[i].mass * p.position;
-    com_velocity = com_velocity + bodies_[i].mass * p.velocity;
-  }
-  out[k++] = com_velocity.x / total_mass_;
-  out[k++] = com_velocity.y / total_mass_;
-  out[k++] = com.y / total_mass_;
+  const Point c = centre_of_mass(state);
+  out[k++] = c.velocity.x;
+  out[k++] = c.velocity.y;
+  out[k++] = c.position.y;
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     if (bodies_[i].mass == 0.0) continue;
     const Point p = centre_of(state, static_cast<int>(i));
@@ -164,6 +157,19 @@ std::size_t FeatureExtractor::fill_bodies(const State& state, std::span<double> 
     out[k++] = p.position.y;
   }
   return k;
+}
+
+FeatureExtractor::Point FeatureExtractor::centre_of_mass(const State& state) const {
+  Point c;
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    if (bodies_[i].mass == 0.0) continue;
+    const Point p = centre_of(state, static_cast<int>(i));
+    c.position = c.position + bodies_[i].mass * p.position;
+    c.velocity = c.velocity + bodies_[i].mass * p.velocity;
+  }
+  c.position = (1.0 / total_mass_) * c.position;
+  c.velocity = (1.0 / total_mass_) * c.velocity;
+  return c;
 }
 
 void FeatureExtractor::fill(const State& state, std::span<double> out, bool mirrored) const {
@@ -187,18 +193,10 @@ void FeatureExtractor::fill(const State& state, std::span<double> out, bool mirr
     out[k++] = state.joints[source].angle;
   }
 
-  Vec2 com;
-  Vec2 com_velocity;
-  for (std::size_t i = 0; i < bodies_.size(); ++i) {
-    if (bodies_[i].mass == 0.0) continue;
-    const Point p = centre_of(state, static_cast<int>(i));
-    com = com + bodies_[i].mass * p.position;
-    com_velocity = com_velocity + bodies_[i].mass * p.velocity;
-  }
-  com = (1.0 / total_mass_) * com;
-  com_velocity = (1.0 / total_mass_) * com_velocity;
-  out[k++] = com_velocity.x;
-  out[k++] = com_velocity.y;
+  const Point c = centre_of_mass(state);
+  const Vec2 com = c.position;
+  out[k++] = c.velocity.x;
+  out[k++] = c.velocity.y;
   out[k++] = com.y;
 
   const int first_foot = mirrored ? left_foot_ : right_foot_;

@@ -110,6 +110,8 @@ class FeatureExtractor {
   };
   void check(const State& state, std::span<double> out) const;
   Point centre_of(const State& state, int body) const;
+  // The moving bodies' centre of mass and its velocity.
+  Point centre_of_mass(const State& state) const;
   void fill(const State& state, std::span<double> out, bool mirrored) const;
   // kBodies' values from out[0] on (the clock aside).
   std::size_t fill_bodies(const State& state, std::span<double> out) const;
