@@ -121,7 +121,7 @@ Inputs read_inputs(const LearnOptions& o) {
   }
   if (o.method && *o.method != to_string(in.config.method)) {
     throw LearnError("--method " + *o.method +
-                     ": not built yet (issue 17 item 3: the regression-tree learner); "
+                     ": not built yet (the regression-tree learner); "
                      "this build learns with qnet");
   }
   if (o.episodes) in.config.episodes = *o.episodes;
