@@ -17,12 +17,15 @@
 #include "control/controller.h"
 #include "control/controller_file.h"
 #include "control/episode.h"
+#include "control/switching_policy.h"
 #include "physics/error.h"
 #include "physics/registry.h"
 #include "physics/simulation.h"
 #include "physics/world.h"
 #include "robots/loader.h"
 #include "util/atomic_file.h"
+#include "util/error.h"
+#include "util/format.h"
 
 namespace gaitlab {
 namespace {
@@ -31,7 +34,8 @@ struct Options {
   std::string robot;
   std::string backend;
   double seconds = 5.0;
-  std::string controller;
+  std::vector<std::string> controllers;  // FILE or NAME=FILE
+  std::string switches;                  // --switch T:NAME,...
   bool anchoring = false;
   TerrainParams terrain;
   std::vector<std::string> engine_options;  // --engine-option ENGINE.KEY=VALUE
@@ -155,6 +159,37 @@ void print_table(const Options& o, const RobotDescription& robot, const Simulati
     std::cout << "engine messages: " << m.count << ", the first: " << m.first << "\n";
 }
 
+// The --controller files, as one policy, or as a SwitchingPolicy that hands over by --switch's
+// schedule; nullptr for none (a passive robot).
+std::unique_ptr<Policy> make_controllers(const Options& o, const RobotDescription& robot,
+                                         double control_dt) {
+  if (o.controllers.empty()) {
+    if (!o.switches.empty()) throw Error("--switch needs --controller NAME=FILE");
+    return nullptr;
+  }
+  std::vector<NamedPolicy> policies;
+  for (const std::string& given : o.controllers) {
+    auto [name, file] = split_named_file(given);
+    if (name.empty()) {
+      if (o.controllers.size() > 1) {
+        throw Error("--controller " + quote_for_message(given) +
+                    ": with more than one controller, each is NAME=FILE");
+      }
+      name = std::filesystem::path(file).stem().stem().string();  // x.controller.toml: x
+    }
+    policies.push_back({name, make_policy(load_controller(file, robot), robot)});
+  }
+  if (o.switches.empty() && policies.size() == 1) return std::move(policies.front().policy);
+  try {
+    auto switching = std::make_unique<SwitchingPolicy>(std::move(policies));
+    if (!o.switches.empty())
+      switching->set_schedule(parse_switches(o.switches, control_dt, *switching));
+    return switching;
+  } catch (const std::invalid_argument& e) {
+    throw Error(std::string(o.switches.empty() ? "--controller: " : "--switch: ") + e.what());
+  }
+}
+
 void run(const Options& o) {
   if (o.list_backends) {
     for (const std::string& name : backend_names()) std::cout << name << "\n";
@@ -166,8 +201,7 @@ void run(const Options& o) {
   settings.anchoring.enabled = o.anchoring;
   apply_terrain(o.terrain, settings);
 
-  std::unique_ptr<Policy> controller;
-  if (!o.controller.empty()) controller = make_policy(load_controller(o.controller, robot), robot);
+  const std::unique_ptr<Policy> controller = make_controllers(o, robot, settings.control_dt);
 
   Episode episode(robot, make_backend(o.backend));
   EpisodeSettings length;
@@ -207,9 +241,14 @@ int main(int argc, char** argv) {
   CLI::Option* backend = add_backend_option(app, o.backend, false);
   CLI::Option* seconds =
       add_seconds_option(app, o.seconds, "Simulated time in seconds (at most 1e6)")->required();
-  app.add_option("--controller", o.controller,
-                 "Controller file (from evolve or learn); without it the robot is passive")
-      ->check(CLI::ExistingFile);
+  app.add_option("--controller", o.controllers,
+                 "Controller file (from evolve or learn), or NAME=FILE; repeat it, each named, "
+                 "for --switch. Without it the robot is passive");
+  app.add_option("--switch", o.switches,
+                 "Hand control between the named controllers at these times: T:NAME,T:NAME,... "
+                 "(seconds, ascending, each at the nearest control step; the first controller "
+                 "acts until the first switch). Each controller's clock starts when it takes "
+                 "control");
   add_anchoring_option(app, o.anchoring);
   add_engine_options(app, o.engine_options);
   add_terrain_options(app, o.terrain);

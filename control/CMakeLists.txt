@@ -10,6 +10,8 @@ add_library(gaitlab_control
   network.cc
   q_network.cc
   q_policy.cc
+  switching_policy.cc
+  take_over.cc
   start_pose.cc
   step_terms.cc
 )

@@ -379,8 +379,17 @@ ControllerFile read_controller_file(const fs::path& path) {
 }
 
 ControllerFile load_controller(const fs::path& path, const RobotDescription& robot) {
-  const std::string name = path.string();
   ControllerFile file = read_controller_file(path);
+  return checked_for_robot(std::move(file), path.string(), robot);
+}
+
+ControllerFile parse_controller(std::string_view text, const std::string& source,
+                                const RobotDescription& robot) {
+  return checked_for_robot(parse_controller_file(text, source), source, robot);
+}
+
+ControllerFile checked_for_robot(ControllerFile file, const std::string& name,
+                                 const RobotDescription& robot) {
   if (file.robot_name != robot.name) {
     throw ControllerError(name + ": made for robot " + quote_for_message(file.robot_name) +
                           ", not for robot '" + robot.name + "'" +

@@ -107,6 +107,12 @@ void save_controller(const std::filesystem::path& path, const ControllerFile& fi
 // robot (name or hash differ), or holds the wrong number of weights for the network it
 // describes.
 ControllerFile load_controller(const std::filesystem::path& path, const RobotDescription& robot);
+// The same from a file's text (a copy sent or kept elsewhere); `source` names it in messages.
+ControllerFile parse_controller(std::string_view text, const std::string& source,
+                                const RobotDescription& robot);
+// load_controller's checks of a file read from `name` against `robot`.
+ControllerFile checked_for_robot(ControllerFile file, const std::string& name,
+                                 const RobotDescription& robot);
 
 // Reads a controller file without checking it against a robot (for tools that inspect one).
 // `layers` is filled only if the file has it.

@@ -24,9 +24,11 @@ Episode::Episode(const RobotDescription& robot, std::unique_ptr<PhysicsBackend> 
                  const StepTermsConfig& terms)
     : robot_(robot), sim_(std::move(backend)), terms_(robot, terms) {}
 
-void Episode::reset(const WorldSettings& world, const EpisodeSettings& settings,
-                    std::uint64_t seed) {
-  if (settings.pose_noise > 0.0 || settings.stride != 0.0) {
+void Episode::reset(const WorldSettings& world, const EpisodeSettings& settings, std::uint64_t seed,
+                    std::span<const BodyState> start) {
+  if (!start.empty()) {
+    sim_.reset(robot_, world, start);
+  } else if (settings.pose_noise > 0.0 || settings.stride != 0.0) {
     // The stride first (legs apart, standing on this episode's ground), then the tilt.
     initial_ = settings.stride != 0.0 ? stride_pose(robot_, world, settings.stride)
                                       : description_pose(robot_);
@@ -61,14 +63,15 @@ int episode_control_steps(double seconds, double control_dt) {
 
 EpisodeOutcome Episode::run(Policy* policy, const WorldSettings& world,
                             const EpisodeSettings& settings, std::uint64_t seed,
-                            std::span<EpisodeObserver* const> observers) {
+                            std::span<EpisodeObserver* const> observers,
+                            std::span<const BodyState> start) {
   EpisodeOutcome outcome;
   std::mt19937_64 state_rng(seed);
   std::mt19937_64 feature_rng(splitmix64(seed ^ kFeatureNoise));
   std::mt19937_64 torque_rng(splitmix64(seed ^ kTorqueNoise));
   const int steps = episode_control_steps(settings.seconds, world.control_dt);
   try {
-    reset(world, settings, seed);
+    reset(world, settings, seed, start);
   } catch (const std::invalid_argument&) {
     throw;  // the start pose's own problem: a setup error, not the episode's
   } catch (const SimulationError& e) {

@@ -103,12 +103,17 @@ class Episode {
   // problems (a stride outside the hips' limits) throw std::invalid_argument before anything
   // runs; a SimulationError during the episode ends it (outcome.failed); a signal caught by
   // util/interrupt.h throws InterruptedError within a control step.
+  // `start`, when not empty, holds one BodyState per body: the episode starts in that state (a
+  // take-over episode, control/take_over.h) at time 0, and the settings' stride and pose_noise
+  // are not applied.
   EpisodeOutcome run(Policy* policy, const WorldSettings& world, const EpisodeSettings& settings,
-                     std::uint64_t seed, std::span<EpisodeObserver* const> observers);
+                     std::uint64_t seed, std::span<EpisodeObserver* const> observers,
+                     std::span<const BodyState> start = {});
   EpisodeOutcome run(Policy* policy, const WorldSettings& world, const EpisodeSettings& settings,
-                     std::uint64_t seed, std::initializer_list<EpisodeObserver*> observers) {
+                     std::uint64_t seed, std::initializer_list<EpisodeObserver*> observers,
+                     std::span<const BodyState> start = {}) {
     return run(policy, world, settings, seed,
-               std::span<EpisodeObserver* const>(observers.begin(), observers.size()));
+               std::span<EpisodeObserver* const>(observers.begin(), observers.size()), start);
   }
 
   Simulation& simulation() { return sim_; }
@@ -116,7 +121,8 @@ class Episode {
   const RobotDescription& robot() const { return robot_; }
 
  private:
-  void reset(const WorldSettings& world, const EpisodeSettings& settings, std::uint64_t seed);
+  void reset(const WorldSettings& world, const EpisodeSettings& settings, std::uint64_t seed,
+             std::span<const BodyState> start);
 
   const RobotDescription& robot_;
   Simulation sim_;

@@ -335,6 +335,19 @@ Schema<EpisodeConfig> make_episode_schema() {
       Range::positive().with_infinity(),
       "(generation, N) pairs, generations rising: from that generation on the anchors hold at "
       "most that horizontal force (inf: no limit; before the first, [physics] anchor_max_force)");
+  s.text("start_from", &E::start_from,
+         "a controller file (relative to this file's folder) whose episode's states every "
+         "episode starts from: take-over training; \"\" = the usual start");
+  s.real("start_earliest", &E::start_earliest, {0.0, 1e6, true, false},
+         "s, the earliest time of start_from's episode a start is drawn from");
+  s.real("start_latest", &E::start_latest, {0.0, 1e6, true, false},
+         "s, the latest (start_from's episode is run this long)");
+  s.only_if({"start_earliest", "start_latest"}, [](const E& e) -> std::string {
+    return e.start_from.empty() ? "applies only with start_from" : "";
+  });
+  s.rule({"start_latest", "start_earliest"}, [](const E& e) -> std::string {
+    return e.start_latest >= e.start_earliest ? "" : "must be at least start_earliest";
+  });
   return s;
 }
 

@@ -130,6 +130,16 @@ struct EpisodeConfig : EpisodeSettings {
   std::vector<bool> anchoring;
   Aggregate backend_aggregate = Aggregate::kWorst;
   std::vector<std::pair<int, double>> anchor_force_schedule;
+  // Take-over episodes (control/take_over.h): a controller file (relative to the config file's
+  // folder; a run folder keeps its copy, RunFolder::start_from_copy) whose episode, run once
+  // on each engine, gives the states every episode starts from, one drawn per episode seed
+  // from its states between start_earliest and start_latest seconds. "" = the usual start.
+  std::string start_from;
+  double start_earliest = 2.0;  // s, gaitlab's choice: past the first steps' settling
+  double start_latest = 38.0;   // s
+  // The bytes of start_from's file, read with the config by the program (evolution/run_inputs.h)
+  // and sent to MPI ranks with it; not a key.
+  std::string start_from_text;
 };
 
 // How the terrain amplitude grows with the generations (TerrainConfig).

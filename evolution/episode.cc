@@ -3,9 +3,11 @@
 #include <limits>
 #include <stdexcept>
 
+#include "control/controller_file.h"
 #include "physics/error.h"
 #include "physics/probes.h"
 #include "physics/registry.h"
+#include "util/error.h"
 
 namespace gaitlab {
 
@@ -55,6 +57,25 @@ EpisodeRunner::EpisodeRunner(const RobotDescription& robot, std::unique_ptr<Phys
     throw ConfigError(std::string("episode.stride: ") + e.what());
   }
   if (built.failed) throw SimulationError(built.error);
+  if (!config.episode.start_from_text.empty()) record_take_over_states();
+}
+
+void EpisodeRunner::record_take_over_states() {
+  const EpisodeConfig& e = config_.episode;
+  if (config_.terrain.amplitude > 0.0 || !config_.terrain.table.empty()) {
+    throw ConfigError(
+        "episode.start_from: take-over episodes start on the flat ground their "
+        "states were recorded on; [terrain] must be flat (amplitude 0, no table)");
+  }
+  const std::unique_ptr<Policy> source =
+      make_policy(parse_controller(e.start_from_text, e.start_from, robot_), robot_);
+  EpisodeSettings quiet;
+  quiet.stride = e.stride;
+  try {
+    take_over_.emplace(episode_, *source, settings_, quiet, 0, e.start_earliest, e.start_latest);
+  } catch (const Error& err) {
+    throw ConfigError("episode.start_from: " + e.start_from + ": " + err.what());
+  }
 }
 
 EpisodeResult EpisodeRunner::run(std::span<const double> genome, Stage stage, std::uint64_t seed,
@@ -68,9 +89,12 @@ EpisodeResult EpisodeRunner::run(std::span<const double> genome, Stage stage, st
   const bool count_slip = stage == Stage::kWalk && config_.fitness.slip_cost > 0.0;
   std::optional<SlipObserver> slip;
   if (count_slip) slip.emplace(robot_, settings_);
+  const std::span<const BodyState> start =
+      take_over_ ? take_over_->state(take_over_->pick(seed)) : std::span<const BodyState>();
   const EpisodeOutcome outcome =
-      count_slip ? episode_.run(&controller_, settings_, config_.episode, seed, {&fitness, &*slip})
-                 : episode_.run(&controller_, settings_, config_.episode, seed, {&fitness});
+      count_slip
+          ? episode_.run(&controller_, settings_, config_.episode, seed, {&fitness, &*slip}, start)
+          : episode_.run(&controller_, settings_, config_.episode, seed, {&fitness}, start);
   EpisodeResult result;
   result.steps = outcome.steps;
   result.failed = outcome.failed;

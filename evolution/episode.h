@@ -12,6 +12,7 @@
 
 #include "control/controller.h"
 #include "control/episode.h"
+#include "control/take_over.h"
 #include "evolution/config.h"
 #include "evolution/fitness.h"
 #include "robots/description.h"
@@ -29,7 +30,10 @@ struct EpisodeResult {
 class EpisodeRunner {
  public:
   // `robot` must outlive the runner. Throws if the backend is unknown, if the controller
-  // cannot be built for the robot, or (ConfigError) if the start pose cannot be made.
+  // cannot be built for the robot, or (ConfigError) if the start pose cannot be made or
+  // [episode] start_from's controller cannot give states to start from. With start_from, the
+  // runner runs that controller's episode once (on its backend and world, with the stride and
+  // no noise, seed 0) and keeps its states (control/take_over.h).
   EpisodeRunner(const RobotDescription& robot, std::string_view backend,
                 const EvolutionConfig& config);
   // The same with a backend already made (tests give a fake one). `anchoring`, when set,
@@ -43,17 +47,21 @@ class EpisodeRunner {
   // Runs one episode of config.episode.seconds (rounded to whole control steps) with the
   // genome, scoring it for `stage`, on `terrain` (flat by default), with the anchors of
   // `generation` ([episode] anchor_force_schedule). `seed` feeds every randomness of the
-  // episode. Ends early when the fitness can no longer change (stand stage: the head dropped).
+  // episode, and with [episode] start_from picks the state it starts in. Ends early when the
+  // fitness can no longer change (stand stage: the head dropped).
   EpisodeResult run(std::span<const double> genome, Stage stage, std::uint64_t seed,
                     const Terrain& terrain = {}, int generation = 0);
 
  private:
+  void record_take_over_states();
+
   const RobotDescription& robot_;
   EvolutionConfig config_;
   WorldSettings settings_;
   double world_anchor_max_force_;  // the world's, before any schedule
   Episode episode_;
   Controller controller_;
+  std::optional<TakeOverStarts> take_over_;  // [episode] start_from's states
 };
 
 }  // namespace gaitlab

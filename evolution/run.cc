@@ -148,7 +148,8 @@ ProgressLine::Conditions EvolutionRun::conditions(int g) const {
 }
 
 int EvolutionRun::run() {
-  in_.folder.set_up(first_, in_.checkpoint.has_value(), to_toml(in_.config), in_.robot_copy);
+  in_.folder.set_up(first_, in_.checkpoint.has_value(), to_toml(in_.config), in_.robot_copy,
+                    in_.config.episode.start_from_text);
   if (first_ >= total_) return nothing_to_do();
   print_start();
   for (int g = first_; g < total_; ++g) {

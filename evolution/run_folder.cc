@@ -78,7 +78,8 @@ std::string read_file(const fs::path& path) {
 }
 
 void RunFolder::set_up(int first, bool resuming, std::string_view config_toml,
-                       const std::optional<std::string>& robot_text) const {
+                       const std::optional<std::string>& robot_text,
+                       std::string_view start_from_text) const {
   fs::create_directories(dir_);
   remove_temporaries();
   if (resuming) {
@@ -90,6 +91,7 @@ void RunFolder::set_up(int first, bool resuming, std::string_view config_toml,
   }
   write_file_atomically(config(), config_toml);
   if (robot_text) write_file_atomically(robot_copy(), *robot_text);
+  if (!start_from_text.empty()) write_file_atomically(start_from_copy(), start_from_text);
 }
 
 // Temporaries of a killed session's atomic writes are never complete.

@@ -45,13 +45,17 @@ class RunFolder {
   std::filesystem::path robot_copy() const { return dir_ / "robot.toml"; }
   std::filesystem::path log() const { return dir_ / "log.csv"; }
   std::filesystem::path report() const { return dir_ / "report.csv"; }
+  // The run's copy of [episode] start_from's controller file (take-over episodes).
+  std::filesystem::path start_from_copy() const { return dir_ / "start_from.controller.toml"; }
 
   // Makes the folder ready for generation `first`: creates it, removes the temporaries of a
   // killed session, cuts log.csv and report.csv back to the generations before `first` when
-  // resuming (or starts them with their headers), and writes config.toml and, if given, robot.toml
-  // (robot_text: the robot file's bytes). Throws EvolveError if the CSVs do not fit the checkpoint.
+  // resuming (or starts them with their headers), and writes config.toml, robot.toml if
+  // robot_text (the robot file's bytes) is given, and start_from.controller.toml if
+  // start_from_text is not empty. Throws EvolveError if the CSVs do not fit the checkpoint.
   void set_up(int first, bool resuming, std::string_view config_toml,
-              const std::optional<std::string>& robot_text) const;
+              const std::optional<std::string>& robot_text,
+              std::string_view start_from_text = {}) const;
 
   // Appends the generation's rows to log.csv and report.csv.
   void append(const GenerationRecord& record) const;

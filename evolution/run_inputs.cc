@@ -5,6 +5,7 @@
 #include <sstream>
 #include <vector>
 
+#include "control/controller_file.h"
 #include "physics/registry.h"
 #include "robots/loader.h"
 #include "util/format.h"
@@ -209,6 +210,25 @@ std::string config_hint(const RunOptions& options) {
   return "; leave " + list + " out to use the run's";
 }
 
+// [episode] start_from's bytes: the run folder's copy once it has one (a resumed run goes on
+// with the controller it began with, whatever became of the file), else the file, relative to
+// the config file's folder. It must be a controller for the run's robot.
+void read_take_over_source(RunInputs& in) {
+  EpisodeConfig& episode = in.config.episode;
+  if (episode.start_from.empty()) return;
+  fs::path path = in.folder.start_from_copy();
+  if (!fs::exists(path)) {
+    if (in.checkpoint) {
+      throw EvolveError(cannot_resume(in) + "it has no " + path.filename().string() +
+                        ", the copy of its [episode] start_from");
+    }
+    path = episode.start_from;
+    if (path.is_relative() && in.config_file) path = in.config_file->parent_path() / path;
+  }
+  episode.start_from_text = read_file(path);
+  parse_controller(episode.start_from_text, path.string(), in.robot);
+}
+
 void check_config(const RunInputs& in, const RunOptions& options) {
   if (in.checkpoint->config_hash == config_hash(in.config)) return;
   throw EvolveError(cannot_resume(in) + "the config differs from the run's" +
@@ -224,6 +244,7 @@ RunInputs read_run_inputs(const RunOptions& options) {
   apply_options(in.config, options);
   resolve_physics(in.config, in.robot);
   if (in.checkpoint) check_config(in, options);
+  read_take_over_source(in);
   try {
     episode_control_steps(in.config.episode.seconds,
                           world_settings(in.config, in.robot).control_dt);

@@ -157,8 +157,9 @@ MpiEvaluator::~MpiEvaluator() {
 // Sends every rank the run's setup and waits until each has built its evaluator (its kReady is
 // also its first request for work).
 void MpiEvaluator::set_up(const EvaluatorInputs& inputs) {
-  setup_ = encode(Setup{inputs.robot_text, inputs.backend, to_toml(inputs.config),
-                        inputs.robot.hash, config_hash(inputs.config)});
+  setup_ =
+      encode(Setup{inputs.robot_text, inputs.backend, to_toml(inputs.config), inputs.robot.hash,
+                   config_hash(inputs.config), inputs.config.episode.start_from_text});
   setup_sends_.resize(static_cast<std::size_t>(session_.size() - 1));
   for (int w = 1; w < session_.size(); ++w) {
     MPI_Isend(setup_.data(), static_cast<int>(setup_.size()), MPI_BYTE, w, kSetup, MPI_COMM_WORLD,
@@ -336,6 +337,7 @@ std::unique_ptr<RankEvaluator> build(const Setup& setup) {
   if (config_hash(config) != setup.config_hash) {
     throw EvolveError("rank 0's config reads as another config here");
   }
+  config.episode.start_from_text = setup.start_from_text;
   out->evaluator =
       std::make_unique<PopulationEvaluator>(out->robot, setup.backend, config, config.threads);
   return out;

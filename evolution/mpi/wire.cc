@@ -77,6 +77,7 @@ std::string encode(const Setup& setup) {
   w.str(setup.config_toml);
   w.u64(setup.robot_hash);
   w.u64(setup.config_hash);
+  w.str(setup.start_from_text);
   return w.take();
 }
 
@@ -88,6 +89,7 @@ Setup decode_setup(const std::string& bytes) {
   s.config_toml = r.str();
   s.robot_hash = r.u64();
   s.config_hash = r.u64();
+  s.start_from_text = r.str();
   return s;
 }
 

@@ -1,7 +1,8 @@
 // What the ranks of an MPI run say to each other (evolution/mpi/mpi_evaluator.h), and how:
 // every message is one MPI_BYTE message of util/bytes.h's encoding, so fitness values travel
 // as their bits. The exchange, rank 0 with each other rank w:
-//   0 -> w  kSetup     the robot file's bytes, the backend and the resolved config
+//   0 -> w  kSetup     the robot file's bytes, the backend, the resolved config and the bytes of
+//                      its [episode] start_from controller
 //   w -> 0  kReady     w's evaluator is built (its thread count): w asks for work
 //           kFailed    w cannot go on (the error's text); it waits for kQuit
 //           kInterrupted  a signal ended w's block (util/interrupt.h: "interrupted by SIGTERM");
@@ -55,6 +56,7 @@ struct Setup {
   std::string config_toml;  // to_toml of the resolved config, run keys included
   std::uint64_t robot_hash = 0;
   std::uint64_t config_hash = 0;
+  std::string start_from_text;  // [episode] start_from's bytes (EpisodeConfig::start_from_text)
 };
 std::string encode(const Setup& setup);
 Setup decode_setup(const std::string& bytes);

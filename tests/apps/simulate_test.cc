@@ -203,7 +203,7 @@ TEST(Simulate, ARobotThatIsNotARegularFileIsRefusedAtOnce) {
   const fs::path fifo = fs::temp_directory_path() / ("gaitlab_fifo_" + std::to_string(::getpid()));
   fs::remove(fifo);
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  for (const std::string robot : {std::string("/dev/zero"), fifo.string()}) {
+  for (const std::string& robot : {std::string("/dev/zero"), fifo.string()}) {
     const auto start = std::chrono::steady_clock::now();
     const auto r =
         run_program({kSimulate, "--robot", robot, "--backend", "box2d", "--seconds", "1"});

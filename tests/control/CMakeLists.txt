@@ -10,3 +10,9 @@ add_executable(control_test
 target_link_libraries(control_test PRIVATE gaitlab_control gaitlab_robots gaitlab_allocation_counter
                       GTest::gtest_main)
 gtest_discover_tests(control_test)
+
+# Policies taking turns and take-over episodes, on the real engines.
+add_executable(takeover_test takeover_test.cc)
+target_link_libraries(takeover_test PRIVATE gaitlab_control gaitlab_physics gaitlab_robots
+                      gaitlab_engine_bounds GTest::gtest_main)
+gtest_discover_tests(takeover_test)

@@ -1,0 +1,82 @@
+// Several policies taking turns in one episode: the seed paper's "ultimate goal", a user
+// handing control from a walk controller to a jump controller and back at any moment. Which
+// policy acts is chosen by a schedule of control steps (simulate --switch) or live, between
+// control steps (play).
+//
+// Each policy's clock starts when it takes control: it sees the State with time measured
+// from its hand-over, as it saw the episodes it was trained on (a take-over episode starts at
+// time 0 in the state it takes over, evolution/take_over.h). Only a network with a clock
+// ([network] clock_period) reads the time, so for every other policy this changes nothing.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "control/episode.h"
+
+namespace gaitlab {
+
+struct NamedPolicy {
+  std::string name;
+  std::unique_ptr<Policy> policy;
+};
+
+// From control step `step` (0 = the first) on, policy `policy` (an index) acts.
+struct PolicySwitch {
+  int step = 0;
+  int policy = 0;
+};
+
+class SwitchingPolicy final : public Policy {
+ public:
+  // At least one policy, names unique; the first acts until a switch says otherwise. Throws
+  // std::invalid_argument otherwise.
+  explicit SwitchingPolicy(std::vector<NamedPolicy> policies);
+
+  // The hand-overs of every episode, by control step (ascending, policies in range; throws
+  // std::invalid_argument naming the problem otherwise). Replaces any schedule before.
+  void set_schedule(std::vector<PolicySwitch> schedule);
+  // Hands control to policy `index` from the next control step on (live use); the schedule
+  // still applies at its steps.
+  void select(int index);
+
+  int active() const { return active_; }
+  int size() const { return static_cast<int>(policies_.size()); }
+  const std::string& name(int index) const;
+  // The index of the policy called `name`, or -1.
+  int find(std::string_view name) const;
+
+  int feature_count() const override;
+  // Every policy's ground; and the episode begins: the control step count restarts, the first
+  // policy (or the schedule's at step 0) takes control with its clock at 0.
+  void set_ground(const WorldSettings& settings) override;
+  void act(const State& seen, std::span<SpringCommand> springs,
+           std::span<const double> feature_noise) override;
+
+ private:
+  void hand_over(int index, double now);
+
+  std::vector<NamedPolicy> policies_;
+  std::vector<PolicySwitch> schedule_;
+  std::size_t next_switch_ = 0;  // the schedule's first entry not yet applied
+  int step_ = 0;                 // the control step act() is called for
+  int active_ = 0;
+  int pending_ = -1;           // select()'s choice, applied at the next act()
+  double clock_origin_ = 0.0;  // the State's time at the active policy's hand-over
+  State shifted_;              // the State with its time from clock_origin_
+};
+
+// "NAME=FILE" split at its first '=' when NAME is a word (letters, digits, '_', '-', starting
+// with a letter); anything else is a file with no name, returned as {"", text}.
+std::pair<std::string, std::string> split_named_file(const std::string& text);
+
+// "T:NAME,T:NAME,..." (T in seconds, ascending from 0) as control steps of `control_dt` (the
+// nearest), NAME looked up in `policies`; throws std::invalid_argument naming the entry that
+// is wrong: a time that is not a number, not ascending or two at one control step, a name
+// that is not a controller.
+std::vector<PolicySwitch> parse_switches(const std::string& text, double control_dt,
+                                         const SwitchingPolicy& policies);
+
+}  // namespace gaitlab
