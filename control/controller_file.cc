@@ -367,15 +367,16 @@ ControllerFile parse_controller_file(std::string_view text, const std::string& s
   }
 }
 
-ControllerFile read_controller_file(const fs::path& path) {
-  const std::string name = path.string();
-  std::string text;
+std::string read_controller_text(const fs::path& path) {
   try {
-    text = read_text_file(name, "a controller file (.controller.toml)");
+    return read_text_file(path.string(), "a controller file (.controller.toml)");
   } catch (const TomlError& e) {
     throw ControllerError(e.what());
   }
-  return parse_controller_file(text, name);
+}
+
+ControllerFile read_controller_file(const fs::path& path) {
+  return parse_controller_file(read_controller_text(path), path.string());
 }
 
 ControllerFile load_controller(const fs::path& path, const RobotDescription& robot) {

@@ -117,6 +117,8 @@ ControllerFile checked_for_robot(ControllerFile file, const std::string& name,
 // Reads a controller file without checking it against a robot (for tools that inspect one).
 // `layers` is filled only if the file has it.
 ControllerFile read_controller_file(const std::filesystem::path& path);
+// The file's bytes, unchecked (ControllerError "PATH:1:1: file: ..." when it cannot be read).
+std::string read_controller_text(const std::filesystem::path& path);
 // The same from a file's text; `source` names it in messages.
 ControllerFile parse_controller_file(std::string_view text, const std::string& source);
 

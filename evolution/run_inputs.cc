@@ -225,7 +225,7 @@ void read_take_over_source(RunInputs& in) {
     path = episode.start_from;
     if (path.is_relative() && in.config_file) path = in.config_file->parent_path() / path;
   }
-  episode.start_from_text = read_file(path);
+  episode.start_from_text = read_controller_text(path);
   parse_controller(episode.start_from_text, path.string(), in.robot);
 }
 

@@ -274,8 +274,8 @@ TEST(Simulate, HelpExplainsEveryOption) {
   const auto r = run_program({kSimulate, "--help"});
   EXPECT_EQ(r.exit_code, 0);
   for (const char* flag :
-       {"--robot", "--backend", "--seconds", "--controller", "--anchoring", "--trajectory",
-        "--json", "--terrain-amplitude", "--terrain-seed", "--list-backends"}) {
+       {"--robot", "--backend", "--seconds", "--controller", "--switch", "--anchoring",
+        "--trajectory", "--json", "--terrain-amplitude", "--terrain-seed", "--list-backends"}) {
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
   }
 }
@@ -303,6 +303,77 @@ TEST(Simulate, SameCommandGivesSameBits) {
   a.erase("wall_s");
   b.erase("wall_s");
   EXPECT_EQ(a, b);
+}
+
+std::vector<std::string> trajectory_rows(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.starts_with("#") && !line.starts_with("t,")) rows.push_back(line);
+  }
+  return rows;
+}
+
+const std::string kWalkers = std::string(GAITLAB_SOURCE_DIR) + "/robots/controllers/humanoid/";
+
+// --switch hands control over at the control step nearest its time: the trajectory is the
+// first walker's up to the switch (1 s: step 60, row 60 the state it acts on) and then another.
+TEST_P(SimulateOnBackend, ASwitchHandsOverAtItsControlStep) {
+  const fs::path dir = fs::temp_directory_path() / ("gaitlab_switch_" + GetParam());
+  fs::create_directories(dir);
+  const std::vector<std::string> base = {kSimulate,  "--robot",   kHumanoid, "--backend",
+                                         GetParam(), "--seconds", "1.5"};
+  std::vector<std::string> alone = base;
+  alone.insert(alone.end(), {"--controller", kWalkers + "walker-1.controller.toml", "--trajectory",
+                             (dir / "alone.csv").string()});
+  ASSERT_EQ(run_program(alone).exit_code, 0);
+  std::vector<std::string> switched = base;
+  switched.insert(switched.end(),
+                  {"--controller", "walk=" + kWalkers + "walker-1.controller.toml", "--controller",
+                   "other=" + kWalkers + "walker-4.controller.toml", "--switch", "0:walk,1:other",
+                   "--trajectory", (dir / "switched.csv").string()});
+  const auto r = run_program(switched);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> a = trajectory_rows(dir / "alone.csv");
+  const std::vector<std::string> b = trajectory_rows(dir / "switched.csv");
+  ASSERT_EQ(a.size(), 91u);
+  ASSERT_EQ(b.size(), 91u);
+  for (std::size_t i = 0; i <= 60; ++i) EXPECT_EQ(a[i], b[i]) << "row " << i;
+  EXPECT_NE(a[61], b[61]);
+  fs::remove_all(dir);
+}
+
+TEST(Simulate, SwitchErrorsNameTheEntryAndTheControllers) {
+  const std::vector<std::string> base = {kSimulate, "--robot",   kHumanoid, "--backend",
+                                         "box2d",   "--seconds", "1"};
+  const auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> cmd = base;
+    cmd.insert(cmd.end(), extra.begin(), extra.end());
+    return run_program(cmd);
+  };
+  const std::string walk = "walk=" + kWalkers + "walker-1.controller.toml";
+  auto r = with({"--controller", walk, "--switch", "0:walk,0.5:jump"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err,
+            "simulate: --switch: '0.5:jump': no controller is called 'jump' (the "
+            "controllers: walk)\n");
+  r = with({"--switch", "0:walk"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "simulate: --switch needs --controller NAME=FILE\n");
+  r = with({"--controller", "w.controller.toml", "--controller", walk});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err,
+            "simulate: --controller 'w.controller.toml': with more than one controller, "
+            "each is NAME=FILE\n");
+  r = with({"--controller", walk, "--controller", walk});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "simulate: --controller: two controllers are called 'walk'\n");
+  r = with({"--controller", "walk=" + kWalkers + "missing.controller.toml"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "simulate: " + kWalkers +
+                       "missing.controller.toml:1:1: file: cannot open (No such file or "
+                       "directory); expected a controller file (.controller.toml)\n");
+  EXPECT_EQ(r.out, "");
 }
 
 }  // namespace

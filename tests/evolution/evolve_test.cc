@@ -676,6 +676,70 @@ TEST_F(EvolveProgram, AStartGenomeForAnotherRobotOrNetworkIsRefused) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// [episode] start_from: every episode starts in a state of the shipped walker's episode
+// (take-over training). The run folder keeps the walker's copy and a resume uses it, whatever
+// became of the file; the thread count changes nothing; the starts change what is evolved.
+TEST_F(EvolveProgram, TakeOverEpisodesStartFromTheRunFoldersCopyOfTheController) {
+  const fs::path walker = root_ / "walker.controller.toml";
+  fs::copy_file(
+      std::string(GAITLAB_SOURCE_DIR) + "/robots/controllers/humanoid/walker-1.controller.toml",
+      walker);
+  std::string take_over = kTinyConfig;
+  take_over.replace(take_over.find("[episode]\n"), 10,
+                    "[episode]\nstart_from = \"walker.controller.toml\"\nstart_earliest = 0.5\n"
+                    "start_latest = 1.0\n");
+  write(config_, take_over);
+  ASSERT_EQ(evolve(args(root_ / "whole", {"--generations", "4", "--threads", "2"}), root_).code, 0);
+  EXPECT_EQ(read(root_ / "whole" / "start_from.controller.toml"), read(walker));
+  ASSERT_EQ(evolve(args(root_ / "t1", {"--generations", "4", "--threads", "1"}), root_).code, 0);
+  expect_same_run(root_ / "whole", root_ / "t1");
+
+  ASSERT_EQ(evolve(args(root_ / "b", {"--generations", "2"}), root_).code, 0);
+  fs::remove(walker);
+  const Result r =
+      evolve({"--resume", (root_ / "b").string(), "--generations", "4", "--no-report"}, root_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_same_run(root_ / "whole", root_ / "b");
+
+  write(config_, kTinyConfig);
+  ASSERT_EQ(evolve(args(root_ / "plain", {"--generations", "4"}), root_).code, 0);
+  EXPECT_NE(log_without_wall(root_ / "plain" / "log.csv"),
+            log_without_wall(root_ / "whole" / "log.csv"));
+  EXPECT_FALSE(fs::exists(root_ / "plain" / "start_from.controller.toml"));
+}
+
+TEST_F(EvolveProgram, TakeOverKeysAreCheckedBeforeAnythingIsWritten) {
+  const fs::path out = root_ / "never";
+  const auto error_with = [&](const std::string& keys, const std::string& tables = "") {
+    std::string text = kTinyConfig;
+    text.replace(text.find("[episode]\n"), 10, "[episode]\n" + keys);
+    text += tables;
+    write(config_, text);
+    const Result r = evolve(args(out), root_);
+    EXPECT_EQ(r.code, 1);
+    return r.err;
+  };
+  EXPECT_EQ(error_with("start_earliest = 1.0\n"),
+            "evolve: " + config_.string() +
+                ":11:18: episode: start_earliest: applies only with start_from\n");
+  EXPECT_EQ(
+      error_with("start_from = \"w.controller.toml\"\nstart_earliest = 3\nstart_latest = 2\n"),
+      "evolve: " + config_.string() +
+          ":13:16: episode: start_latest: must be at least start_earliest\n");
+  EXPECT_EQ(error_with("start_from = \"missing.controller.toml\"\n"),
+            "evolve: " + (root_ / "missing.controller.toml").string() +
+                ":1:1: file: cannot open (No such file or directory); expected a controller file "
+                "(.controller.toml)\n");
+  // The recorded states stand on the flat ground they were recorded on.
+  fs::copy_file(
+      std::string(GAITLAB_SOURCE_DIR) + "/robots/controllers/humanoid/walker-1.controller.toml",
+      root_ / "w.controller.toml");
+  EXPECT_EQ(error_with("start_from = \"w.controller.toml\"\n", "[terrain]\namplitude = 0.1\n"),
+            "evolve: episode.start_from: take-over episodes start on the flat ground their states "
+            "were recorded on; [terrain] must be flat (amplitude 0, no table)\n");
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST_F(EvolveProgram, CorruptCheckpointIsOneClearLine) {
   const fs::path out = root_ / "run";
   ASSERT_EQ(evolve(args(out, {"--generations", "2"}), root_).code, 0);

@@ -231,6 +231,26 @@ TEST_F(MpiEvolve, ThePapersConfigOnThreeRanksEqualsOneThread) {
   expect_same_run(root_ / "one", root_ / "many");
 }
 
+// Take-over episodes ([episode] start_from): the ranks get the controller's bytes with the
+// setup, so 2 ranks evolve what one process does, the folder's copy included.
+TEST_F(MpiEvolve, TakeOverEpisodesOnTwoRanksEqualOneProcess) {
+  fs::copy_file(
+      std::string(GAITLAB_SOURCE_DIR) + "/robots/controllers/humanoid/walker-1.controller.toml",
+      root_ / "walker.controller.toml");
+  std::string text = ::gaitlab::testing::kTinyEvolutionConfig;
+  text.replace(text.find("[episode]\n"), 10,
+               "[episode]\nstart_from = \"walker.controller.toml\"\nstart_earliest = 0.5\n"
+               "start_latest = 1.0\n");
+  std::ofstream(config_) << text;
+  const std::vector<std::string> three = {"--generations", "3", "--threads", "1"};
+  ASSERT_EQ(run(evolve(run_args(root_ / "one", three))).exit_code, 0);
+  const ProgramResult many = run(mpirun(2, run_args(root_ / "many", three)));
+  ASSERT_EQ(many.exit_code, 0) << many.err;
+  expect_same_run(root_ / "one", root_ / "many");
+  EXPECT_EQ(read(root_ / "one" / "start_from.controller.toml"),
+            read(root_ / "many" / "start_from.controller.toml"));
+}
+
 // SIGKILL of a rank: mpirun sees it die and ends the job at once, saying which rank; the
 // checkpoints are written whole, so the folder resumes (here without mpirun) to the end of an
 // uninterrupted run.
