@@ -47,6 +47,7 @@ target_link_libraries(gaitlab_mujoco_engine INTERFACE ${MUJOCO_LIBRARY})
 target_include_directories(gaitlab_mujoco_engine SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # render draws its frames with it
 pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)  # and frees its font caches
+pkg_check_modules(SDL2 REQUIRED IMPORTED_TARGET sdl2)  # play's window
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -29,3 +29,10 @@ target_compile_definitions(learn_test PRIVATE GAITLAB_LEARN="$<TARGET_FILE:learn
                                               GAITLAB_SIMULATE="$<TARGET_FILE:simulate>")
 add_dependencies(learn_test learn simulate)
 gtest_discover_tests(learn_test DISCOVERY_TIMEOUT 60)
+
+# The play program in Xvfb, its keys pressed by xdotool.
+add_executable(play_test play_test.cc)
+target_link_libraries(play_test PRIVATE gaitlab_test_support PkgConfig::CAIRO GTest::gtest_main)
+target_compile_definitions(play_test PRIVATE GAITLAB_PLAY="$<TARGET_FILE:play>")
+add_dependencies(play_test play)
+gtest_discover_tests(play_test DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,163 @@
+// The play program in a real X server (Xvfb), driven by real key presses (xdotool): it opens a
+// window, hands control over at a key (one line on stdout, and the heads-up says so), writes a
+// screenshot that shows the robot, and Esc ends it with exit 0. Without a display it says so in
+// one line.
+#include <cairo.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <thread>
+
+#include "tests/support/files.h"
+#include "tests/support/subprocess.h"
+
+namespace gaitlab {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ProgramResult;
+using testing::read;
+using testing::run_program;
+using testing::StartedProgram;
+
+const std::string kPlay = GAITLAB_PLAY;
+const std::string kSource = GAITLAB_SOURCE_DIR;
+const std::string kWalkers = kSource + "/robots/controllers/humanoid/";
+
+bool eventually(const std::function<bool()>& done, double seconds = 30.0) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
+std::string trimmed(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+  return s;
+}
+
+class Play : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    for (const char* tool : {"/usr/bin/Xvfb", "/usr/bin/xdotool"}) {
+      ASSERT_TRUE(fs::exists(tool)) << tool << " is missing: scripts/setup installs it";
+    }
+    dir_ = fs::temp_directory_path() / ("gaitlab_play_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "x");
+    display_ = ":" + std::to_string(100 + ::getpid() % 800);
+    xvfb_ = std::make_unique<StartedProgram>(
+        std::vector<std::string>{"/usr/bin/Xvfb", display_, "-screen", "0", "1024x768x24",
+                                 "-nolisten", "tcp"},
+        dir_ / "x");
+    const fs::path socket = "/tmp/.X11-unix/X" + display_.substr(1);
+    ASSERT_TRUE(eventually([&] { return fs::exists(socket); })) << read(dir_ / "x" / "stderr");
+    ::setenv("DISPLAY", display_.c_str(), 1);
+  }
+  void TearDown() override {
+    xvfb_.reset();
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  // The id of play's window, once it is mapped; "" if it never is.
+  std::string window() {
+    std::string id;
+    eventually([&] {
+      const ProgramResult r =
+          run_program({"/usr/bin/xdotool", "search", "--onlyvisible", "--name", "gaitlab play"});
+      id = trimmed(r.out.substr(0, r.out.find('\n')));
+      return r.exit_code == 0 && !id.empty();
+    });
+    return id;
+  }
+  std::string title(const std::string& id) {
+    return trimmed(run_program({"/usr/bin/xdotool", "getwindowname", id}).out);
+  }
+  void key(const std::string& id, const std::string& name) {
+    ASSERT_EQ(run_program({"/usr/bin/xdotool", "key", "--window", id, name}).exit_code, 0);
+  }
+  std::string out() { return read(dir_ / "stdout"); }
+
+  fs::path dir_;
+  std::string display_;
+  std::unique_ptr<StartedProgram> xvfb_;
+};
+
+// How many of a PNG's pixels have the robot's body colour (apps/viz/frame.h, kBodyColour).
+int body_pixels(const fs::path& png) {
+  cairo_surface_t* s = cairo_image_surface_create_from_png(png.c_str());
+  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(s);
+    return -1;
+  }
+  const int w = cairo_image_surface_get_width(s);
+  const int h = cairo_image_surface_get_height(s);
+  const int stride = cairo_image_surface_get_stride(s);
+  const unsigned char* data = cairo_image_surface_get_data(s);
+  int n = 0;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::uint32_t p = *reinterpret_cast<const std::uint32_t*>(data + y * stride + 4 * x);
+      const int r = (p >> 16) & 0xff, g = (p >> 8) & 0xff, b = p & 0xff;
+      // kBodyColour {0.20, 0.45, 0.80}: (51, 115, 204)
+      if (std::abs(r - 51) <= 3 && std::abs(g - 115) <= 3 && std::abs(b - 204) <= 3) ++n;
+    }
+  }
+  cairo_surface_destroy(s);
+  return n;
+}
+
+TEST_F(Play, AKeyHandsOverAScreenshotShowsTheRobotAndEscQuits) {
+  StartedProgram play({kPlay, "--robot", kSource + "/robots/models/humanoid.toml", "--backend",
+                       "box2d", "--controller", "walk=" + kWalkers + "walker-1.controller.toml",
+                       "--controller", "other=" + kWalkers + "walker-4.controller.toml",
+                       "--screenshots", dir_.string(), "--width", "640", "--height", "360"},
+                      dir_);
+  const std::string id = window();
+  ASSERT_FALSE(id.empty()) << read(dir_ / "stderr");
+  EXPECT_TRUE(eventually([&] {
+    return title(id).starts_with("gaitlab play: walk in control (1/2) on box2d, ");
+  })) << title(id);
+  key(id, "2");
+  ASSERT_TRUE(eventually([&] { return out().find("control: other at ") != std::string::npos; }))
+      << out();
+  EXPECT_TRUE(eventually([&] {
+    return title(id).starts_with("gaitlab play: other in control (2/2) on box2d, ");
+  })) << title(id);
+  key(id, "s");
+  ASSERT_TRUE(eventually([&] { return out().find("screenshot: ") != std::string::npos; })) << out();
+  const fs::path png = dir_ / "play-1.png";
+  EXPECT_NE(out().find("screenshot: " + png.string() + "\n"), std::string::npos) << out();
+  EXPECT_GT(body_pixels(png), 500);  // the robot, drawn: not a blank window
+  key(id, "Escape");
+  ASSERT_TRUE(eventually([&] { return play.has_ended(); }, 10.0));
+  const ProgramResult r = play.finish();
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  // One line per hand-over: exactly one here.
+  EXPECT_EQ(r.out.find("control: "), r.out.rfind("control: "));
+}
+
+TEST(PlayWithoutDisplay, IsOneLine) {
+  ::unsetenv("DISPLAY");
+  ::unsetenv("WAYLAND_DISPLAY");
+  ::unsetenv("SDL_VIDEODRIVER");
+  const ProgramResult r =
+      run_program({kPlay, "--robot", kSource + "/robots/models/humanoid.toml", "--backend", "box2d",
+                   "--controller", kWalkers + "walker-1.controller.toml"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err,
+            "play: cannot open a window: no display (DISPLAY is not set): set it, or run "
+            "simulate --switch and render instead\n");
+  EXPECT_EQ(r.out, "");
+}
+
+}  // namespace
+}  // namespace gaitlab
