@@ -56,3 +56,9 @@ if(GAITLAB_MPI)
   add_executable(mpi_exchange_bench mpi_exchange_bench.cc)
   target_link_libraries(mpi_exchange_bench PRIVATE gaitlab_evolution_mpi CLI11::CLI11 MPI::MPI_CXX)
 endif()
+
+# switch_study: a controller switched in at seeded moments of another's episode and back (a jump
+# taking over from a walk): how often it jumps, how often the walk walks on, per engine.
+add_executable(switch_study switch_study.cc)
+target_link_libraries(switch_study PRIVATE gaitlab_control gaitlab_physics gaitlab_cli
+                      nlohmann_json::nlohmann_json)

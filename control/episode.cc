@@ -25,9 +25,9 @@ Episode::Episode(const RobotDescription& robot, std::unique_ptr<PhysicsBackend> 
     : robot_(robot), sim_(std::move(backend)), terms_(robot, terms) {}
 
 void Episode::reset(const WorldSettings& world, const EpisodeSettings& settings, std::uint64_t seed,
-                    std::span<const BodyState> start) {
-  if (!start.empty()) {
-    sim_.reset(robot_, world, start);
+                    const EpisodeStart& start) {
+  if (!start.bodies.empty()) {
+    sim_.reset(robot_, world, start.bodies, start.time);
   } else if (settings.pose_noise > 0.0 || settings.stride != 0.0) {
     // The stride first (legs apart, standing on this episode's ground), then the tilt.
     initial_ = settings.stride != 0.0 ? stride_pose(robot_, world, settings.stride)
@@ -64,7 +64,7 @@ int episode_control_steps(double seconds, double control_dt) {
 EpisodeOutcome Episode::run(Policy* policy, const WorldSettings& world,
                             const EpisodeSettings& settings, std::uint64_t seed,
                             std::span<EpisodeObserver* const> observers,
-                            std::span<const BodyState> start) {
+                            const EpisodeStart& start) {
   EpisodeOutcome outcome;
   std::mt19937_64 state_rng(seed);
   std::mt19937_64 feature_rng(splitmix64(seed ^ kFeatureNoise));

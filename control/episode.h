@@ -59,6 +59,13 @@ class Policy {
                    std::span<const double> feature_noise) = 0;
 };
 
+// Where a take-over episode starts (control/take_over.h): a state another episode reached, at
+// its time. Empty bodies: the settings' start pose, at time 0.
+struct EpisodeStart {
+  std::span<const BodyState> bodies;  // one per body
+  double time = 0.0;                  // s, the world's clock at the start
+};
+
 // One control step as an observer sees it.
 struct EpisodeStep {
   int index = 0;                           // 0 for the first control step
@@ -103,15 +110,15 @@ class Episode {
   // problems (a stride outside the hips' limits) throw std::invalid_argument before anything
   // runs; a SimulationError during the episode ends it (outcome.failed); a signal caught by
   // util/interrupt.h throws InterruptedError within a control step.
-  // `start`, when not empty, holds one BodyState per body: the episode starts in that state (a
-  // take-over episode, control/take_over.h) at time 0, and the settings' stride and pose_noise
-  // are not applied.
+  // `start`, when it has bodies: the episode starts in that state at its time (a take-over
+  // episode, control/take_over.h; its control steps run from there), and the settings' stride
+  // and pose_noise are not applied.
   EpisodeOutcome run(Policy* policy, const WorldSettings& world, const EpisodeSettings& settings,
                      std::uint64_t seed, std::span<EpisodeObserver* const> observers,
-                     std::span<const BodyState> start = {});
+                     const EpisodeStart& start = {});
   EpisodeOutcome run(Policy* policy, const WorldSettings& world, const EpisodeSettings& settings,
                      std::uint64_t seed, std::initializer_list<EpisodeObserver*> observers,
-                     std::span<const BodyState> start = {}) {
+                     const EpisodeStart& start = {}) {
     return run(policy, world, settings, seed,
                std::span<EpisodeObserver* const>(observers.begin(), observers.size()), start);
   }
@@ -122,7 +129,7 @@ class Episode {
 
  private:
   void reset(const WorldSettings& world, const EpisodeSettings& settings, std::uint64_t seed,
-             std::span<const BodyState> start);
+             const EpisodeStart& start);
 
   const RobotDescription& robot_;
   Simulation sim_;

@@ -70,35 +70,22 @@ void SwitchingPolicy::set_ground(const WorldSettings& settings) {
   next_switch_ = 0;
   pending_ = -1;
   active_ = 0;
-  clock_origin_ = 0.0;
-}
-
-void SwitchingPolicy::hand_over(int index, double now) {
-  if (index == active_) return;  // the policy in control goes on, its clock too
-  active_ = index;
-  clock_origin_ = now;
 }
 
 void SwitchingPolicy::act(const State& seen, std::span<SpringCommand> springs,
                           std::span<const double> feature_noise) {
   if (pending_ >= 0) {
-    hand_over(pending_, seen.time);
+    active_ = pending_;
     pending_ = -1;
   }
   while (next_switch_ < schedule_.size() && schedule_[next_switch_].step <= step_) {
-    hand_over(schedule_[next_switch_++].policy, seen.time);
+    active_ = schedule_[next_switch_++].policy;
   }
   ++step_;
   Policy& policy = *policies_[static_cast<std::size_t>(active_)].policy;
   if (!feature_noise.empty())
     feature_noise = feature_noise.first(static_cast<std::size_t>(policy.feature_count()));
-  if (clock_origin_ == 0.0) {
-    policy.act(seen, springs, feature_noise);
-    return;
-  }
-  shifted_ = seen;  // the vectors keep their capacity: no allocation once the sizes settle
-  shifted_.time -= clock_origin_;
-  policy.act(shifted_, springs, feature_noise);
+  policy.act(seen, springs, feature_noise);
 }
 
 std::pair<std::string, std::string> split_named_file(const std::string& text) {

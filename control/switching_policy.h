@@ -3,10 +3,11 @@
 // policy acts is chosen by a schedule of control steps (simulate --switch) or live, between
 // control steps (play).
 //
-// Each policy's clock starts when it takes control: it sees the State with time measured
-// from its hand-over, as it saw the episodes it was trained on (a take-over episode starts at
-// time 0 in the state it takes over, evolution/take_over.h). Only a network with a clock
-// ([network] clock_period) reads the time, so for every other policy this changes nothing.
+// The policies share the episode's clock: a network with a clock ([network] clock_period) sees
+// the episode's time whoever acted before, so a walk's rhythm goes on through a jump, and a
+// take-over episode starts at the recorded state's own time (control/take_over.h) so that
+// training meets the phases that switching in will. (Measured: a walker handed control from
+// itself with its clock restarted at the hand-over falls in 8 of 10 moments on Box2D.)
 #pragma once
 
 #include <memory>
@@ -50,22 +51,18 @@ class SwitchingPolicy final : public Policy {
 
   int feature_count() const override;
   // Every policy's ground; and the episode begins: the control step count restarts, the first
-  // policy (or the schedule's at step 0) takes control with its clock at 0.
+  // policy (or the schedule's at step 0) takes control.
   void set_ground(const WorldSettings& settings) override;
   void act(const State& seen, std::span<SpringCommand> springs,
            std::span<const double> feature_noise) override;
 
  private:
-  void hand_over(int index, double now);
-
   std::vector<NamedPolicy> policies_;
   std::vector<PolicySwitch> schedule_;
   std::size_t next_switch_ = 0;  // the schedule's first entry not yet applied
   int step_ = 0;                 // the control step act() is called for
   int active_ = 0;
-  int pending_ = -1;           // select()'s choice, applied at the next act()
-  double clock_origin_ = 0.0;  // the State's time at the active policy's hand-over
-  State shifted_;              // the State with its time from clock_origin_
+  int pending_ = -1;  // select()'s choice, applied at the next act()
 };
 
 // "NAME=FILE" split at its first '=' when NAME is a word (letters, digits, '_', '-', starting

@@ -2,7 +2,9 @@
 // into, so that a controller learns to take over from it (a jump from anywhere in a walk, a
 // walk on from wherever a jump lands: the seed paper's switch "regardless of which state the
 // robot is in"). The other controller's episode is run once and its states kept; each
-// take-over episode starts from one of them, chosen by the episode's seed.
+// take-over episode starts from one of them, chosen by the episode's seed, at the time it had
+// there, so that a controller with a clock takes over in the phase it will meet when it is
+// switched in (control/switching_policy.h: the controllers share the episode's clock).
 #pragma once
 
 #include <cstdint>
@@ -27,6 +29,8 @@ class TakeOverStarts {
   int count() const { return static_cast<int>(times_.size()); }
   double time(int index) const { return times_[static_cast<std::size_t>(index)]; }
   std::span<const BodyState> state(int index) const;
+  // State `index` as an episode's start: its bodies at its time.
+  EpisodeStart start(int index) const { return {state(index), time(index)}; }
   // The state a take-over episode of `seed` starts in: one of count(), uniformly, drawn from a
   // generator of its own seeded by the episode's seed (the episode's noise draws are not
   // changed by it).

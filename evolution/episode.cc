@@ -89,8 +89,8 @@ EpisodeResult EpisodeRunner::run(std::span<const double> genome, Stage stage, st
   const bool count_slip = stage == Stage::kWalk && config_.fitness.slip_cost > 0.0;
   std::optional<SlipObserver> slip;
   if (count_slip) slip.emplace(robot_, settings_);
-  const std::span<const BodyState> start =
-      take_over_ ? take_over_->state(take_over_->pick(seed)) : std::span<const BodyState>();
+  const EpisodeStart start =
+      take_over_ ? take_over_->start(take_over_->pick(seed)) : EpisodeStart{};
   const EpisodeOutcome outcome =
       count_slip
           ? episode_.run(&controller_, settings_, config_.episode, seed, {&fitness, &*slip}, start)

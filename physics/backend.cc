@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "physics/engine_limits.h"
@@ -17,12 +18,16 @@ std::string where(std::string_view backend, const char* what) {
 }  // namespace
 
 void PhysicsBackend::reset(const RobotDescription& robot, const WorldSettings& settings,
-                           std::span<const BodyState> initial) {
+                           std::span<const BodyState> initial, double time) {
   built_ = false;  // a reset that throws leaves no world, not half of one
   if (!initial.empty() && initial.size() != robot.bodies.size()) {
     throw SimulationError(where(name(), "reset: initial pose has ") +
                           std::to_string(initial.size()) + " bodies, the robot has " +
                           std::to_string(robot.bodies.size()));
+  }
+  if (!(time >= 0.0 && time < std::numeric_limits<double>::infinity())) {
+    throw SimulationError(where(name(), "reset: the start time ") + format_double(time) +
+                          " s is not a time >= 0");
   }
   try {
     validate_for_engines(robot, settings);
@@ -51,7 +56,7 @@ void PhysicsBackend::reset(const RobotDescription& robot, const WorldSettings& s
   anchor_made_at_.reserve(std::max<std::size_t>(2, robot.bodies.size()));
   body_count_ = static_cast<int>(robot.bodies.size());
   joint_count_ = static_cast<int>(robot.joints.size());
-  time_ = 0.0;
+  time_ = time;
   messages_.count = 0;
   messages_.first.clear();
   external_force_.assign(robot.bodies.size(), Vec2{});

@@ -36,9 +36,11 @@ class PhysicsBackend {
   // Builds a fresh world for one episode from the description and the settings, throwing away
   // any previous one. `initial`, when not empty, holds one BodyState per body and replaces the
   // description's pose and its zero velocities (a non-finite value in it throws
-  // SimulationError naming the body). The description must outlive the episode.
+  // SimulationError naming the body). The world's clock starts at `time` (a state taken over
+  // from another episode goes on at its own time; a negative or non-finite time throws
+  // SimulationError). The description must outlive the episode.
   void reset(const RobotDescription& robot, const WorldSettings& settings,
-             std::span<const BodyState> initial = {});
+             std::span<const BodyState> initial = {}, double time = 0.0);
 
   // Joint angles and rates; cheap, called at every physics substep. out.size() == joints.
   void read_joints(std::span<JointState> out) const;

@@ -14,7 +14,7 @@ namespace gaitlab {
 Simulation::Simulation(std::unique_ptr<PhysicsBackend> backend) : backend_(std::move(backend)) {}
 
 void Simulation::reset(const RobotDescription& robot, const WorldSettings& settings,
-                       std::span<const BodyState> initial) {
+                       std::span<const BodyState> initial, double time) {
   if (settings.anchoring.enabled && !backend_->capabilities().foot_anchoring) {
     throw SimulationError("backend " + std::string(backend_->name()) +
                           ": foot anchoring is not supported by this backend");
@@ -33,7 +33,7 @@ void Simulation::reset(const RobotDescription& robot, const WorldSettings& setti
   }
   robot_ = &robot;
   settings_ = settings;
-  backend_->reset(robot, settings, initial);
+  backend_->reset(robot, settings, initial, time);
   const std::size_t joints = robot.joints.size();
   springs_.assign(joints, SpringCommand{});
   extra_torques_.assign(joints, 0.0);

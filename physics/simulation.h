@@ -26,9 +26,10 @@ class Simulation {
  public:
   explicit Simulation(std::unique_ptr<PhysicsBackend> backend);
 
-  // Builds a fresh episode. Springs start at zero stiffness (a passive robot).
+  // Builds a fresh episode (PhysicsBackend::reset: `initial` bodies, the clock from `time`).
+  // Springs start at zero stiffness (a passive robot).
   void reset(const RobotDescription& robot, const WorldSettings& settings,
-             std::span<const BodyState> initial = {});
+             std::span<const BodyState> initial = {}, double time = 0.0);
 
   // One spring per joint, held until changed; write them between control steps.
   std::span<SpringCommand> springs() { return springs_; }

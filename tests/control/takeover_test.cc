@@ -92,18 +92,19 @@ TEST(SwitchingPolicy, HandsOverAtTheScheduledControlStep) {
   for (int s = 0; s < k; ++s) EXPECT_TRUE(same(both.springs[s], first.springs[s])) << "step " << s;
   EXPECT_EQ(switching.active(), 1);
 
-  // At step k the second walker acts on the State step k-1 ended in, its clock at 0 there.
+  // At step k the second walker acts on the State step k-1 ended in.
   std::unique_ptr<Policy> two = walker(2);
   two->set_ground(world);
-  State seen = both.states[k - 1];
-  seen.time = 0.0;
   std::vector<SpringCommand> expected(humanoid().joints.size());
-  two->act(seen, expected, {});
+  two->act(both.states[k - 1], expected, {});
   EXPECT_TRUE(same(both.springs[k], expected));
   EXPECT_FALSE(same(both.springs[k], first.springs[k]));
 }
 
-TEST(SwitchingPolicy, EachPolicysClockStartsAtItsHandOver) {
+// The policies see the episode's own time whoever acted before (a clock's rhythm goes on
+// through a hand-over); select() hands over at the next act; a new episode starts with the
+// first policy.
+TEST(SwitchingPolicy, ThePoliciesShareTheEpisodesClock) {
   std::vector<NamedPolicy> p;
   auto a = std::make_unique<ClockProbe>();
   auto b = std::make_unique<ClockProbe>();
@@ -121,17 +122,17 @@ TEST(SwitchingPolicy, EachPolicysClockStartsAtItsHandOver) {
     s.time = 0.5 * step;
     switching.act(s, springs, {});
   }
-  EXPECT_EQ(pa->times, (std::vector<double>{0.0, 0.5, 1.0, 0.0, 0.5, 1.0}));
-  EXPECT_EQ(pb->times, (std::vector<double>{0.0, 0.5}));
-  // Live: select() hands over at the next act; a new episode starts with the first again.
+  EXPECT_EQ(pa->times, (std::vector<double>{0.0, 0.5, 1.0, 2.5, 3.0, 3.5}));
+  EXPECT_EQ(pb->times, (std::vector<double>{1.5, 2.0}));
   switching.set_schedule({});
   switching.set_ground(world);
+  EXPECT_EQ(switching.active(), 0);
   switching.act(s, springs, {});
   switching.select(1);
   EXPECT_EQ(switching.active(), 0);
   switching.act(s, springs, {});
   EXPECT_EQ(switching.active(), 1);
-  EXPECT_EQ(pb->times.back(), 0.0);
+  EXPECT_EQ(pb->times.size(), 3u);
 }
 
 std::string switch_error(const std::string& text) {
@@ -179,9 +180,9 @@ TEST(SwitchingPolicy, NamedFilesSplitAtTheFirstEqualsSignAfterAWord) {
 
 class TakeOver : public ::testing::TestWithParam<std::string> {};
 
-// A take-over episode starts in the state it was given: every body's pose and velocity as the
-// State read back after the reset reports them, within what the engine's own storage keeps
-// (Box2D's floats, a body's origin and centre of mass converted both ways).
+// A take-over episode starts in the state it was given, at its time: every body's pose and
+// velocity as the State read back after the reset reports them, within what the engine's own
+// storage keeps (Box2D's floats, a body's origin and centre of mass converted both ways).
 TEST_P(TakeOver, StartsInTheRecordedState) {
   const std::string backend = GetParam();
   const WorldSettings world = world_for(humanoid());
@@ -197,8 +198,9 @@ TEST_P(TakeOver, StartsInTheRecordedState) {
     EpisodeSettings one;
     one.seconds = 1.0 / 60.0;
     std::unique_ptr<Policy> taker = walker(2);
-    episode.run(taker.get(), world, one, 3, {&r}, starts.state(i));
-    EXPECT_EQ(r.start.time, 0.0);
+    episode.run(taker.get(), world, one, 3, {&r}, starts.start(i));
+    EXPECT_EQ(r.start.time, starts.time(i));
+    EXPECT_NEAR(r.states.back().time, starts.time(i) + one.seconds, 1e-12);
     const std::span<const BodyState> want = starts.state(i);
     for (std::size_t b = 0; b < want.size(); ++b) {
       const BodyState& got = r.start.bodies[b];
