@@ -361,14 +361,8 @@ class LiveView final : public EpisodeObserver {
 };
 
 std::unique_ptr<SwitchingPolicy> make_controllers(const Options& o, const RobotDescription& robot) {
-  std::vector<NamedPolicy> policies;
-  for (const std::string& given : o.controllers) {
-    auto [name, file] = split_named_file(given);
-    if (name.empty()) name = fs::path(file).stem().stem().string();  // x.controller.toml: x
-    policies.push_back({name, make_policy(load_controller(file, robot), robot)});
-  }
   try {
-    return std::make_unique<SwitchingPolicy>(std::move(policies));
+    return load_named_policies(o.controllers, robot);
   } catch (const std::invalid_argument& e) {
     throw Error(std::string("--controller: ") + e.what());
   }

@@ -167,27 +167,19 @@ std::unique_ptr<Policy> make_controllers(const Options& o, const RobotDescriptio
     if (!o.switches.empty()) throw Error("--switch needs --controller NAME=FILE");
     return nullptr;
   }
-  std::vector<NamedPolicy> policies;
-  for (const std::string& given : o.controllers) {
-    auto [name, file] = split_named_file(given);
-    if (name.empty()) {
-      if (o.controllers.size() > 1) {
-        throw Error("--controller " + quote_for_message(given) +
-                    ": with more than one controller, each is NAME=FILE");
-      }
-      name = std::filesystem::path(file).stem().stem().string();  // x.controller.toml: x
-    }
-    policies.push_back({name, make_policy(load_controller(file, robot), robot)});
-  }
-  if (o.switches.empty() && policies.size() == 1) return std::move(policies.front().policy);
+  std::unique_ptr<SwitchingPolicy> switching;
   try {
-    auto switching = std::make_unique<SwitchingPolicy>(std::move(policies));
-    if (!o.switches.empty())
-      switching->set_schedule(parse_switches(o.switches, control_dt, *switching));
-    return switching;
+    switching = load_named_policies(o.controllers, robot);
   } catch (const std::invalid_argument& e) {
-    throw Error(std::string(o.switches.empty() ? "--controller: " : "--switch: ") + e.what());
+    throw Error(std::string("--controller: ") + e.what());
   }
+  if (o.switches.empty()) return switching;
+  try {
+    switching->set_schedule(parse_switches(o.switches, control_dt, *switching));
+  } catch (const std::invalid_argument& e) {
+    throw Error(std::string("--switch: ") + e.what());
+  }
+  return switching;
 }
 
 void run(const Options& o) {

@@ -4,8 +4,10 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
+#include "control/controller_file.h"
 #include "util/format.h"
 
 namespace gaitlab {
@@ -86,6 +88,23 @@ void SwitchingPolicy::act(const State& seen, std::span<SpringCommand> springs,
   if (!feature_noise.empty())
     feature_noise = feature_noise.first(static_cast<std::size_t>(policy.feature_count()));
   policy.act(seen, springs, feature_noise);
+}
+
+std::unique_ptr<SwitchingPolicy> load_named_policies(const std::vector<std::string>& given,
+                                                     const RobotDescription& robot) {
+  std::vector<NamedPolicy> policies;
+  for (const std::string& text : given) {
+    auto [name, file] = split_named_file(text);
+    if (name.empty()) {
+      if (given.size() > 1) {
+        throw std::invalid_argument(quote_for_message(text) +
+                                    ": with more than one controller, each is NAME=FILE");
+      }
+      name = std::filesystem::path(file).stem().stem().string();
+    }
+    policies.push_back({name, make_policy(load_controller(file, robot), robot)});
+  }
+  return std::make_unique<SwitchingPolicy>(std::move(policies));
 }
 
 std::pair<std::string, std::string> split_named_file(const std::string& text) {

@@ -69,6 +69,12 @@ class SwitchingPolicy final : public Policy {
 // with a letter); anything else is a file with no name, returned as {"", text}.
 std::pair<std::string, std::string> split_named_file(const std::string& text);
 
+// The controller files `given` (each "NAME=FILE", or one plain FILE, named after its file:
+// x.controller.toml is "x") loaded for `robot` (make_policy, load_controller's one-line errors).
+// Throws std::invalid_argument for a plain FILE among several, or two of one name.
+std::unique_ptr<SwitchingPolicy> load_named_policies(const std::vector<std::string>& given,
+                                                     const RobotDescription& robot);
+
 // "T:NAME,T:NAME,..." (T in seconds, ascending from 0) as control steps of `control_dt` (the
 // nearest), NAME looked up in `policies`; throws std::invalid_argument naming the entry that
 // is wrong: a time that is not a number, not ascending or two at one control step, a name

@@ -363,7 +363,7 @@ TEST(Simulate, SwitchErrorsNameTheEntryAndTheControllers) {
   r = with({"--controller", "w.controller.toml", "--controller", walk});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err,
-            "simulate: --controller 'w.controller.toml': with more than one controller, "
+            "simulate: --controller: 'w.controller.toml': with more than one controller, "
             "each is NAME=FILE\n");
   r = with({"--controller", walk, "--controller", walk});
   EXPECT_EQ(r.exit_code, 1);
