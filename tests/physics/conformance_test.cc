@@ -42,6 +42,7 @@
 #include "tests/support/allocation_counter.h"
 #include "tests/support/engine_bounds.h"
 #include "tests/support/subprocess.h"
+#include "util/format.h"
 
 namespace gaitlab {
 namespace {
@@ -849,6 +850,32 @@ TEST_P(Conformance, ResetGivesAFreshWorld) {
   for (std::size_t i = 0; i < first.bodies.size(); ++i) {
     EXPECT_EQ(first.bodies[i].x, second.bodies[i].x);
     EXPECT_EQ(first.bodies[i].angle, second.bodies[i].angle);
+  }
+}
+
+// A reset starts the world's clock where it is asked (a take-over episode goes on at the time
+// of the state it takes over); a start time that is not a time is refused, naming it.
+TEST_P(Conformance, AResetStartsTheClockWhereAsked) {
+  const RobotDescription r = scenes::chain_scene(3, 0.4);
+  auto b = make_backend(backend_name());
+  std::vector<double> torques(r.joints.size(), 0.0);
+  b->reset(r, WorldSettings{}, {}, 2.5);
+  State s;
+  b->read_state(s);
+  EXPECT_EQ(s.time, 2.5);
+  for (int i = 0; i < 480; ++i) b->step(torques, 1.0 / 480.0);
+  b->read_state(s);
+  EXPECT_NEAR(s.time, 3.5, 1e-12);
+  for (const double t :
+       {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    try {
+      b->reset(r, WorldSettings{}, {}, t);
+      ADD_FAILURE() << "no error for " << t;
+    } catch (const SimulationError& e) {
+      EXPECT_EQ(std::string(e.what()), "backend " + std::string(backend_name()) +
+                                           ": reset: the start time " + format_double(t) +
+                                           " s is not a time >= 0");
+    }
   }
 }
 
