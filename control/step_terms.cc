@@ -8,17 +8,23 @@
 
 namespace gaitlab {
 
-double center_of_mass_x(const RobotDescription& robot, const State& state) {
-  double mass = 0.0, moment = 0.0;
+Vec2 center_of_mass(const RobotDescription& robot, const State& state) {
+  double mass = 0.0;
+  Vec2 moment;
   for (std::size_t i = 0; i < robot.bodies.size(); ++i) {
     const BodyDesc& b = robot.bodies[i];
     if (b.fixed) continue;
     const BodyState& s = state.bodies[i];
     const Vec2 r = rotate(b.mass.center, s.angle);
     mass += b.mass.mass;
-    moment += b.mass.mass * (s.x + r.x);
+    moment.x += b.mass.mass * (s.x + r.x);
+    moment.y += b.mass.mass * (s.y + r.y);
   }
-  return mass > 0.0 ? moment / mass : 0.0;
+  return mass > 0.0 ? Vec2{moment.x / mass, moment.y / mass} : Vec2{};
+}
+
+double center_of_mass_x(const RobotDescription& robot, const State& state) {
+  return center_of_mass(robot, state).x;
 }
 
 const WorldSettings StepTermsTracker::kFlatGround{};
@@ -40,7 +46,10 @@ void StepTermsTracker::measure(const State& state) {
   terms_.head_low = head_ >= 0 && state.bodies[head_].y < head_threshold_;
   terms_.airborne = state.contacts.empty();
   terms_.planted = has_feet() && (foot_planted(state, left_) || foot_planted(state, right_));
-  if (config_.clearance) terms_.clearance = clearance(state);
+  if (config_.clearance) {
+    terms_.clearance = clearance(state);
+    terms_.com_y = center_of_mass(robot_, state).y;
+  }
 }
 
 double StepTermsTracker::clearance(const State& state) const {

@@ -41,7 +41,7 @@ struct StepTermsConfig {
   double foot_hysteresis = 0.05;      // m
   double step_min_advance = 0.1;      // m
   double planted_speed = 0.05;        // m/s, a contact point slower than this stands
-  bool clearance = false;             // measure the clearance (the jump objective's)
+  bool clearance = false;             // measure the clearance and com_y (the jump objective's)
 };
 
 struct StepTerms {
@@ -57,6 +57,7 @@ struct StepTerms {
   double com_dx = 0.0;
   double energy = 0.0;
   double clearance = 0.0;
+  double com_y = 0.0;  // the centre of mass's height (with StepTermsConfig::clearance)
 };
 
 class StepTermsTracker {
@@ -94,7 +95,8 @@ class StepTermsTracker {
   StepTerms terms_;
 };
 
-// x of the centre of mass of the robot's moving bodies (each at its own centre of mass).
+// The centre of mass of the robot's moving bodies (each at its own centre of mass), and its x.
+Vec2 center_of_mass(const RobotDescription& robot, const State& state);
 double center_of_mass_x(const RobotDescription& robot, const State& state);
 
 }  // namespace gaitlab

@@ -276,7 +276,13 @@ Schema<FitnessConfig> make_fitness_schema() {
                                   : std::string("applies only with objective = \"") + name + "\"";
     };
   };
-  s.only_if({"landing_seconds"}, only_for(Objective::kJump, "jump"));
+  s.choice("jump_height", &F::jump_height,
+           std::vector<std::pair<std::string, JumpHeight>>{{"clearance", JumpHeight::kClearance},
+                                                           {"com", JumpHeight::kCenterOfMass}},
+           "jump: what the apex measures: the lowest point above the ground (\"clearance\"), or "
+           "the centre of mass above its height at the start (\"com\": rises before the feet "
+           "leave the ground, so a crouch and push earn from the first)");
+  s.only_if({"landing_seconds", "jump_height"}, only_for(Objective::kJump, "jump"));
   s.only_if({"foot_switch_bonus", "foot_switch_hysteresis", "foot_switch_min_advance", "progress",
              "planted_speed", "airborne_penalty", "step_length_bonus", "energy_cost", "end_on_fall",
              "slip_cost"},

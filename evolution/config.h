@@ -74,6 +74,9 @@ enum class Progress { kMinX, kPlanted };
 // What the stage after the stand stage rewards: the walk (the paper's) or a jump
 // (evolution/fitness.h).
 enum class Objective { kWalk, kJump };
+// What the jump objective's apex measures: the robot's lowest point above the ground, or its
+// centre of mass above where it started.
+enum class JumpHeight { kClearance, kCenterOfMass };
 
 // The staged fitness (evolution/fitness.h says exactly what each number does). The terms
 // after foot_switch_min_advance reward walking rather than hopping or skating; they are off
@@ -102,6 +105,8 @@ struct FitnessConfig {
   // Jump: s after the apex for which the head must stay high (the part the episode does not
   // show counts as head low).
   double landing_seconds = 3.0;
+  // Jump: what rises (evolution/fitness.h).
+  JumpHeight jump_height = JumpHeight::kClearance;
 };
 
 // How a genome's several episodes make one fitness.

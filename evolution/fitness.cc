@@ -56,13 +56,18 @@ void FitnessTracker::begin(const State&, const StepTerms& terms) {
   steps_ = upright_steps_ = low_steps_ = switches_ = changes_ = airborne_steps_ = 0;
   planted_progress_ = step_length_ = energy_ = 0.0;
   dropped_ = false;
-  apex_ = std::max(0.0, terms.clearance);
+  start_com_y_ = terms.com_y;
+  apex_ = std::max(0.0, jump_height(terms));
   steps_since_apex_ = low_since_apex_ = 0;
 }
 
+double FitnessTracker::jump_height(const StepTerms& t) const {
+  return config_.jump_height == JumpHeight::kClearance ? t.clearance : t.com_y - start_com_y_;
+}
+
 void FitnessTracker::observe_jump(const StepTerms& t) {
-  if (t.clearance > apex_) {
-    apex_ = t.clearance;
+  if (const double h = jump_height(t); h > apex_) {
+    apex_ = h;
     steps_since_apex_ = low_since_apex_ = 0;
     return;
   }

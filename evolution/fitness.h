@@ -46,7 +46,10 @@
 //                                    + control steps of landing_seconds after it the episode
 //                                      does not show)
 // where apex is the highest the robot's lowest point rises above the ground (m, at least 0:
-// control/step_terms.h's clearance, its largest value over the episode). A jump that lands on
+// control/step_terms.h's clearance, its largest value over the episode), or with jump_height
+// = "com" the highest its centre of mass rises above its height at the episode's start (a
+// measure that grows with the crouch-and-push before the feet leave the ground, where the
+// clearance is still 0 and gives evolution nothing to climb). A jump that lands on
 // its feet and stands scores its height; one that falls after it, or comes at the episode's
 // end where its landing cannot be seen, pays as a fall does. The crouch before the take-off
 // may lower the head freely. end_on_fall and slip_cost are the walk's.
@@ -102,10 +105,11 @@ class FitnessTracker final : public EpisodeObserver {
   double planted_progress() const { return planted_progress_; }  // m
   double step_length() const { return step_length_; }            // m, all steps together
   double energy() const { return energy_; }                      // J
-  double apex() const { return apex_; }  // m, jump: the highest the lowest point rose
+  double apex() const { return apex_; }  // m, jump: the highest jump_height rose
 
  private:
   void observe_jump(const StepTerms& t);
+  double jump_height(const StepTerms& t) const;
 
   FitnessConfig config_;
   Stage stage_;
@@ -124,6 +128,7 @@ class FitnessTracker final : public EpisodeObserver {
   double step_length_ = 0.0;
   double energy_ = 0.0;
   double apex_ = 0.0;
+  double start_com_y_ = 0.0;  // the centre of mass's height at the start (jump_height = "com")
   int steps_since_apex_ = 0;
   int low_since_apex_ = 0;
 };

@@ -401,5 +401,20 @@ TEST(Config, EveryShippedConfigParses) {
             (std::vector<std::string>{"box2d", "bullet"}));
 }
 
+// The jump objective's keys apply with it alone, and the walk's are refused with it.
+TEST(Config, JumpKeysGoWithTheJumpObjective) {
+  const EvolutionConfig c = parse_config(
+      "[fitness]\nobjective = \"jump\"\njump_height = \"com\"\nlanding_seconds = 2\n", "j.toml");
+  EXPECT_EQ(c.fitness.jump_height, JumpHeight::kCenterOfMass);
+  EXPECT_EQ(c.fitness.landing_seconds, 2.0);
+  EXPECT_EQ(parse_config(to_toml(c), "back.toml").fitness.jump_height, JumpHeight::kCenterOfMass);
+  EXPECT_EQ(parse_config("[fitness]\nobjective = \"jump\"\n", "j.toml").fitness.jump_height,
+            JumpHeight::kClearance);
+  EXPECT_EQ(error_of("[fitness]\njump_height = \"com\"\n"),
+            "run.toml:2:15: fitness: jump_height: applies only with objective = \"jump\"");
+  EXPECT_EQ(error_of("[fitness]\nobjective = \"jump\"\nend_on_fall = true\n"),
+            "run.toml:3:15: fitness: end_on_fall: applies only with objective = \"walk\"");
+}
+
 }  // namespace
 }  // namespace gaitlab

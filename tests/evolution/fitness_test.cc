@@ -141,6 +141,34 @@ TEST(JumpFitness, TheCrouchBeforeTheTakeOffIsFree) {
   EXPECT_NEAR(t.fitness(), 0.25, 1e-12);
 }
 
+// jump_height = "com": the apex is the centre of mass's rise above its start, which a push
+// that has not left the ground already earns (the head raised, the feet down: clearance 0).
+TEST(JumpFitness, TheCentreOfMassRisesBeforeTheFeetLeaveTheGround) {
+  RobotDescription robot = three_boxes();
+  for (BodyDesc& b : robot.bodies) b.mass.mass = 1.0;
+  FitnessConfig c;
+  c.objective = Objective::kJump;
+  c.landing_seconds = 0.5;
+  const double push =
+      center_of_mass(robot, lifted(0.0, 1.8)).y - center_of_mass(robot, lifted(0.0)).y;
+  ASSERT_GT(push, 0.01);
+  for (const JumpHeight h : {JumpHeight::kClearance, JumpHeight::kCenterOfMass}) {
+    c.jump_height = h;
+    Feed t(robot, c, Stage::kJump);
+    t.begin(lifted(0.0));
+    t.observe(lifted(0.0, 1.8));
+    for (int k = 0; k < 30; ++k) t.observe(lifted(0.0));
+    EXPECT_NEAR(t.fitness(), h == JumpHeight::kClearance ? 0.0 : push, 1e-12);
+  }
+  // A whole-body rise of 0.25 m is 0.25 m either way.
+  c.jump_height = JumpHeight::kCenterOfMass;
+  Feed t(robot, c, Stage::kJump);
+  t.begin(lifted(0.0));
+  t.observe(lifted(0.25));
+  for (int k = 0; k < 30; ++k) t.observe(lifted(0.0));
+  EXPECT_NEAR(t.fitness(), 0.25, 1e-12);
+}
+
 TEST(StandFitness, TimeUntilTheHeadFirstDropsBelowNinetyPercent) {
   const RobotDescription robot = three_bodies();
   Feed t(robot, FitnessConfig{}, Stage::kStand);
