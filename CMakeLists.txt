@@ -54,6 +54,13 @@ find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)  # the programs write JSON with it, the tests read it
+# xgboost (libxgboost-dev), for learning/xgboost_fit.cc alone: fitted Q-iteration's trees. Found
+# by hand: Debian's xgboost-config.cmake names the xgboost program, which another package ships.
+find_library(XGBOOST_LIBRARY xgboost REQUIRED)
+find_path(XGBOOST_INCLUDE_DIR xgboost/c_api.h REQUIRED)
+add_library(gaitlab_xgboost INTERFACE)
+target_link_libraries(gaitlab_xgboost INTERFACE ${XGBOOST_LIBRARY})
+target_include_directories(gaitlab_xgboost SYSTEM INTERFACE ${XGBOOST_INCLUDE_DIR})
 # MPI: `mpirun -np N evolve` spreads one evolution over N processes (evolution/mpi/). Without
 # an MPI the option is off and evolve is the single-process program.
 # Only MPI's C interface is used (from C++: the project enables no C), without its deprecated

@@ -12,6 +12,7 @@ add_library(gaitlab_control
   q_policy.cc
   start_pose.cc
   step_terms.cc
+  tree_q.cc
 )
 target_link_libraries(gaitlab_control
   PUBLIC gaitlab_physics_core Eigen3::Eigen

@@ -90,7 +90,63 @@ const std::vector<int>& hidden_of(const ControllerFile& file) {
   return file.kind == ControllerKind::kQNet ? file.qnet.hidden : file.spec.hidden;
 }
 
+std::string robot_table(const ControllerFile& file) {
+  return "\n[robot]\nname = " + to_toml_text(Value{file.robot_name}) + "\nhash = \"" +
+         format_hex64(file.robot_hash) + "\"\n\n";
+}
+
+// "key = [a, b, ...]" of integers or of doubles (in the exact decimal form).
+std::string int_array(std::string_view key, std::span<const int> values) {
+  std::string out = std::string(key) + " = [";
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    out += (i > 0 ? ", " : "") + std::to_string(values[i]);
+  }
+  return out + "]\n";
+}
+std::string double_array(std::string_view key, std::span<const double> values,
+                         const fs::path& path) {
+  std::string out = std::string(key) + " = [";
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    out += (i % 8 == 0 ? "\n  " : " ") + float_text(values[i], path) + ",";
+  }
+  return out + "\n]\n";
+}
+
+// A tree policy's file (kind "qtree").
+std::string render_trees(const ControllerFile& file, const fs::path& path) {
+  try {
+    file.trees.check(path.string());
+  } catch (const ControllerError& e) {
+    throw ControllerError(std::string(e.what()) + ", refusing to save");
+  }
+  const TreeModel& t = file.trees;
+  std::string out =
+      "# gaitlab controller: a learned Q function of regression trees (its greedy policy) and "
+      "the robot it was made for.\n# Values are decimal, in the shortest form that reads back to "
+      "the same double.\nformat = " +
+      std::to_string(kControllerFormatVersion) + "\nkind = \"qtree\"\n";
+  const std::size_t checksum_at = out.size();
+  out += robot_table(file);
+  out += "[qtree]\n" + q_tree_policy_spec_schema().to_toml(file.qtree) + "\n";
+  out +=
+      "[trees]\n# control/tree_q.h: node i splits on x[feature] < threshold (left, else "
+      "right), or is a leaf (feature -1, its leaf index in left)\n";
+  out += "inputs = " + std::to_string(t.inputs) + "\n";
+  out += "base = " + float_text(t.base, path) + "\n";
+  out += std::string("linear_leaves = ") + (t.linear_leaves ? "true" : "false") + "\n";
+  out += std::string("float_splits = ") + (t.float_splits ? "true" : "false") + "\n";
+  out += int_array("roots", t.roots) + int_array("feature", t.feature);
+  out += double_array("threshold", t.threshold, path);
+  out += int_array("left", t.left) + int_array("right", t.right);
+  out += "# per leaf: " +
+         std::string(t.linear_leaves ? "a weight per input, then the intercept" : "its value") +
+         "\n" + double_array("leaf_values", t.leaf_values, path);
+  out.insert(checksum_at, checksum_line(fnv1a64(out)));
+  return out;
+}
+
 std::string render(const ControllerFile& file, const fs::path& path) {
+  if (file.kind == ControllerKind::kQTree) return render_trees(file, path);
   for (std::size_t i = 0; i < file.weights.size(); ++i) {
     if (!std::isfinite(file.weights[i])) {
       throw ControllerError(path.string() + ": weight " + std::to_string(i) +
@@ -125,9 +181,7 @@ std::string render(const ControllerFile& file, const fs::path& path) {
   out += "format = " + std::to_string(kControllerFormatVersion) + "\n";
   if (qnet) out += "kind = \"qnet\"\n";
   const std::size_t checksum_at = out.size();
-  out += "\n[robot]\n";
-  out += "name = " + to_toml_text(Value{file.robot_name}) + "\n";
-  out += "hash = \"" + format_hex64(file.robot_hash) + "\"\n\n";
+  out += robot_table(file);
   if (qnet) {
     out += "[qnet]\n";
     if (has_layers) {
@@ -219,6 +273,56 @@ std::vector<double> read_weights(const TomlTable& root) {
   return out;
 }
 
+// An array of numbers under `key` of `table`, each read by `element(node, what)`.
+template <class Element>
+auto read_array(const TomlTable& table, std::string_view key, Element element) {
+  const toml::node& node = table.required(key, std::string(key) + " = [ ... ]");
+  const toml::array* values = node.as_array();
+  if (values == nullptr) {
+    table.fail_at(node, key, "expected an array of numbers, got " + type_name(node));
+  }
+  std::vector<decltype(element(node, std::string()))> out;
+  out.reserve(values->size());
+  for (std::size_t i = 0; i < values->size(); ++i) {
+    out.push_back(element(*values->get(i), "element " + std::to_string(i + 1)));
+  }
+  return out;
+}
+
+// [trees]: a TreeModel, checked whole (control/tree_q.h).
+TreeModel read_trees(const TomlTable& root) {
+  const toml::table* t = root.table("trees");
+  if (t == nullptr) root.fail_missing("trees", "a [trees] table (control/tree_q.h)");
+  const TomlTable trees(*t, root.source(), "trees");
+  trees.check_keys({"inputs", "base", "linear_leaves", "float_splits", "roots", "feature",
+                    "threshold", "left", "right", "leaf_values"});
+  const auto ints = [&](std::string_view key, std::int64_t lo) {
+    return read_array(trees, key, [&](const toml::node& n, const std::string&) {
+      return static_cast<int>(trees.integer(n, key, lo, 1'000'000'000));
+    });
+  };
+  const auto reals = [&](std::string_view key) {
+    return read_array(trees, key, [&](const toml::node& n, const std::string& what) {
+      return trees.finite(n, key, "a finite number as " + what);
+    });
+  };
+  TreeModel m;
+  m.inputs = static_cast<int>(
+      trees.integer(trees.required("inputs", "inputs = N"), "inputs", 1, 1'000'000));
+  m.base = trees.finite(trees.required("base", "base = X"), "base", "a finite number");
+  m.linear_leaves =
+      trees.boolean(trees.required("linear_leaves", "true or false"), "linear_leaves");
+  m.float_splits = trees.boolean(trees.required("float_splits", "true or false"), "float_splits");
+  m.roots = ints("roots", 0);
+  m.feature = ints("feature", -1);
+  m.threshold = reals("threshold");
+  m.left = ints("left", 0);
+  m.right = ints("right", 0);
+  m.leaf_values = reals("leaf_values");
+  m.check(root.source());
+  return m;
+}
+
 // [robot]: the name and the description hash, "0x" and up to 16 hex digits.
 void read_robot(const TomlTable& root, ControllerFile& file) {
   const toml::table* t = root.table("robot");
@@ -292,8 +396,9 @@ ControllerKind read_kind(const TomlTable& root) {
   const std::string kind = root.string(*node, "kind");
   if (kind == "network") return ControllerKind::kNetwork;
   if (kind == "qnet") return ControllerKind::kQNet;
+  if (kind == "qtree") return ControllerKind::kQTree;
   root.fail_at(*node, "kind",
-               "expected \"network\" or \"qnet\", got " + quote_for_message(kind, '"'));
+               "expected \"network\", \"qnet\" or \"qtree\", got " + quote_for_message(kind, '"'));
 }
 
 ControllerFile parse_controller_text(std::string_view text, const std::string& name) {
@@ -312,6 +417,14 @@ ControllerFile parse_controller_text(std::string_view text, const std::string& n
   }
   ControllerFile file;
   file.kind = read_kind(root);
+  if (file.kind == ControllerKind::kQTree) {
+    root.check_keys({"format", "kind", "checksum", "robot", "qtree", "trees"});
+    read_robot(root, file);
+    read_spec_table(root, q_tree_policy_spec_schema(), file.qtree, {}, file);
+    file.trees = read_trees(root);
+    check_checksum(root, text);
+    return file;
+  }
   const bool qnet = file.kind == ControllerKind::kQNet;
   root.check_keys({"format", "kind", "checksum", "robot", qnet ? "qnet" : "network", "weights"});
   read_robot(root, file);
@@ -353,6 +466,17 @@ ControllerFile make_controller_file(const QPolicySpec& spec, std::span<const dou
   return file;
 }
 
+ControllerFile make_controller_file(const QTreePolicySpec& spec, TreeModel trees,
+                                    const RobotDescription& robot) {
+  ControllerFile file;
+  file.kind = ControllerKind::kQTree;
+  file.qtree = spec;
+  file.trees = std::move(trees);
+  file.robot_name = robot.name;
+  file.robot_hash = robot.hash;
+  return file;
+}
+
 void save_controller(const fs::path& path, const ControllerFile& file) {
   write_atomically(path, render(file, path));
 }
@@ -378,6 +502,25 @@ ControllerFile read_controller_file(const fs::path& path) {
   return parse_controller_file(text, name);
 }
 
+namespace {
+
+void check_tree_inputs(const ControllerFile& file, const RobotDescription& robot,
+                       const std::string& name) {
+  int inputs = 0;
+  try {
+    inputs = q_tree_inputs(robot, file.qtree);
+  } catch (const ControllerError& e) {
+    throw ControllerError(name + ": " + e.what());
+  }
+  if (file.trees.inputs != inputs) {
+    throw ControllerError(name + ": trees of " + std::to_string(file.trees.inputs) +
+                          " inputs do not fit robot '" + robot.name + "', which needs " +
+                          std::to_string(inputs));
+  }
+}
+
+}  // namespace
+
 ControllerFile load_controller(const fs::path& path, const RobotDescription& robot) {
   const std::string name = path.string();
   ControllerFile file = read_controller_file(path);
@@ -391,6 +534,10 @@ ControllerFile load_controller(const fs::path& path, const RobotDescription& rob
                           " with description hash " + format_hex64(file.robot_hash) +
                           ", but this robot '" + robot.name + "' has hash " +
                           format_hex64(robot.hash) + " (its description changed)");
+  }
+  if (file.kind == ControllerKind::kQTree) {
+    check_tree_inputs(file, robot, name);
+    return file;
   }
   std::vector<int> shape;
   try {
@@ -414,9 +561,10 @@ ControllerFile load_controller(const fs::path& path, const RobotDescription& rob
 }
 
 Controller make_controller(const ControllerFile& file, const RobotDescription& robot) {
-  if (file.kind == ControllerKind::kQNet) {
-    throw ControllerError(
-        "a Q-network policy (kind \"qnet\") where an evolved network controller is needed");
+  if (file.kind != ControllerKind::kNetwork) {
+    throw ControllerError(std::string("a learned Q policy (kind \"") +
+                          (file.kind == ControllerKind::kQNet ? "qnet" : "qtree") +
+                          "\") where an evolved network controller is needed");
   }
   Controller controller(robot, file.spec);
   controller.set_parameters(file.weights);
@@ -426,6 +574,9 @@ Controller make_controller(const ControllerFile& file, const RobotDescription& r
 std::unique_ptr<Policy> make_policy(const ControllerFile& file, const RobotDescription& robot) {
   if (file.kind == ControllerKind::kQNet) {
     return std::make_unique<QPolicy>(robot, file.qnet, file.weights);
+  }
+  if (file.kind == ControllerKind::kQTree) {
+    return std::make_unique<QTreePolicy>(robot, file.qtree, file.trees);
   }
   return std::make_unique<Controller>(make_controller(file, robot));
 }

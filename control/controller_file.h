@@ -44,6 +44,24 @@
 //   ascent_seed = 1
 //   [weights] ...
 //
+// A third, a learned tree Q function's greedy policy (control/tree_q.h), has kind "qtree", a
+// [qtree] table (features, stiffness, action_samples, action_seed) and a [trees] table in place
+// of [weights]: the TreeModel's fields as arrays (a leaf's values decimal, as weights are):
+//
+//   kind = "qtree"
+//   [qtree] ...
+//   [trees]
+//   inputs = 16
+//   base = 0.5
+//   linear_leaves = true
+//   float_splits = false
+//   roots = [0]
+//   feature = [3, -1, -1]           # per node; -1: a leaf
+//   threshold = [0.25, 0.0, 0.0]
+//   left = [1, 0, 1]                # a leaf's: its leaf index
+//   right = [2, 0, 0]
+//   leaf_values = [ ... ]           # per leaf: a weight per input and an intercept, or one value
+//
 // A file without a kind line is an evolved network's ("network"), read exactly as before the
 // kinds existed.
 //
@@ -66,6 +84,7 @@
 #include "control/controller.h"
 #include "control/error.h"
 #include "control/q_policy.h"
+#include "control/tree_q.h"
 #include "robots/description.h"
 
 namespace gaitlab {
@@ -73,13 +92,16 @@ namespace gaitlab {
 inline constexpr int kControllerFormatVersion = 1;
 
 // What a controller file holds: an evolved network (control/controller.h) or a learned
-// Q-network's greedy policy (control/q_policy.h).
-enum class ControllerKind { kNetwork, kQNet };
+// Q-network's greedy policy (control/q_policy.h), or a learned tree Q function's
+// (control/tree_q.h).
+enum class ControllerKind { kNetwork, kQNet, kQTree };
 
 struct ControllerFile {
   ControllerKind kind = ControllerKind::kNetwork;
-  ControllerSpec spec;  // kNetwork
-  QPolicySpec qnet;     // kQNet
+  ControllerSpec spec;    // kNetwork
+  QPolicySpec qnet;       // kQNet
+  QTreePolicySpec qtree;  // kQTree
+  TreeModel trees;        // kQTree
   std::string robot_name;
   std::uint64_t robot_hash = 0;
   std::vector<double> weights;
@@ -93,6 +115,10 @@ ControllerFile make_controller_file(const Controller& controller, const RobotDes
 // The same for a Q-network policy of `spec` and `weights` (control/q_network.h's layout) for
 // `robot` (kind kQNet).
 ControllerFile make_controller_file(const QPolicySpec& spec, std::span<const double> weights,
+                                    const RobotDescription& robot);
+
+// The same for a tree policy of `spec` and `trees` for `robot` (kind kQTree).
+ControllerFile make_controller_file(const QTreePolicySpec& spec, TreeModel trees,
                                     const RobotDescription& robot);
 
 // Writes atomically: a temporary file in the same directory, flushed and fsync'ed, then
@@ -118,7 +144,7 @@ ControllerFile parse_controller_file(std::string_view text, const std::string& s
 // file's weights. A Q-network file throws ControllerError (make_policy takes either).
 Controller make_controller(const ControllerFile& file, const RobotDescription& robot);
 
-// The policy of a loaded file of either kind: a Controller or a QPolicy.
+// The policy of a loaded file of any kind: a Controller, a QPolicy or a QTreePolicy.
 std::unique_ptr<Policy> make_policy(const ControllerFile& file, const RobotDescription& robot);
 
 }  // namespace gaitlab

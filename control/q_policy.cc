@@ -36,17 +36,9 @@ Schema<QPolicySpec> make_q_policy_spec_schema() {
            std::vector<std::pair<std::string, Activation>>{{"tanh", Activation::kTanh},
                                                            {"sigmoid", Activation::kSigmoid}},
            "the hidden neurons' activation (the output, Q, is linear)");
-  s.choice("features", &Q::features,
-           std::vector<std::pair<std::string, FeatureSet>>{
-               {"seed26", FeatureSet::kSeed26},
-               {"seed26_terrain", FeatureSet::kSeed26Terrain},
-               {"bodies", FeatureSet::kBodies}},
-           "the state features, the network's first inputs; one action per joint follows");
-  s.real(
-      "stiffness", [](Q& q) -> double& { return q.action.stiffness; }, Range::between(0.0, 1.0),
-      "each joint's spring stiffness, a fraction of its max_stiffness; the joint's action value "
-      "in [0, 1] drives its rest angle (0 the lower limit, 0.5 the start pose's angle, 1 the "
-      "upper limit; control/actuation.h)");
+  add_q_policy_common_keys(
+      s, [](Q& q) -> FeatureSet& { return q.features; },
+      [](Q& q) -> ActionSpec& { return q.action; });
   s.integer(
       "ascent_restarts", [](Q& q) -> int& { return q.ascent.restarts; }, 1, 1000,
       "starting points of the gradient ascent on the action (the first: every action 0.5)");

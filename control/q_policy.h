@@ -42,6 +42,24 @@ struct QPolicySpec {
   friend bool operator==(const QPolicySpec&, const QPolicySpec&) = default;
 };
 
+// The features and stiffness keys of every Q policy's table (a network's [qnet], a tree's
+// [qtree]): `features(t)` and `action(t)` reach the fields in T.
+template <class T, class Features, class Action>
+void add_q_policy_common_keys(Schema<T>& s, Features features, Action action) {
+  s.choice("features", features,
+           std::vector<std::pair<std::string, FeatureSet>>{
+               {"seed26", FeatureSet::kSeed26},
+               {"seed26_terrain", FeatureSet::kSeed26Terrain},
+               {"bodies", FeatureSet::kBodies}},
+           "the state features, the Q function's first inputs; one action per joint follows");
+  s.real(
+      "stiffness", [action](T& t) -> double& { return action(t).stiffness; },
+      Range::between(0.0, 1.0),
+      "each joint's spring stiffness, a fraction of its max_stiffness; the joint's action value "
+      "in [0, 1] drives its rest angle (0 the lower limit, 0.5 the start pose's angle, 1 the "
+      "upper limit; control/actuation.h)");
+}
+
 // The keys of a QPolicySpec (a controller file's [qnet], and a learn config's): hidden,
 // activation, features, stiffness, ascent_restarts, ascent_steps, ascent_rate, ascent_seed.
 const Schema<QPolicySpec>& q_policy_spec_schema();

@@ -36,8 +36,10 @@ Schema<RunKeys> make_run_schema() {
          "after each batch, one episode of the greedy policy (no exploration, no learning; not "
          "counted in episodes), logged as greedy_distance and greedy_upright_s");
   s.choice("method", &RunKeys::method,
-           std::vector<std::pair<std::string, Method>>{{"qnet", Method::kQNet}},
-           "the learner: qnet, the network Q-learner ([qnet])");
+           std::vector<std::pair<std::string, Method>>{{"qnet", Method::kQNet},
+                                                       {"qtree", Method::kQTree}},
+           "the learner: qnet, the network Q-learner ([qnet]); qtree, regression trees "
+           "([qtree])");
   return s;
 }
 
@@ -92,6 +94,70 @@ Schema<QLearnerParams> make_learner_schema() {
   return s;
 }
 
+// [qtree]'s learning keys (the policy's are control/tree_q.h's q_tree_policy_spec_schema()).
+Schema<QTreeParams> make_tree_schema() {
+  using Q = QTreeParams;
+  Schema<Q> s("qtree");
+  s.choice(
+      "learner", &Q::learner,
+      std::vector<std::pair<std::string, TreeLearnerKind>>{
+          {"model-tree", TreeLearnerKind::kModelTree}, {"fitted-q", TreeLearnerKind::kFittedQ}},
+      "model-tree: the seed paper's online model tree; fitted-q: fitted Q-iteration with "
+      "xgboost's tree ensembles (learning/q_tree.h)");
+  s.real("gamma", &Q::gamma, Range::between(0.0, 1.0), "discount per control step");
+  s.real("exploration_sigma", &Q::exploration_sigma, Range::between(0.0, 10.0),
+         "std dev of the Gaussian noise on each greedy action value while learning");
+  s.real(
+      "split_error", [](Q& q) -> double& { return q.tree.split_error; }, Range::at_least(0.0),
+      "a leaf splits in two when the RMS error of its samples passes this (the paper's "
+      "threshold)");
+  s.integer(
+      "max_leaves", [](Q& q) -> int& { return q.tree.max_leaves; }, 1, 100'000,
+      "the memory bound: leaves at most");
+  s.integer(
+      "leaf_capacity", [](Q& q) -> int& { return q.tree.leaf_capacity; }, 2, 1'000'000,
+      "the memory bound: samples a leaf keeps (the oldest replaced)");
+  s.integer(
+      "min_split_samples", [](Q& q) -> int& { return q.tree.min_split_samples; }, 2, 1'000'000,
+      "samples a leaf needs before it may split");
+  s.real(
+      "ridge", [](Q& q) -> double& { return q.tree.ridge; }, Range::at_least(0.0),
+      "ridge penalty on each leaf regression's weights (per sample)");
+  s.integer("refit_every", &Q::refit_every, 0, 100'000'000,
+            "transitions between recomputing every stored sample's target from the current tree "
+            "and refitting every leaf; 0 = never");
+  s.integer("capacity", &Q::capacity, 1, 10'000'000,
+            "transitions kept for the fits (the oldest replaced)");
+  s.integer("fit_every", &Q::fit_every, 1, 1'000'000, "episodes between fits");
+  s.integer("iterations", &Q::iterations, 1, 1000, "fitted Q-iterations per fit");
+  s.integer(
+      "trees", [](Q& q) -> int& { return q.boost.trees; }, 1, 10'000,
+      "boosting rounds (trees) of each fitted ensemble");
+  s.integer(
+      "max_depth", [](Q& q) -> int& { return q.boost.max_depth; }, 1, 30, "depth of each tree");
+  s.real(
+      "eta", [](Q& q) -> double& { return q.boost.eta; }, {0.0, 1.0, true, false},
+      "shrinkage of each tree (xgboost's eta)");
+  s.real(
+      "lambda", [](Q& q) -> double& { return q.boost.lambda; }, Range::at_least(0.0),
+      "L2 penalty on the leaf values (xgboost's lambda)");
+  s.real(
+      "min_child_weight", [](Q& q) -> double& { return q.boost.min_child_weight; },
+      Range::at_least(0.0), "the least samples a leaf holds (xgboost's min_child_weight)");
+  s.only_if(
+      {"split_error", "max_leaves", "leaf_capacity", "min_split_samples", "ridge", "refit_every"},
+      [](const Q& q) -> std::string {
+        return q.learner == TreeLearnerKind::kModelTree ? "" : "only with learner = \"model-tree\"";
+      });
+  s.only_if({"capacity", "fit_every", "iterations", "trees", "max_depth", "eta", "lambda",
+             "min_child_weight"},
+            [](const Q& q) -> std::string {
+              return q.learner == TreeLearnerKind::kFittedQ ? ""
+                                                            : "only with learner = \"fitted-q\"";
+            });
+  return s;
+}
+
 Schema<LearnConfig> make_reward_schema() {
   using L = LearnConfig;
   Schema<L> s("reward");
@@ -121,6 +187,10 @@ const Schema<QLearnerParams>& learner_schema() {
   static const Schema<QLearnerParams> s = make_learner_schema();
   return s;
 }
+const Schema<QTreeParams>& tree_schema() {
+  static const Schema<QTreeParams> s = make_tree_schema();
+  return s;
+}
 const Schema<LearnConfig>& reward_schema() {
   static const Schema<LearnConfig> s = make_reward_schema();
   return s;
@@ -143,23 +213,27 @@ void read_table(const TomlTable& root, const Schema<T>& schema, T& out) {
   schema.apply(out, settings_of(*t, root.source()), schema.name());
 }
 
-// [qnet]: the policy's keys and the learner's in one table.
-void read_qnet(const TomlTable& root, LearnConfig& c) {
-  const toml::table* t = root.table("qnet");
+// A method's table ([qnet], [qtree]): its policy's keys and its learner's in one table.
+template <class Policy, class Learner>
+void read_method_table(const TomlTable& root, const Schema<Policy>& policy_schema, Policy& policy,
+                       const Schema<Learner>& learner_schema, Learner& learner) {
+  const std::string name = policy_schema.name();
+  const toml::table* t = root.table(name);
   if (t == nullptr) return;
-  const TomlTable table(*t, root.source(), "qnet");
-  std::vector<std::string> keys = q_policy_spec_schema().keys();
-  for (const std::string& k : learner_schema().keys()) keys.push_back(k);
+  const TomlTable table(*t, root.source(), name);
+  std::vector<std::string> keys = policy_schema.keys();
+  for (const std::string& k : learner_schema.keys()) keys.push_back(k);
   table.check_keys(keys);
   for (auto&& [key, node] : *t) {
     if (node.is_table()) table.fail_at(node, key.str(), "expected a value, got a table");
   }
-  std::vector<Setting> policy, learner;
+  std::vector<Setting> policy_settings, learner_settings;
   for (Setting& s : settings_of(*t, root.source())) {
-    (q_policy_spec_schema().find(s.key) != nullptr ? policy : learner).push_back(std::move(s));
+    (policy_schema.find(s.key) != nullptr ? policy_settings : learner_settings)
+        .push_back(std::move(s));
   }
-  q_policy_spec_schema().apply(c.policy, policy, "qnet");
-  learner_schema().apply(c.learner, learner, "qnet");
+  policy_schema.apply(policy, policy_settings, name);
+  learner_schema.apply(learner, learner_settings, name);
 }
 
 RunKeys run_keys(const LearnConfig& c) {
@@ -170,10 +244,26 @@ RunKeys run_keys(const LearnConfig& c) {
 
 std::string_view to_string(Method method) {
   switch (method) {
+    case Method::kQTree:
+      return "qtree";
     case Method::kQNet:
       break;
   }
   return "qnet";
+}
+
+Method parse_method(std::string_view name) {
+  if (name == "qnet") return Method::kQNet;
+  if (name == "qtree") return Method::kQTree;
+  throw LearnError("method '" + std::string(name) + "': expected qnet or qtree");
+}
+
+FeatureSet policy_features(const LearnConfig& c) {
+  return c.method == Method::kQTree ? c.tree_policy.features : c.policy.features;
+}
+
+ActionSpec policy_action(const LearnConfig& c) {
+  return c.method == Method::kQTree ? c.tree_policy.action : c.policy.action;
 }
 
 LearnConfig parse_learn_config(std::string_view text, std::string_view source) {
@@ -181,7 +271,7 @@ LearnConfig parse_learn_config(std::string_view text, std::string_view source) {
     const toml::table doc = parse_toml(text, source);
     const TomlTable root(doc, source, "");
     std::vector<std::string> keys = run_schema().keys();
-    for (const char* table : {"qnet", "reward", "episode", "physics"}) {
+    for (const char* table : {"qnet", "qtree", "reward", "episode", "physics"}) {
       keys.emplace_back(table);
     }
     root.check_keys(keys);
@@ -198,7 +288,8 @@ LearnConfig parse_learn_config(std::string_view text, std::string_view source) {
     c.threads = run.threads;
     c.evaluate = run.evaluate;
     c.method = run.method;
-    read_qnet(root, c);
+    read_method_table(root, q_policy_spec_schema(), c.policy, learner_schema(), c.learner);
+    read_method_table(root, q_tree_policy_spec_schema(), c.tree_policy, tree_schema(), c.tree);
     read_table(root, reward_schema(), c);
     read_table(root, episode_schema(), c.episode);
     c.physics = read_physics_table(root);
@@ -232,8 +323,13 @@ std::string to_toml(const LearnConfig& c, bool without_run_keys) {
   s += "batch = " + std::to_string(run.batch) + "\n";
   s += std::string("evaluate = ") + (run.evaluate ? "true" : "false") + "\n";
   s += "method = \"" + std::string(to_string(run.method)) + "\"\n";
-  s +=
-      "\n[qnet]\n" + q_policy_spec_schema().to_toml(c.policy) + learner_schema().to_toml(c.learner);
+  if (c.method == Method::kQTree) {
+    s += "\n[qtree]\n" + q_tree_policy_spec_schema().to_toml(c.tree_policy) +
+         tree_schema().to_toml(c.tree);
+  } else {
+    s += "\n[qnet]\n" + q_policy_spec_schema().to_toml(c.policy) +
+         learner_schema().to_toml(c.learner);
+  }
   s += "\n[reward]\n" + reward_schema().to_toml(c);
   s += "\n[episode]\n" + episode_schema().to_toml(c.episode);
   s += "\n[physics]\n" + physics_keys_toml(c.physics);
@@ -248,9 +344,16 @@ std::uint64_t config_hash(const LearnConfig& c) {
   run.episodes = RunKeys{}.episodes;
   run.threads = RunKeys{}.threads;
   run_schema().hash(h, run);
-  h.str("qnet");
-  q_policy_spec_schema().hash(h, c.policy);
-  learner_schema().hash(h, c.learner);
+  // The method's table only (a qnet run's hash is the one it had before qtree existed).
+  if (c.method == Method::kQTree) {
+    h.str("qtree");
+    q_tree_policy_spec_schema().hash(h, c.tree_policy);
+    tree_schema().hash(h, c.tree);
+  } else {
+    h.str("qnet");
+    q_policy_spec_schema().hash(h, c.policy);
+    learner_schema().hash(h, c.learner);
+  }
   h.str("reward");
   reward_schema().hash(h, c);
   h.str("episode");
@@ -262,7 +365,10 @@ std::uint64_t config_hash(const LearnConfig& c) {
 
 std::string describe_learn_config() {
   std::string out = run_schema().describe();
-  out += "\n[qnet]\n" + q_policy_spec_schema().describe() + learner_schema().describe();
+  out +=
+      "\n[qnet]  (method qnet)\n" + q_policy_spec_schema().describe() + learner_schema().describe();
+  out += "\n[qtree]  (method qtree)\n" + q_tree_policy_spec_schema().describe() +
+         tree_schema().describe();
   out += "\n[reward]\n" + reward_schema().describe();
   out += "\n[episode]\n" + episode_schema().describe();
   out +=

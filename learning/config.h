@@ -6,8 +6,13 @@
 // defaults; episodes and threads left out) is what --resume checks.
 //
 //   seed, episodes, batch, threads, evaluate, method
-//   [qnet]     the Q-network policy (control/q_policy.h: its network, features, what an action
-//              value drives, the greedy ascent) and its learner (learning/q_learner.h)
+//   [qnet]     method qnet: the Q-network policy (control/q_policy.h: its network, features, what
+//              an action value drives, the greedy ascent) and its learner (learning/q_learner.h)
+//   [qtree]    method qtree: the tree policy (control/tree_q.h: features, what an action value
+//              drives, the sampled greedy search) and its learner (learning/q_tree.h: learner =
+//              "model-tree", the seed paper's, or "fitted-q", fitted Q-iteration with xgboost),
+//              each learner's keys allowed with it only
+// Both tables are read and checked whatever the method; the resolved config has the method's.
 //   [reward]   the paper's reward and the fall (learning/q_agent.h, RewardSpec)
 //   [episode]  length, noise, start pose (control/episode.h, EpisodeSettings)
 //   [physics]  the world: a robot file's [world] keys, and [physics.ENGINE]
@@ -28,14 +33,17 @@
 #include "control/q_policy.h"
 #include "learning/q_agent.h"
 #include "learning/q_learner.h"
+#include "learning/q_tree.h"
 #include "physics/settings.h"
 #include "robots/description.h"
 #include "util/value.h"
 
 namespace gaitlab {
 
-enum class Method { kQNet };
-std::string_view to_string(Method method);  // "qnet"
+enum class Method { kQNet, kQTree };
+std::string_view to_string(Method method);  // "qnet", "qtree"
+// "qnet" or "qtree"; throws LearnError otherwise.
+Method parse_method(std::string_view name);
 
 // The most episodes a run may have (config episodes, --episodes).
 inline constexpr int kMaxEpisodes = 100'000'000;
@@ -49,14 +57,20 @@ struct LearnConfig {
   // what the policy file does, beside what the learning episodes did. Not counted in episodes.
   bool evaluate = true;
   Method method = Method::kQNet;
-  QPolicySpec policy;      // [qnet]: the policy learned
-  QLearnerParams learner;  // [qnet]: how
+  QPolicySpec policy;           // [qnet]: the policy learned
+  QLearnerParams learner;       // [qnet]: how
+  QTreePolicySpec tree_policy;  // [qtree]: the policy learned
+  QTreeParams tree;             // [qtree]: how
   RewardSpec reward;
   double head_height_fraction = 0.9;  // [reward]: a fall is the head below this of its start
   EpisodeSettings episode;
   // The [physics] settings as written; resolve_physics makes them every value of the world.
   std::vector<Setting> physics;
 };
+
+// The features and action spec of the method's policy.
+FeatureSet policy_features(const LearnConfig& config);
+ActionSpec policy_action(const LearnConfig& config);
 
 // Parses a config; `source` names it in messages. Throws LearnError "source:line:col: ...".
 LearnConfig parse_learn_config(std::string_view text, std::string_view source);

@@ -34,11 +34,11 @@ bool RewardTracker::observe(const EpisodeStep& step) {
   return !terminal_;
 }
 
-QAgent::QAgent(const RobotDescription& robot, const QPolicySpec& policy, QLearner& learner,
-               const RewardSpec& reward, double control_dt)
-    : features_(robot, policy.features),
+QAgent::QAgent(const RobotDescription& robot, FeatureSet features, const ActionSpec& action,
+               ValueLearner& learner, const RewardSpec& reward, double control_dt)
+    : features_(robot, features),
       learner_(learner),
-      action_(policy.action),
+      action_(action),
       tracker_(robot, reward, control_dt),
       joints_(robot.joints),
       state_(static_cast<std::size_t>(features_.size()), 0.0),
@@ -84,11 +84,19 @@ bool QAgent::observe(const EpisodeStep& step) {
   if (!finite) return false;
   if (learner_.learn({state_, actions_, tracker_.last_reward(), next_state_, tracker_.terminal()},
                      rng_)) {
-    ++result_.updates;
-    td_sum_ += learner_.last_td_error();
-    result_.td_error = td_sum_ / result_.updates;
+    count_update();
   }
   return going_on;
+}
+
+void QAgent::finish_episode() {
+  if (learner_.end_episode(rng_)) count_update();
+}
+
+void QAgent::count_update() {
+  ++result_.updates;
+  td_sum_ += learner_.last_td_error();
+  result_.td_error = td_sum_ / result_.updates;
 }
 
 }  // namespace gaitlab

@@ -1,4 +1,4 @@
-// The network Q-learner's agent on the one episode loop (control/episode.h): it acts as the
+// A Q-learner's agent on the one episode loop (control/episode.h): it acts as the
 // loop's Policy, with the learner's greedy action plus its exploration noise, and learns as an
 // EpisodeObserver of the same loop, handing the learner each control step's transition. It
 // writes no loop of its own.
@@ -19,7 +19,7 @@
 #include "control/episode.h"
 #include "control/features.h"
 #include "control/q_policy.h"
-#include "learning/q_learner.h"
+#include "learning/value_learner.h"
 #include "robots/description.h"
 
 namespace gaitlab {
@@ -66,14 +66,17 @@ class RewardTracker final : public EpisodeObserver {
 
 class QAgent final : public Policy, public EpisodeObserver {
  public:
-  // `learner` must outlive the agent and have the robot's feature and joint counts (else
-  // LearnError).
-  QAgent(const RobotDescription& robot, const QPolicySpec& policy, QLearner& learner,
-         const RewardSpec& reward, double control_dt);
+  // `learner` must outlive the agent and have the robot's feature (of `features`) and joint
+  // counts (else LearnError); `action` is what its actions drive.
+  QAgent(const RobotDescription& robot, FeatureSet features, const ActionSpec& action,
+         ValueLearner& learner, const RewardSpec& reward, double control_dt);
 
-  // Seeds the episode's draws (the ascent's restarts, the exploration, the replay's batches);
-  // call before each Episode::run.
+  // Seeds the episode's draws (the greedy search, the exploration, the replay's batches); call
+  // before each Episode::run.
   void start_episode(std::uint64_t seed) { rng_.seed(seed); }
+  // Tells the learner the episode has ended (after each Episode::run), with the episode's
+  // generator; an update it makes then counts in result().updates.
+  void finish_episode();
   const EpisodeReturn& result() const { return result_; }
 
   int feature_count() const override { return features_.size(); }
@@ -85,8 +88,10 @@ class QAgent final : public Policy, public EpisodeObserver {
   bool observe(const EpisodeStep& step) override;
 
  private:
+  void count_update();
+
   FeatureExtractor features_;
-  QLearner& learner_;
+  ValueLearner& learner_;
   ActionSpec action_;
   RewardTracker tracker_;
   std::mt19937_64 rng_;

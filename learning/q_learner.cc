@@ -32,7 +32,8 @@ void check(const QLearnerParams& p) {
 
 QLearner::QLearner(const QPolicySpec& policy, const QLearnerParams& params, int state_size,
                    int action_size, std::uint64_t init_seed)
-    : params_(params),
+    : policy_(policy),
+      params_(params),
       state_size_(state_size),
       action_size_(action_size),
       network_(shape(policy, state_size, action_size), policy.activation),
@@ -54,11 +55,12 @@ QLearner::QLearner(const QPolicySpec& policy, const QLearnerParams& params, int 
 double QLearner::act(std::span<const double> state, std::span<double> action, bool explore,
                      std::mt19937_64& rng) {
   const double q = ascent_.maximize(network_, state, action, rng);
-  if (explore && params_.exploration_sigma > 0.0) {
-    fill_gaussian(rng, params_.exploration_sigma, noise_);
-    for (int i = 0; i < action_size_; ++i) action[i] = std::clamp(action[i] + noise_[i], 0.0, 1.0);
-  }
+  if (explore) add_exploration(action, params_.exploration_sigma, noise_, rng);
   return q;
+}
+
+ControllerFile QLearner::policy_file(const RobotDescription& robot) const {
+  return make_controller_file(policy_, network_.parameters(), robot);
 }
 
 double QLearner::target(const Transition& t, std::mt19937_64& rng) {

@@ -36,6 +36,7 @@
 #include "control/q_policy.h"
 #include "learning/gradient_step.h"
 #include "learning/replay_buffer.h"
+#include "learning/value_learner.h"
 #include "util/bytes.h"
 
 namespace gaitlab {
@@ -56,7 +57,7 @@ struct QLearnerParams {
   double exploration_sigma = 0.1;
 };
 
-class QLearner {
+class QLearner final : public ValueLearner {
  public:
   // A network of `policy`'s hidden layers and activation on state_size + action_size inputs,
   // maximised by `policy`'s ascent (its features, action and ascent_seed are not the learner's
@@ -66,32 +67,33 @@ class QLearner {
            std::uint64_t init_seed);
 
   const QLearnerParams& params() const { return params_; }
-  int state_size() const { return state_size_; }
-  int action_size() const { return action_size_; }
+  int state_size() const override { return state_size_; }
+  int action_size() const override { return action_size_; }
 
-  // The greedy action for `state`, with exploration noise if `explore`. Returns its Q (before
-  // the noise). No allocation.
   double act(std::span<const double> state, std::span<double> action, bool explore,
-             std::mt19937_64& rng);
-  // Takes one transition; updates when one is due. Returns whether it updated. No allocation.
-  bool learn(const Transition& transition, std::mt19937_64& rng);
+             std::mt19937_64& rng) override;
+  // Updates when one is due. No allocation.
+  bool learn(const Transition& transition, std::mt19937_64& rng) override;
 
   const QNetwork& network() const { return network_; }
-  // Mean |TD error| over the last update's batch (0 before the first update).
-  double last_td_error() const { return last_td_error_; }
+  // Over the last update's batch.
+  double last_td_error() const override { return last_td_error_; }
   std::uint64_t transitions() const { return transitions_; }
-  std::uint64_t updates() const { return updates_; }
+  std::uint64_t updates() const override { return updates_; }
   std::uint64_t target_copies() const { return target_copies_; }
 
-  void save(ByteWriter& out) const;
-  // Throws CheckpointError if the state does not fit the parameters and sizes.
-  void load(ByteReader& in);
+  // Kind "qnet", the policy's spec the learner was made with.
+  ControllerFile policy_file(const RobotDescription& robot) const override;
+
+  void save(ByteWriter& out) const override;
+  void load(ByteReader& in) override;
 
  private:
   void update(std::span<const int> batch, const Transition* single, std::mt19937_64& rng);
   // r + gamma max_a' Q_target(s', a'), or r when terminal.
   double target(const Transition& t, std::mt19937_64& rng);
 
+  QPolicySpec policy_;
   QLearnerParams params_;
   int state_size_, action_size_;
   QNetwork network_;

@@ -17,6 +17,7 @@
 #include "learning/error.h"
 #include "learning/q_agent.h"
 #include "learning/q_learner.h"
+#include "learning/q_tree.h"
 #include "physics/registry.h"
 #include "robots/loader.h"
 #include "util/atomic_file.h"
@@ -119,11 +120,7 @@ Inputs read_inputs(const LearnOptions& o) {
   } else {
     new_inputs(in, o);
   }
-  if (o.method && *o.method != to_string(in.config.method)) {
-    throw LearnError("--method " + *o.method +
-                     ": not built yet (the regression-tree learner); "
-                     "this build learns with qnet");
-  }
+  if (o.method) in.config.method = parse_method(*o.method);
   if (o.episodes) in.config.episodes = *o.episodes;
   if (o.threads) in.config.threads = *o.threads;
   if (o.seed) {
@@ -236,21 +233,30 @@ class Progress {
   int total_;
 };
 
+// The method's learner, for the robot's features and joints.
+std::unique_ptr<ValueLearner> make_learner(const LearnConfig& c, const RobotDescription& robot) {
+  const int features = FeatureExtractor(robot, policy_features(c)).size();
+  const int joints = static_cast<int>(robot.joints.size());
+  if (c.method == Method::kQTree) {
+    return make_tree_learner(c.tree_policy, c.tree, features, joints);
+  }
+  return std::make_unique<QLearner>(c.policy, c.learner, features, joints,
+                                    derive_seed(c.seed, SeedStream::kInitial, 0, 0));
+}
+
 int learn(const Inputs& in, bool live, std::ostream& out) {
   const LearnConfig& c = in.config;
   const WorldSettings world = world_settings(c, in.robot);
   StepTermsConfig terms;
   terms.head_height_fraction = c.head_height_fraction;
   Episode episode(in.robot, make_backend(in.backend), terms);
-  const FeatureExtractor features(in.robot, c.policy.features);
-  QLearner learner(c.policy, c.learner, features.size(), static_cast<int>(in.robot.joints.size()),
-                   derive_seed(c.seed, SeedStream::kInitial, 0, 0));
+  const std::unique_ptr<ValueLearner> learner = make_learner(c, in.robot);
   LearnCheckpoint state;
   if (in.checkpoint) {
     state = *in.checkpoint;
     ByteReader bytes(state.learner);
     try {
-      learner.load(bytes);
+      learner->load(bytes);
       if (!bytes.at_end()) throw CheckpointError("unexpected bytes after the learner's state");
     } catch (const CheckpointError& e) {
       throw LearnError(cannot_resume(in.folder) + in.folder.checkpoint().string() + ": " +
@@ -263,7 +269,8 @@ int learn(const Inputs& in, bool live, std::ostream& out) {
     state.backend = in.backend;
     state.seed = c.seed;
   }
-  QAgent agent(in.robot, c.policy, learner, c.reward, world.control_dt);
+  QAgent agent(in.robot, policy_features(c), policy_action(c), *learner, c.reward,
+               world.control_dt);
   Progress progress(out, live, c.episodes);
   const auto session_start = std::chrono::steady_clock::now();
   const double wall_before = state.wall_s;
@@ -281,28 +288,29 @@ int learn(const Inputs& in, bool live, std::ostream& out) {
         agent.start_episode(derive_seed(c.seed, SeedStream::kLearner, e, 0));
         const EpisodeOutcome outcome = episode.run(
             &agent, world, c.episode, derive_seed(c.seed, SeedStream::kEpisode, e, 0), {&agent});
+        agent.finish_episode();
         sums.add(agent.result(), outcome.failed);
       }
       state.episodes += n;
       state.failures += static_cast<std::uint64_t>(sums.failed);
+      const ControllerFile policy_file = learner->policy_file(in.robot);
       Greedy greedy;
       if (c.evaluate) {
         // Its noise from the last learning episode's index, stream index 1 (theirs is 0).
-        QPolicy policy(in.robot, c.policy, learner.network().parameters());
+        const std::unique_ptr<Policy> policy = make_policy(policy_file, in.robot);
         RewardTracker watch(in.robot, c.reward, world.control_dt);
         const auto last = static_cast<std::uint64_t>(state.episodes - 1);
-        episode.run(&policy, world, c.episode, derive_seed(c.seed, SeedStream::kEpisode, last, 1),
-                    {&watch});
+        episode.run(policy.get(), world, c.episode,
+                    derive_seed(c.seed, SeedStream::kEpisode, last, 1), {&watch});
         greedy = {watch.result().distance, watch.result().upright_s};
       }
-      save_controller(in.folder.policy(),
-                      make_controller_file(c.policy, learner.network().parameters(), in.robot));
+      save_controller(in.folder.policy(), policy_file);
       state.wall_s = wall_now();
       append_to_file(in.folder.log(), log_row(state.batches, state.episodes, sums,
-                                              learner.updates(), greedy, state.wall_s));
+                                              learner->updates(), greedy, state.wall_s));
       ++state.batches;
       ByteWriter bytes;
-      learner.save(bytes);
+      learner->save(bytes);
       state.learner = bytes.take();
       write_learn_checkpoint(in.folder.checkpoint(), state);
       progress.show(

@@ -499,7 +499,7 @@ TEST_F(QPolicyFileTest, TheLoadedPolicyActsLikeTheSavedOneEveryEpisode) {
 
 TEST_F(QPolicyFileTest, IsNotAnEvolvedController) {
   EXPECT_THROW_MESSAGE(make_controller(sample_qnet(), test_humanoid()), ControllerError,
-                       "a Q-network policy (kind \"qnet\") where an evolved network controller");
+                       "a learned Q policy (kind \"qnet\") where an evolved network controller");
   // An evolved controller's file is still a Controller through make_policy.
   const std::unique_ptr<Policy> p = make_policy(sample(), test_humanoid());
   EXPECT_NE(dynamic_cast<Controller*>(p.get()), nullptr);
@@ -511,10 +511,71 @@ TEST_F(QPolicyFileTest, AnUnknownKindOrTheOtherKindsTableIsRefused) {
   text = std::regex_replace(text, std::regex("checksum = .*\n"), "");
   write(path("kind.toml"), std::regex_replace(text, std::regex("kind = \"qnet\""), "kind = \"x\""));
   EXPECT_THROW_MESSAGE(read_controller_file(path("kind.toml")), ControllerError,
-                       "kind: expected \"network\" or \"qnet\", got \"x\"");
+                       "kind: expected \"network\", \"qnet\" or \"qtree\", got \"x\"");
   write(path("table.toml"), std::regex_replace(text, std::regex("\\[qnet\\]"), "[network]"));
   EXPECT_THROW_MESSAGE(read_controller_file(path("table.toml")), ControllerError,
                        "network: unknown key");
+}
+
+// A tree policy's file (kind "qtree"): two linear leaves split on the first feature.
+ControllerFile sample_qtree(const RobotDescription& robot) {
+  QTreePolicySpec spec;
+  spec.action_samples = 8;
+  spec.action_seed = 5;
+  TreeModel m;
+  m.inputs = q_tree_inputs(robot, spec);
+  m.base = 0.25;
+  m.linear_leaves = true;
+  m.roots = {0};
+  m.feature = {0, -1, -1};
+  m.threshold = {0.1, 0.0, 0.0};
+  m.left = {1, 0, 1};
+  m.right = {2, 0, 0};
+  for (int k = 0; k < 2 * (m.inputs + 1); ++k) m.leaf_values.push_back(std::sin(1.0 + k) / 3.0);
+  return make_controller_file(spec, m, robot);
+}
+
+TEST_F(QPolicyFileTest, ATreePolicyRoundTripsBitExactlyAndActsAlike) {
+  const RobotDescription robot = test_humanoid();
+  const ControllerFile saved = sample_qtree(robot);
+  save_controller(path("t.toml"), saved);
+  const std::string text = read(path("t.toml"));
+  EXPECT_NE(text.find("\nformat = 1\nkind = \"qtree\"\nchecksum = \"fnv1a64:"), std::string::npos);
+  EXPECT_NE(text.find("\n[trees]\n"), std::string::npos);
+  const ControllerFile loaded = load_controller(path("t.toml"), robot);
+  EXPECT_EQ(loaded.kind, ControllerKind::kQTree);
+  EXPECT_EQ(loaded.qtree, saved.qtree);
+  EXPECT_EQ(loaded.trees, saved.trees);  // every double bit for bit
+  const std::unique_ptr<Policy> a = make_policy(saved, robot);
+  const std::unique_ptr<Policy> b = make_policy(loaded, robot);
+  const State s = standing(robot);
+  std::vector<SpringCommand> sa(13), sb(13);
+  a->set_ground(WorldSettings{});
+  b->set_ground(WorldSettings{});
+  a->act(s, sa, {});
+  b->act(s, sb, {});
+  for (int j = 0; j < 13; ++j) EXPECT_EQ(sa[j].rest, sb[j].rest);
+  EXPECT_THROW_MESSAGE(make_controller(saved, robot), ControllerError,
+                       "a learned Q policy (kind \"qtree\") where an evolved network controller");
+}
+
+TEST_F(QPolicyFileTest, ABadTreeIsRefusedWithWhatIsWrong) {
+  const RobotDescription robot = test_humanoid();
+  save_controller(path("t.toml"), sample_qtree(robot));
+  std::string text = read(path("t.toml"));
+  text = std::regex_replace(text, std::regex("checksum = .*\n"), "");
+  write(path("loop.toml"),
+        std::regex_replace(text, std::regex("left = \\[1, 0, 1\\]"), "left = [0, 0, 1]"));
+  EXPECT_THROW_MESSAGE(read_controller_file(path("loop.toml")), ControllerError,
+                       "trees: node 0: child 0 is not a later node");
+  write(path("inputs.toml"), std::regex_replace(text, std::regex("inputs = 39"), "inputs = 40"));
+  EXPECT_THROW_MESSAGE(read_controller_file(path("inputs.toml")), ControllerError, "trees: ");
+  ControllerFile other = sample_qtree(robot);
+  other.trees.inputs = 40;
+  other.trees.leaf_values.resize(2 * 41, 0.0);
+  save_controller(path("wide.toml"), other);
+  EXPECT_THROW_MESSAGE(load_controller(path("wide.toml"), robot), ControllerError,
+                       "trees of 40 inputs do not fit robot 'test_humanoid', which needs 39");
 }
 
 TEST_F(QPolicyFileTest, ANetworkOfAnotherShapeIsRefused) {

@@ -87,6 +87,25 @@ substeps = 4
   EXPECT_EQ(c.physics[0].key, "substeps");
 }
 
+// A qtree config: its table in the resolved config, not [qnet]'s; read back the same.
+TEST(LearnConfig, AQTreeConfigRoundTrips) {
+  const LearnConfig c = parse_learn_config(
+      "method = \"qtree\"\n[qtree]\nlearner = \"fitted-q\"\ntrees = 7\naction_samples = 9\n",
+      "learn.toml");
+  EXPECT_EQ(c.method, Method::kQTree);
+  EXPECT_EQ(c.tree.learner, TreeLearnerKind::kFittedQ);
+  EXPECT_EQ(c.tree.boost.trees, 7);
+  EXPECT_EQ(c.tree_policy.action_samples, 9);
+  const std::string text = to_toml(c);
+  EXPECT_NE(text.find("\n[qtree]\nfeatures = \"seed26\"\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nlearner = \"fitted-q\"\n"), std::string::npos);
+  EXPECT_EQ(text.find("[qnet]"), std::string::npos);
+  EXPECT_EQ(text.find("max_leaves"), std::string::npos);  // the model tree's, not used
+  const LearnConfig back = parse_learn_config(text, "config.toml");
+  EXPECT_EQ(to_toml(back), text);
+  EXPECT_EQ(config_hash(back), config_hash(c));
+}
+
 TEST(LearnConfig, RefusesUnknownKeysAndBadValuesWithTheirPlace) {
   EXPECT_NE(error_of("[qnet]\nreplay_size = 5\n")
                 .find("learn.toml:2:1: qnet: replay_size: unknown key; expected one of hidden,"),
@@ -95,7 +114,16 @@ TEST(LearnConfig, RefusesUnknownKeysAndBadValuesWithTheirPlace) {
             std::string::npos);
   EXPECT_NE(error_of("[qnet]\nstiffness = -1\n").find("learn.toml:2:13: qnet: stiffness:"),
             std::string::npos);
-  EXPECT_NE(error_of("method = \"qtree\"\n").find("learn.toml:1:10: method:"), std::string::npos);
+  EXPECT_NE(error_of("method = \"qtrees\"\n").find("learn.toml:1:10: method:"), std::string::npos);
+  // A learner's own keys go with it only.
+  EXPECT_NE(error_of("[qtree]\ntrees = 5\n")
+                .find("learn.toml:2:9: qtree: trees: only with learner = \"fitted-q\""),
+            std::string::npos);
+  EXPECT_NE(error_of("[qtree]\nlearner = \"fitted-q\"\nmax_leaves = 5\n")
+                .find("learn.toml:3:14: qtree: max_leaves: only with learner = \"model-tree\""),
+            std::string::npos);
+  EXPECT_NE(error_of("[qtree]\nlearner = \"forest\"\n").find("learn.toml:2:11: qtree: learner:"),
+            std::string::npos);
   EXPECT_EQ(error_of("[rewards]\n"),
             "learn.toml:1:2: rewards: unknown key (did you mean 'reward'?)");
   EXPECT_NE(error_of("[qnet]\nreplay_start = 10\nreplay_capacity = 5\n")

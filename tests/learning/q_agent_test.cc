@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "learning/q_learner.h"
 #include "physics/registry.h"
 #include "physics/world.h"
 #include "robots/loader.h"
@@ -43,7 +44,8 @@ TEST(QAgentTest, LearnsFromEveryStepUntilTheFallEndsTheEpisode) {
   Humanoid s;
   RewardSpec reward;
   reward.fall_penalty = 2.0;
-  QAgent agent(s.robot, small_policy(), s.learner, reward, s.world.control_dt);
+  QAgent agent(s.robot, small_policy().features, small_policy().action, s.learner, reward,
+               s.world.control_dt);
   EpisodeSettings length;
   length.seconds = 2.0;
   agent.start_episode(5);
@@ -65,7 +67,8 @@ TEST(QAgentTest, WithoutEndOnFallEveryLowStepIsPenalised) {
   Humanoid s;
   RewardSpec reward;
   reward.end_on_fall = false;
-  QAgent agent(s.robot, small_policy(), s.learner, reward, s.world.control_dt);
+  QAgent agent(s.robot, small_policy().features, small_policy().action, s.learner, reward,
+               s.world.control_dt);
   EpisodeSettings length;
   length.seconds = 1.0;
   agent.start_episode(5);
@@ -81,7 +84,8 @@ TEST(QAgentTest, WithoutEndOnFallEveryLowStepIsPenalised) {
 
 TEST(QAgentTest, ActingAndObservingDoNotAllocate) {
   Humanoid s;
-  QAgent agent(s.robot, small_policy(), s.learner, RewardSpec{}, s.world.control_dt);
+  QAgent agent(s.robot, small_policy().features, small_policy().action, s.learner, RewardSpec{},
+               s.world.control_dt);
   EpisodeSettings length;
   length.seconds = 0.5;
   agent.start_episode(5);
