@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include "learning/checkpoint.h"
@@ -26,6 +27,7 @@ using testing::run_program;
 const std::string kLearn = GAITLAB_LEARN;
 const std::string kSimulate = GAITLAB_SIMULATE;
 const std::string kHumanoid = std::string(GAITLAB_SOURCE_DIR) + "/robots/models/humanoid.toml";
+const std::string kWheel = std::string(GAITLAB_SOURCE_DIR) + "/robots/models/wheel.toml";
 
 // A small learner on 1 s episodes that go on after a fall: about 10 ms an episode.
 constexpr const char* kTinyConfig = R"(episodes = 12
@@ -39,6 +41,36 @@ ascent_restarts = 2
 ascent_steps = 3
 [reward]
 end_on_fall = false
+[episode]
+seconds = 1
+)";
+
+// The tree learners on the wheel robot's 1 s episodes: the paper's model tree (a few ms an
+// episode) and fitted Q-iteration refitting every 6 episodes from its last 1000 transitions.
+constexpr const char* kTinyModelTreeConfig = R"(episodes = 12
+batch = 3
+[qtree]
+features = "bodies"
+action_samples = 8
+max_leaves = 8
+leaf_capacity = 64
+min_split_samples = 16
+split_error = 0.01
+refit_every = 50
+[episode]
+seconds = 1
+)";
+constexpr const char* kTinyFittedQConfig = R"(episodes = 12
+batch = 3
+[qtree]
+learner = "fitted-q"
+features = "bodies"
+action_samples = 8
+capacity = 1000
+fit_every = 6
+iterations = 2
+trees = 5
+max_depth = 3
 [episode]
 seconds = 1
 )";
@@ -59,11 +91,17 @@ class LearnProgram : public ::testing::Test {
     config_ = root_ / "tiny.toml";
     std::ofstream(config_) << kTinyConfig;
   }
+  // The tests below on a tree learner: the wheel, --method qtree, `config`.
+  void use_qtree(const char* config) {
+    robot_ = kWheel;
+    method_ = "qtree";
+    std::ofstream(config_) << config;
+  }
   void TearDown() override { fs::remove_all(root_); }
 
   std::vector<std::string> args(const fs::path& out, std::vector<std::string> more = {}) const {
-    std::vector<std::string> a = {kLearn,  "--robot",  kHumanoid,   "--backend",
-                                  "box2d", "--method", "qnet",      "--config",
+    std::vector<std::string> a = {kLearn,  "--robot",  robot_,      "--backend",
+                                  "box2d", "--method", method_,     "--config",
                                   config_, "--out",    out.string()};
     a.insert(a.end(), more.begin(), more.end());
     return a;
@@ -86,7 +124,12 @@ class LearnProgram : public ::testing::Test {
     EXPECT_GT(ca.learner.size(), 1000u);
   }
 
+  void expect_tree_run(const std::string& learner);
+  void expect_threads_change_nothing();
+  void expect_kill_and_resume();
+
   fs::path root_, config_;
+  std::string robot_ = kHumanoid, method_ = "qnet";
 };
 
 TEST_F(LearnProgram, WritesItsRunFolderAndAPolicySimulateRuns) {
@@ -141,12 +184,77 @@ TEST_F(LearnProgram, TheWheelRobotLearnsOnTheBodiesFeatures) {
 }
 
 TEST_F(LearnProgram, ThreadCountsGiveIdenticalRunFolders) {
+  expect_threads_change_nothing();
+}
+
+TEST_F(LearnProgram, KilledAndResumedEndsIdenticalToUninterrupted) {
+  expect_kill_and_resume();
+}
+
+// The regression-tree learners (--method qtree) keep the same run folder, policy file and
+// resume habits, each learner.
+TEST_F(LearnProgram, TheModelTreeWritesItsRunFolderAndAPolicySimulateRuns) {
+  use_qtree(kTinyModelTreeConfig);
+  expect_tree_run("model-tree");
+}
+
+TEST_F(LearnProgram, FittedQWritesItsRunFolderAndAPolicySimulateRuns) {
+  use_qtree(kTinyFittedQConfig);
+  expect_tree_run("fitted-q");
+}
+
+TEST_F(LearnProgram, TheModelTreeIsTheSameAtAnyThreadCountAndAfterAKill) {
+  use_qtree(kTinyModelTreeConfig);
+  expect_threads_change_nothing();
+  expect_kill_and_resume();
+}
+
+TEST_F(LearnProgram, FittedQIsTheSameAtAnyThreadCountAndAfterAKill) {
+  use_qtree(kTinyFittedQConfig);
+  expect_threads_change_nothing();
+  expect_kill_and_resume();
+}
+
+void LearnProgram::expect_tree_run(const std::string& learner) {
+  const fs::path out = root_ / "run";
+  const auto r = run_program(args(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("episode 12/12 | return "), std::string::npos) << r.out;
+  EXPECT_EQ(rows(out / "log.csv"), 4);
+  const std::string config = read(out / "config.toml");
+  EXPECT_NE(config.find("\nmethod = \"qtree\"\n"), std::string::npos) << config;
+  EXPECT_NE(config.find("\nlearner = \"" + learner + "\"\n"), std::string::npos) << config;
+  EXPECT_EQ(config.find("[qnet]"), std::string::npos);
+  const std::string policy = read(out / "policy.controller.toml");
+  EXPECT_NE(policy.find("\nkind = \"qtree\"\n"), std::string::npos);
+  EXPECT_NE(policy.find("\ninputs = 15\n"), std::string::npos);  // 14 features + 1 action
+  // fitted-q fitted twice (after episodes 6 and 12); every control step updates the model tree
+  // (the wheel never falls: 12 episodes of 60 steps).
+  const std::string log = read(out / "log.csv");
+  const std::string last = log.substr(log.rfind('\n', log.size() - 2) + 1);
+  std::vector<std::string> fields;
+  std::stringstream cells(last);
+  for (std::string cell; std::getline(cells, cell, ',');) fields.push_back(cell);
+  ASSERT_EQ(fields.size(), 12u) << last;
+  EXPECT_EQ(fields[1], "12");
+  EXPECT_EQ(fields[7], learner == "fitted-q" ? "2" : "720") << last;
+  for (const char* backend : {"box2d", "ode"}) {
+    const auto sim =
+        run_program({kSimulate, "--robot", kWheel, "--backend", backend, "--seconds", "1",
+                     "--controller", (out / "policy.controller.toml").string(), "--json"});
+    ASSERT_EQ(sim.exit_code, 0) << sim.err;
+    EXPECT_EQ(nlohmann::json::parse(sim.out)["steps"], 60);
+  }
+}
+
+void LearnProgram::expect_threads_change_nothing() {
   ASSERT_EQ(run_program(args(root_ / "one", {"--threads", "1"})).exit_code, 0);
   ASSERT_EQ(run_program(args(root_ / "two", {"--threads", "2"})).exit_code, 0);
   expect_same_run(root_ / "one", root_ / "two");
 }
 
-TEST_F(LearnProgram, KilledAndResumedEndsIdenticalToUninterrupted) {
+void LearnProgram::expect_kill_and_resume() {
   const std::vector<std::string> more = {"--episodes", "150"};
   ASSERT_EQ(run_program(args(root_ / "whole", more)).exit_code, 0);
 
@@ -210,6 +318,9 @@ TEST_F(LearnProgram, AResumeOfAnotherRunsConfigOrBackendIsRefused) {
   EXPECT_EQ(backend.err, "learn: cannot resume " + out.string() +
                              ": it was made with backend 'box2d', not 'ode'; leave --backend out "
                              "to use the run's\n");
+  const auto method = run_program({kLearn, "--resume", out.string(), "--method", "qtree"});
+  EXPECT_EQ(method.exit_code, 1);
+  EXPECT_NE(method.err.find("the config differs from the run's"), std::string::npos) << method.err;
   const auto seed = run_program({kLearn, "--resume", out.string(), "--seed", "9"});
   EXPECT_EQ(seed.exit_code, 1);
   EXPECT_NE(seed.err.find("it was made with seed 1, not 9"), std::string::npos) << seed.err;
@@ -225,20 +336,21 @@ TEST_F(LearnProgram, UsageErrorsAreOneLineAndExitTwo) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
-TEST_F(LearnProgram, BadConfigsAndTheUnbuiltMethodAreOneLineErrors) {
-  std::ofstream(config_) << "[qnet]\ngamma = 2\n";
-  auto r = run_program(args(root_ / "x"));
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err.rfind("learn: " + config_.string() + ":2:9: qnet: gamma: ", 0), 0u) << r.err;
-  EXPECT_FALSE(fs::exists(root_ / "x"));  // nothing written
-
-  std::ofstream(config_) << kTinyConfig;
-  std::vector<std::string> a = args(root_ / "x");
-  a[6] = "qtree";
-  r = run_program(a);
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("--method qtree: not built yet"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(root_ / "x"));
+TEST_F(LearnProgram, BadConfigsAreOneLineErrorsNamingFileAndKey) {
+  const auto expect_refused = [&](const std::string& config, const std::string& start) {
+    std::ofstream(config_) << config;
+    const auto r = run_program(args(root_ / "x"));
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err.rfind("learn: " + config_.string() + start, 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(root_ / "x"));  // nothing written
+  };
+  expect_refused("[qnet]\ngamma = 2\n", ":2:9: qnet: gamma: ");
+  method_ = "qtree";
+  expect_refused("[qtree]\nmax_leaves = 0\n", ":2:14: qtree: max_leaves: ");
+  expect_refused("[qtree]\nlearner = \"fitted-q\"\nsplit_error = 0.1\n",
+                 ":3:15: qtree: split_error: only with learner = \"model-tree\"");
+  expect_refused("[qtree]\nlearner = \"forest\"\n", ":2:11: qtree: learner: ");
 }
 
 }  // namespace
