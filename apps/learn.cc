@@ -32,8 +32,9 @@ void add_options(CLI::App& app, Flags& f) {
   f.backend_opt->description(f.backend_opt->get_description() + "; --resume: the run's");
   f.method_opt = app.add_option("--method", f.method,
                                 "qnet: the network Q-learner (the seed paper's, with replay and a "
-                                "target network as options); qtree: regression trees (not built "
-                                "yet); --resume: the run's")
+                                "target network as options); qtree: regression trees ([qtree] "
+                                "learner: the paper's model tree, or fitted Q-iteration with "
+                                "xgboost); --resume: the run's")
                      ->check(CLI::IsMember({"qnet", "qtree"}));
   f.config_opt = app.add_option("--config", f.config,
                                 "Learn config (TOML); default: the built-in values (--resume: "
@@ -45,7 +46,7 @@ void add_options(CLI::App& app, Flags& f) {
                        ->check(gaitlab::number_in(0, gaitlab::kMaxEpisodes));
   f.threads_opt = app.add_option("--threads", f.threads,
                                  "Worker threads, at most 256; 0 = all cores (overrides the "
-                                 "config; the learner is sequential: it changes nothing)")
+                                 "config; the learners are sequential: it changes nothing)")
                       ->check(gaitlab::number_in(0, gaitlab::kMaxThreads));
   f.seed_opt = app.add_option("--seed", f.seed, "Run seed (overrides the config)");
   f.resume_opt = app.add_option("--resume", f.resume_dir,

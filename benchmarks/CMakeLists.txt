@@ -3,6 +3,11 @@ add_executable(control_bench control_bench.cc)
 target_link_libraries(control_bench PRIVATE gaitlab_control gaitlab_robots benchmark::benchmark)
 target_compile_definitions(control_bench PRIVATE GAITLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# learning_bench: the tree Q policies' cost per control step, the model tree's per learning step.
+add_executable(learning_bench learning_bench.cc)
+target_link_libraries(learning_bench PRIVATE gaitlab_learning gaitlab_robots benchmark::benchmark)
+target_compile_definitions(learning_bench PRIVATE GAITLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
 add_executable(evolution_bench evolution_bench.cc)
 target_link_libraries(evolution_bench PRIVATE gaitlab_evolution gaitlab_physics gaitlab_cli)
 target_compile_definitions(evolution_bench PRIVATE GAITLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -15,19 +15,22 @@
 //                               from derive_seed(seed, kEpisode, last episode, 1); wall_s: wall
 //                               seconds since the run began, over every session)
 //   policy.controller.toml      the greedy policy after the last batch (control/controller_file.h
-//                               kind "qnet": simulate, evaluate, render and bench-physics take it)
+//                               kind "qnet" or "qtree": simulate, evaluate, render and
+//                               bench-physics take it)
 //   checkpoint.bin              learning/checkpoint.h, after every batch; it also records the
 //                               backend, and the robot's name and hash
 // Every file is deterministic except the wall_s column of log.csv: two runs with the same config,
 // robot, backend and seed (any --threads, killed and resumed or not) give byte-identical files
-// once that column is dropped. The learner is one network learning from one episode after
+// once that column is dropped. The learner is one Q function learning from one episode after
 // another: there is nothing to spread over threads, so --threads is accepted (the command line
-// of evolve) and changes nothing.
+// of evolve) and changes nothing (fitted Q-iteration's xgboost runs on one thread:
+// learning/q_tree.h says why).
 //
-// Every random draw derives from the run seed: the initial weights from derive_seed(seed,
-// kInitial, 0, 0); episode e's noise (control/episode.h) from derive_seed(seed, kEpisode, e, 0)
-// and the learner's draws in it (restarts, exploration, replay batches) from derive_seed(seed,
-// kLearner, e, 0).
+// Every random draw derives from the run seed: the network's initial weights from
+// derive_seed(seed, kInitial, 0, 0) (the trees start empty); episode e's noise
+// (control/episode.h) from derive_seed(seed, kEpisode, e, 0) and the learner's draws in it
+// (restarts or sampled actions, exploration, replay batches, the targets of a refit or a fit at
+// its end) from derive_seed(seed, kLearner, e, 0).
 //
 // Order of writes: at the start of a new run config.toml and robot.toml; after a batch the
 // policy, the log row, then the checkpoint (each atomic). A run killed between them repeats that
@@ -51,7 +54,7 @@ struct LearnOptions {
   std::optional<std::string> backend;           // likewise
   std::optional<std::filesystem::path> config;  // default: the built-in values
   std::filesystem::path out;
-  std::optional<std::string> method;  // "qnet"; overrides the config's
+  std::optional<std::string> method;  // "qnet" or "qtree"; overrides the config's
   std::optional<int> episodes;        // overrides the config's
   std::optional<int> threads;
   std::optional<std::uint64_t> seed;
