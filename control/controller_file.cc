@@ -363,8 +363,9 @@ void read_layers(const TomlTable& table, ControllerFile& file) {
   }
 }
 
-// A spec table ([network] or [qnet]) through its schema: every key required (a file says what it
-// was made with) but those in `optional`, and optionally the whole shape as layers.
+// A spec table ([network], [qnet] or [qtree]) through its schema: every key required (a file says
+// what it was made with) but those in `optional`, and for a network (any but kind qtree)
+// optionally the whole shape as layers.
 template <class T>
 void read_spec_table(const TomlTable& root, const Schema<T>& schema, T& out,
                      std::initializer_list<std::string_view> optional, ControllerFile& file) {
@@ -373,7 +374,8 @@ void read_spec_table(const TomlTable& root, const Schema<T>& schema, T& out,
   if (t == nullptr) root.fail_missing(name, "a [" + name + "] table");
   const TomlTable table(*t, root.source(), name);
   std::vector<std::string> keys = schema.keys();
-  keys.push_back("layers");
+  const bool network = file.kind != ControllerKind::kQTree;
+  if (network) keys.push_back("layers");
   table.check_keys(keys);
   for (const FieldSpec& f : schema.fields()) {
     if (std::find(optional.begin(), optional.end(), f.key) == optional.end()) {
@@ -385,7 +387,7 @@ void read_spec_table(const TomlTable& root, const Schema<T>& schema, T& out,
     if (s.key != "layers") settings.push_back(std::move(s));
   }
   schema.apply(out, settings, name);
-  read_layers(table, file);
+  if (network) read_layers(table, file);
 }
 
 // The kind line: absent (an evolved network, as every file before the kinds), "network" or
