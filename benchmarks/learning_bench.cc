@@ -93,16 +93,23 @@ BENCHMARK(BM_ModelTreePolicyAct)
     ->Repetitions(3)
     ->ReportAggregatesOnly(true);
 
+// 5000 rows of the bumpy target at random inputs, as xgboost takes them.
+struct Rows {
+  std::vector<float> inputs, targets;
+  Rows() {
+    std::mt19937_64 rng(3);
+    for (int k = 0; k < 5000; ++k) {
+      const std::vector<double> x = random_input(rng);
+      for (double v : x) inputs.push_back(static_cast<float>(v));
+      targets.push_back(static_cast<float>(bumpy(x)));
+    }
+  }
+};
+
 // learning/configs/fitted_q.toml's ensemble: 50 trees of depth 6, fitted to 5000 rows.
 void BM_FittedQPolicyAct(benchmark::State& bench) {
-  std::mt19937_64 rng(3);
-  std::vector<float> inputs, targets;
-  for (int k = 0; k < 5000; ++k) {
-    const std::vector<double> x = random_input(rng);
-    for (double v : x) inputs.push_back(static_cast<float>(v));
-    targets.push_back(static_cast<float>(bumpy(x)));
-  }
-  TreeModel model = fit_xgboost(XgboostParams{}, inputs, kInputs, targets, 1);
+  const Rows rows;
+  TreeModel model = fit_xgboost(XgboostParams{}, rows.inputs, kInputs, rows.targets, 1);
   bench.counters["trees"] = static_cast<double>(model.roots.size());
   bench.counters["leaves"] = model.leaf_count();
   act_loop(bench, std::move(model));
@@ -111,6 +118,16 @@ BENCHMARK(BM_FittedQPolicyAct)
     ->Unit(benchmark::kMicrosecond)
     ->Repetitions(3)
     ->ReportAggregatesOnly(true);
+
+// One fit of that ensemble at 1 and 2 xgboost threads (learning/q_tree.h: why the learner uses 1).
+void BM_XgboostFit(benchmark::State& bench) {
+  const Rows rows;
+  for (auto _ : bench) {
+    benchmark::DoNotOptimize(
+        fit_xgboost(XgboostParams{}, rows.inputs, kInputs, rows.targets, bench.range(0)));
+  }
+}
+BENCHMARK(BM_XgboostFit)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // One control step of the model tree's learning, on a full tree (splits no longer happen).
 void BM_ModelTreeLearnStep(benchmark::State& bench) {

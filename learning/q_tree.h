@@ -19,8 +19,9 @@
 // scratch by gradient-boosted trees (xgboost, learning/xgboost_fit.h). Q before the first fit
 // is 0. xgboost runs on one thread: its exact fits are the same bits at 1 and 2 threads
 // (tests/learning/q_tree_test.cc), but on the two shared cores this project runs on, libgomp's
-// spinning workers made a fit 10 to 60 times slower at 2 threads than at 1 (measured with the
-// tests: 0.2 s against 5 to 15 s), and the fits are small (at most `capacity` rows).
+// spinning workers made a fit 20 times slower at 2 threads (benchmarks/learning_bench
+// BM_XgboostFit, 5000 rows of 39 inputs, 50 trees of depth 6, load average 8.5: 1.2 s at 1
+// thread, 23.6 s at 2; with OMP_WAIT_POLICY=passive 1.2 s at 2, no gain either).
 //
 // Both explore as the network learner does: N(0, exploration_sigma) on each greedy action value,
 // clamped to [0, 1].

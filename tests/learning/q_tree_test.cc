@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "robots/loader.h"
 #include "tests/learning/point_mass.h"
 #include "tests/support/allocation_counter.h"
 #include "util/random.h"
@@ -165,6 +166,33 @@ TEST(QTreeTest, ActingDoesNotAllocate) {
     learner->act(s, action, true, rng);
     EXPECT_EQ(counter.count(), 0u);
   }
+}
+
+// The policy a learner's file makes (what simulate runs) acts without allocating too.
+TEST(QTreeTest, TheTreePolicyActsWithoutAllocating) {
+  const RobotDescription robot =
+      load_robot(std::string(GAITLAB_SOURCE_DIR) + "/robots/models/humanoid.toml");
+  QTreeParams p = fitted_q_params();
+  p.fit_every = 1;
+  p.iterations = 1;
+  p.boost.trees = 3;
+  FittedQLearner learner(QTreePolicySpec{}, p, 26, 13);
+  std::vector<double> s(26, 0.1), next(26, 0.2), action(13, 0.5);
+  std::mt19937_64 rng(3);
+  for (int k = 0; k < 40; ++k) {
+    s[1] = 0.02 * k;
+    learner.learn({s, action, 0.01 * (k % 5), next, false}, rng);
+  }
+  learner.end_episode(rng);
+  const std::unique_ptr<Policy> policy = make_policy(learner.policy_file(robot), robot);
+  policy->set_ground(WorldSettings{});
+  State state;
+  for (const BodyDesc& b : robot.bodies) state.bodies.push_back({b.position.x, b.position.y});
+  state.joints.resize(robot.joints.size());
+  std::vector<SpringCommand> springs(robot.joints.size());
+  testing::AllocationCounter counter;
+  policy->act(state, springs, {});
+  EXPECT_EQ(counter.count(), 0u);
 }
 
 // Saved half-way and loaded into a fresh learner, each ends where the uninterrupted one does.
