@@ -172,7 +172,8 @@ void ModelTree::maybe_split(int leaf, double sse) {
   const bool due = l.count >= params_.min_split_samples && l.tries == 0 &&
                    leaves() < params_.max_leaves && std::sqrt(sse / l.count) > params_.split_error;
   if (!due) return;
-  const Eigen::Index least = l.count / 4;
+  // A half's regression must be determined by its samples, not by the ridge alone.
+  const Eigen::Index least = std::max(l.count / 4, inputs_ + 1);
   double best = sse;
   int best_input = -1;
   double best_threshold = 0.0;

@@ -9,10 +9,11 @@
 // added to a leaf, the leaf is refitted; when its RMS error passes `split_error` and it holds at
 // least `min_split_samples`, it splits in two at the middle of its samples' range along the input
 // whose two halves' regressions leave the least squared error (a half needs a quarter of the
-// samples), unless that error is no less than the leaf's own (then it tries again after another
-// min_split_samples). What the paper lacked, and ran out of memory without: a bound. At most
-// `max_leaves` leaves of at most `leaf_capacity` samples; all the memory is taken when the tree is
-// made, so adding a sample never allocates, and a full tree keeps learning with the leaves it has.
+// samples, and one more than the inputs, so that its regression is not the ridge's alone), unless
+// that error is no less than the leaf's own (then it tries again after another min_split_samples).
+// What the paper lacked, and ran out of memory without: a bound. At most `max_leaves` leaves of at
+// most `leaf_capacity` samples; all the memory is taken when the tree is made, so adding a sample
+// never allocates, and a full tree keeps learning with the leaves it has.
 //
 // retarget() gives every stored sample a new y from the caller (the paper's other failure, values
 // that went stale: "old values didn't correctly take into account new information") and refits
