@@ -1,10 +1,10 @@
-// The greedy policy of a Q function made of regression trees (learning/model_tree_learner.h and
-// learning/fitted_q_learner.h learn one): Q(s, a) = base + the sum over the trees of the value of
-// the leaf that [s, a] falls in, where a leaf's value is linear in [s, a] (the seed paper's model
-// tree: "a simple linear regression on the inputs" in each leaf) or a constant (an ensemble fitted
-// by xgboost, as in Ernst, Geurts and Wehenkel's fitted Q-iteration). A controller file of kind
-// "qtree" (control/controller_file.h) holds one, so every program that takes --controller runs it
-// without linking the library that fitted it.
+// The greedy policy of a Q function made of regression trees (learning/q_tree.h's two learners
+// learn one): Q(s, a) = base + the sum over the trees of the value of the leaf that [s, a] falls
+// in, where a leaf's value is linear in [s, a] (the seed paper's model tree: "a simple linear
+// regression on the inputs" in each leaf) or a constant (an ensemble fitted by xgboost, as in
+// Ernst, Geurts and Wehenkel's fitted Q-iteration). A controller file of kind "qtree"
+// (control/controller_file.h) holds one, so every program that takes --controller runs it without
+// linking the library that fitted it.
 //
 // The trees are not differentiable in a, so the greedy action is found as the paper did ("by
 // sampling the space of actions repeatedly"): `action_samples` actions, the first every value

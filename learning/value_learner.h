@@ -1,8 +1,7 @@
 // What the agent on the episode loop (learning/q_agent.h) and the run (learning/run.h) need of a
 // Q-learner, whatever represents its Q: the network (learning/q_learner.h), the seed paper's
-// model tree (learning/model_tree_learner.h) or fitted Q-iteration's tree ensembles
-// (learning/fitted_q_learner.h). Every random draw comes from the generator the caller passes;
-// save/load keep the rest bit-exactly.
+// model tree or fitted Q-iteration's tree ensembles (both learning/q_tree.h). Every random draw
+// comes from the generator the caller passes; save/load keep the rest bit-exactly.
 #pragma once
 
 #include <algorithm>

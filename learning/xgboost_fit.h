@@ -4,7 +4,8 @@
 // policy, its file and every program that runs it need no xgboost. The fit is deterministic:
 // tree_method "exact" (every split point of every input tried, no sketch, no sampling: subsample
 // and colsample 1), a fixed seed; tests/learning/q_tree_test.cc checks that 1 and 2 threads give
-// the same model bit for bit, and that the TreeModel predicts what xgboost's own predict does.
+// the same model bit for bit, and that the TreeModel made from xgboost's JSON reproduces the
+// targets it was fitted to.
 #pragma once
 
 #include <span>
