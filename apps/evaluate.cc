@@ -15,6 +15,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 
 #include "apps/cli.h"
 #include "control/controller_file.h"
@@ -44,14 +45,27 @@ struct Row {
   EpisodeScore score;
 };
 
+// A figure a robot may not have (no head: no upright time): null.
+nlohmann::ordered_json optional_json(const std::optional<double>& v) {
+  return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
+}
+
+// The same for the table: "-".
+std::string optional_text(const std::optional<double>& v) {
+  if (!v) return "-";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(2) << *v;
+  return s.str();
+}
+
 nlohmann::ordered_json to_json(const Row& r, const RobotDescription& robot, double stride) {
   const EpisodeScore& s = r.score;
   nlohmann::ordered_json out{{"robot", robot.name},
                              {"backend", r.backend},
                              {"anchoring", r.anchoring},
                              {"seconds", s.seconds},
-                             {"upright_s", s.upright_s},
-                             {"head_high_s", s.head_high_s},
+                             {"upright_s", optional_json(s.upright_s)},
+                             {"head_high_s", optional_json(s.head_high_s)},
                              {"distance_m", s.distance_m},
                              {"min_x_m", s.min_x_m},
                              {"foot_changes", s.foot_changes},
@@ -83,11 +97,11 @@ void print_table(const std::vector<Row>& rows, const RobotDescription& robot,
     const EpisodeScore& s = r.score;
     std::cout << std::left << std::setw(8) << r.backend << std::setw(7)
               << (r.anchoring ? "on" : "off") << std::right << std::setprecision(2) << std::setw(9)
-              << s.upright_s << std::setw(9) << s.head_high_s << std::setw(11) << s.distance_m
-              << std::setw(9) << s.foot_changes << std::setw(7) << s.steps << std::setw(10)
-              << s.foot_slip_m << std::setw(10) << s.airborne_s << std::setprecision(0)
-              << std::setw(10) << s.energy_j << "  " << (s.failed ? "yes: " + s.error : "no")
-              << "\n";
+              << optional_text(s.upright_s) << std::setw(9) << optional_text(s.head_high_s)
+              << std::setw(11) << s.distance_m << std::setw(9) << s.foot_changes << std::setw(7)
+              << s.steps << std::setw(10) << s.foot_slip_m << std::setw(10) << s.airborne_s
+              << std::setprecision(0) << std::setw(10) << s.energy_j << "  "
+              << (s.failed ? "yes: " + s.error : "no") << "\n";
   }
 }
 

@@ -48,6 +48,8 @@ EpisodeRunner::EpisodeRunner(const RobotDescription& robot, std::unique_ptr<Phys
   // roles it needs, a world that cannot be built, a stride outside the hips' limits.
   FitnessTracker(robot_, config_.fitness, objective_stage(config_.fitness), settings_.control_dt,
                  0);
+  if (config_.fitness.stand_generations > 0)
+    FitnessTracker(robot_, config_.fitness, Stage::kStand, settings_.control_dt, 0);
   EpisodeSettings probe = config.episode;
   probe.seconds = 0.0;
   EpisodeOutcome built;

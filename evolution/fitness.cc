@@ -26,6 +26,15 @@ Stage stage_for_generation(const FitnessConfig& config, int generation) {
   return generation < config.stand_generations ? Stage::kStand : objective_stage(config);
 }
 
+bool needs_head(const FitnessConfig& config, Stage stage) {
+  return stage != Stage::kWalk || config.fall_penalty > 0.0 || config.end_on_fall;
+}
+
+bool needs_feet(const FitnessConfig& config) {
+  return config.foot_switch_bonus > 0.0 || config.step_length_bonus > 0.0 ||
+         config.progress == Progress::kPlanted || config.slip_cost > 0.0;
+}
+
 StepTermsConfig step_terms_config(const FitnessConfig& config) {
   StepTermsConfig t;
   t.head_height_fraction = config.head_height_fraction;
@@ -39,12 +48,13 @@ StepTermsConfig step_terms_config(const FitnessConfig& config) {
 FitnessTracker::FitnessTracker(const RobotDescription& robot, const FitnessConfig& config,
                                Stage stage, double control_dt, int episode_steps)
     : config_(config), stage_(stage), control_dt_(control_dt), episode_steps_(episode_steps) {
-  if (robot.body_with_role(BodyRole::kHead) < 0) {
+  if (robot.body_with_role(BodyRole::kHead) < 0 && needs_head(config, stage)) {
     throw std::invalid_argument("robot '" + robot.name +
                                 "' has no body with role \"head\"; the fitness needs one");
   }
-  if (stage == Stage::kWalk && (robot.body_with_role(BodyRole::kLeftFoot) < 0 ||
-                                robot.body_with_role(BodyRole::kRightFoot) < 0)) {
+  if (stage == Stage::kWalk && needs_feet(config) &&
+      (robot.body_with_role(BodyRole::kLeftFoot) < 0 ||
+       robot.body_with_role(BodyRole::kRightFoot) < 0)) {
     throw std::invalid_argument("robot '" + robot.name +
                                 "' needs bodies with roles \"left_foot\" and \"right_foot\" for "
                                 "the walk fitness");

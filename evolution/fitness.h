@@ -78,6 +78,14 @@ Stage stage_for_generation(const FitnessConfig& config, int generation);
 // The stage after the stand stage: kWalk or kJump.
 Stage objective_stage(const FitnessConfig& config);
 
+// The roles a stage's fitness reads: the head for the stand and jump stages and for the walk's
+// fall terms (fall_penalty > 0, end_on_fall); the feet for the walk's foot terms (a foot switch
+// bonus or step length bonus, planted progress, a slip cost). A walk without them (fall_penalty
+// 0, foot_switch_bonus 0) is the paper's progress of the least x alone, which a robot without
+// roles (the wheel robot) can be evolved on.
+bool needs_head(const FitnessConfig& config, Stage stage);
+bool needs_feet(const FitnessConfig& config);
+
 // The step terms the fitness counts with, from its config.
 StepTermsConfig step_terms_config(const FitnessConfig& config);
 

@@ -8,7 +8,9 @@ namespace {
 class Scorer final : public EpisodeObserver {
  public:
   Scorer(const RobotDescription& robot, const WorldSettings& world)
-      : dt_(world.control_dt), probes_(robot, world) {}
+      : dt_(world.control_dt),
+        probes_(robot, world),
+        has_head_(robot.body_with_role(BodyRole::kHead) >= 0) {}
 
   void begin(const State& initial, const StepTerms& t) override {
     start_com_ = t.com_x;
@@ -32,8 +34,10 @@ class Scorer final : public EpisodeObserver {
   }
   EpisodeScore finish(const EpisodeOutcome& outcome) {
     score_.seconds = steps_ * dt_;
-    score_.upright_s = upright_steps_ * dt_;
-    score_.head_high_s = high_steps_ * dt_;
+    if (has_head_) {
+      score_.upright_s = upright_steps_ * dt_;
+      score_.head_high_s = high_steps_ * dt_;
+    }
     score_.airborne_s = airborne_steps_ * dt_;
     score_.foot_slip_m = probes_.metrics().foot_slip_m.value_or(0.0);
     score_.failed = outcome.failed;
@@ -51,6 +55,7 @@ class Scorer final : public EpisodeObserver {
   ArtefactProbes probes_;
   int steps_ = 0, upright_steps_ = 0, high_steps_ = 0, airborne_steps_ = 0;
   bool dropped_ = false;
+  bool has_head_;
   double start_com_ = 0.0, start_min_x_ = 0.0, end_com_ = 0.0, end_min_x_ = 0.0;
 };
 
@@ -58,14 +63,7 @@ class Scorer final : public EpisodeObserver {
 
 EpisodeScore score_episode(Episode& episode, Policy& policy, const WorldSettings& world,
                            const EpisodeSettings& settings, std::uint64_t seed) {
-  const RobotDescription& robot = episode.robot();
-  if (robot.body_with_role(BodyRole::kHead) < 0 || robot.body_with_role(BodyRole::kLeftFoot) < 0 ||
-      robot.body_with_role(BodyRole::kRightFoot) < 0) {
-    throw std::invalid_argument("robot '" + robot.name +
-                                "' needs bodies with roles \"head\", \"left_foot\" and "
-                                "\"right_foot\" to be scored");
-  }
-  Scorer scorer(robot, world);
+  Scorer scorer(episode.robot(), world);
   const EpisodeOutcome outcome = episode.run(&policy, world, settings, seed, {&scorer});
   return scorer.finish(outcome);
 }

@@ -17,9 +17,12 @@
 //   airborne_s     time with no body touching the ground (a hop);
 //   energy_j       the actuators' work over the episode (control/step_terms.h).
 // A physics blow-up ends the episode: failed = true, the error kept, the figures so far (and
-// distance_m, min_x_m 0).
+// distance_m, min_x_m 0). A robot without a head role has no upright_s and head_high_s, one
+// without the feet roles no foot changes, steps or slip (0): the wheel robot is scored by its
+// distance.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "control/episode.h"
@@ -30,8 +33,9 @@ namespace gaitlab {
 
 struct EpisodeScore {
   double seconds = 0.0;  // simulated
-  double upright_s = 0.0;
-  double head_high_s = 0.0;
+  // Empty for a robot without a head (the wheel robot): nothing there can drop.
+  std::optional<double> upright_s;
+  std::optional<double> head_high_s;
   double distance_m = 0.0;
   double min_x_m = 0.0;
   int foot_changes = 0;
@@ -45,8 +49,7 @@ struct EpisodeScore {
 
 // Runs one episode of `settings` (noise included, if any) on `episode` with `policy` and
 // scores it. `seed` feeds the noise. The episode's step terms (its StepTermsConfig) say what
-// a low head, a foot change and a step are. Throws std::invalid_argument if the robot lacks a
-// head or a foot role.
+// a low head, a foot change and a step are.
 EpisodeScore score_episode(Episode& episode, Policy& policy, const WorldSettings& world,
                            const EpisodeSettings& settings, std::uint64_t seed = 0);
 

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -64,6 +65,32 @@ TEST_F(EvaluateProgram, OneRowPerEngineWithAll) {
     EXPECT_EQ(row["airborne_s"].get<double>(), 0.0) << row;
     EXPECT_GT(row["energy_j"].get<double>(), 0.0) << row;
   }
+}
+
+// A robot without a head or feet (the wheel robot) is scored by its distance: no upright or
+// head-high time (null in JSON, "-" in the table), no foot changes.
+TEST_F(EvaluateProgram, TheWheelIsScoredByItsDistance) {
+  const std::string wheel_robot = std::string(GAITLAB_SOURCE_DIR) + "/robots/models/wheel.toml";
+  const RobotDescription robot = load_robot(wheel_robot);
+  ControllerSpec spec;
+  spec.features = FeatureSet::kBodies;
+  spec.hidden = {4};
+  Controller controller(robot, spec);
+  controller.set_parameters(std::vector<double>(controller.parameter_count(), 0.1));
+  const std::string file = (dir_ / "wheel.controller.toml").string();
+  save_controller(file, make_controller_file(controller, robot));
+  const auto r = run_program({kEvaluate, "--robot", wheel_robot, "--backend", "box2d",
+                              "--controller", file, "--seconds", "2", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json row = nlohmann::json::parse(r.out)[0];
+  EXPECT_TRUE(row["upright_s"].is_null()) << row;
+  EXPECT_TRUE(row["head_high_s"].is_null()) << row;
+  EXPECT_EQ(row["foot_changes"], 0);
+  EXPECT_TRUE(std::isfinite(row["distance_m"].get<double>()));
+  const auto table = run_program({kEvaluate, "--robot", wheel_robot, "--backend", "box2d",
+                                  "--controller", file, "--seconds", "2"});
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("box2d   off           -        -"), std::string::npos) << table.out;
 }
 
 // An episode that blows up is no score: the rows are printed, failed, and the program fails with

@@ -580,6 +580,33 @@ TEST_F(EvolveProgram, AnOldFolderWithoutItsRobotResumesWithTheRobotGiven) {
   EXPECT_EQ(read(old / "robot.toml"), read(kHumanoid));
 }
 
+// The wheel robot has no head or feet: evolution/configs/wheel.toml's walk without the terms
+// that read them (the least x's progress alone) evolves it, and the thread count changes nothing.
+TEST_F(EvolveProgram, TheWheelEvolvesOnTheLeastXsProgressAlone) {
+  std::string text = read(std::string(GAITLAB_SOURCE_DIR) + "/evolution/configs/wheel.toml");
+  text += "\n[algorithm]\npool = 8\nelite = 2\nmutated = 6\n";
+  text.replace(text.find("seconds = 40.0"), 14, "seconds = 1.0");
+  write(config_, text);
+  const auto wheel = [&](const fs::path& out, const char* threads) {
+    std::vector<std::string> a = args(out, {"--generations", "2", "--threads", threads});
+    a[1] = kWheel;  // args() puts the robot after "--robot"
+    return a;
+  };
+  const Result r = evolve(wheel(root_ / "t1", "1"), root_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(evolve(wheel(root_ / "t2", "2"), root_).code, 0);
+  expect_same_run(root_ / "t1", root_ / "t2");
+  EXPECT_NE(read(root_ / "t1" / "log.csv").find("\n0,walk,"), std::string::npos);
+  // The humanoid's default fitness on the wheel names the role it lacks.
+  std::string humanoids = kTinyConfig;
+  write(config_, humanoids.replace(humanoids.find("hidden = [8]"), 12,
+                                   "hidden = [8]\nfeatures = \"bodies\""));
+  const Result bad = evolve(wheel(root_ / "never", "1"), root_);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_EQ(bad.err,
+            "evolve: robot 'wheel' has no body with role \"head\"; the fitness needs one\n");
+}
+
 TEST_F(EvolveProgram, ResumeCanExtendARun) {
   ASSERT_EQ(evolve(args(root_ / "long", {"--generations", "10"}), root_).code, 0);
   ASSERT_EQ(evolve(args(root_ / "short", {"--generations", "6"}), root_).code, 0);

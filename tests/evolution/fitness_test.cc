@@ -323,6 +323,19 @@ TEST(Fitness, NeedsTheRoles) {
   EXPECT_THROW_MESSAGE(FitnessTracker(robot, FitnessConfig{}, Stage::kStand, kDt, kEpisodeSteps),
                        std::invalid_argument,
                        "robot 'toy' has no body with role \"head\"; the fitness needs one");
+  // A walk without the terms that read them needs no roles: the least x's progress alone.
+  FitnessConfig bare;
+  bare.fall_penalty = 0.0;
+  bare.foot_switch_bonus = 0.0;
+  robot.bodies[1].role = BodyRole::kNone;
+  Feed t(robot, bare, Stage::kWalk);
+  t.begin(pose(1.0, 0.0, 0.0));
+  t.observe(pose(0.2, 0.5, 0.4, 0.6));  // the head low, which nothing reads
+  EXPECT_DOUBLE_EQ(t.fitness(), 0.4);
+  bare.fall_penalty = 1.0;
+  EXPECT_THROW_MESSAGE(FitnessTracker(robot, bare, Stage::kWalk, kDt, kEpisodeSteps),
+                       std::invalid_argument,
+                       "robot 'toy' has no body with role \"head\"; the fitness needs one");
 }
 
 }  // namespace

@@ -31,8 +31,8 @@ TEST(Score, AnUntrainedNetworkHoldsTheStartPose) {
   const EpisodeScore s = score_episode(episode, controller, settings, options);
   EXPECT_FALSE(s.failed) << s.error;
   EXPECT_NEAR(s.seconds, 5.0, 1e-9);
-  EXPECT_NEAR(s.upright_s, 5.0, 1e-9);
-  EXPECT_NEAR(s.head_high_s, 5.0, 1e-9);
+  EXPECT_NEAR(s.upright_s.value(), 5.0, 1e-9);
+  EXPECT_NEAR(s.head_high_s.value(), 5.0, 1e-9);
   EXPECT_LT(std::abs(s.distance_m), 0.02);
   EXPECT_LT(std::abs(s.min_x_m), 0.02);
   EXPECT_EQ(s.foot_changes, 0);
@@ -79,8 +79,8 @@ TEST(Score, AgreesWithTheEpisodesFitness) {
 
   const EpisodeScore s = score_of(robot, config, genome);
   ASSERT_FALSE(s.failed) << s.error;
-  EXPECT_DOUBLE_EQ(s.upright_s, stand.fitness);
-  const int low_steps = static_cast<int>(std::lround((s.seconds - s.head_high_s) * 60.0));
+  EXPECT_DOUBLE_EQ(s.upright_s.value(), stand.fitness);
+  const int low_steps = static_cast<int>(std::lround((s.seconds - s.head_high_s.value()) * 60.0));
   EXPECT_NEAR(walk.fitness,
               s.min_x_m - config.fitness.fall_penalty * low_steps +
                   config.fitness.foot_switch_bonus * s.steps,

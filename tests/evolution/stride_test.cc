@@ -159,8 +159,8 @@ TEST(Stride, TheSimulationStartsThereAndStandsWithOutputsAtOneHalf) {
     options.stride = stride;
     const EpisodeScore s = score_episode(episode, controller, settings, options);
     EXPECT_FALSE(s.failed) << s.error;
-    EXPECT_NEAR(s.upright_s, 5.0, 1e-9) << stride;
-    EXPECT_NEAR(s.head_high_s, 5.0, 1e-9) << stride;
+    EXPECT_NEAR(s.upright_s.value(), 5.0, 1e-9) << stride;
+    EXPECT_NEAR(s.head_high_s.value(), 5.0, 1e-9) << stride;
     EXPECT_LT(std::abs(s.distance_m), 0.05) << stride;
   }
   options.stride = 0.15;
