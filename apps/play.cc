@@ -389,6 +389,9 @@ void run(const Options& o) {
     LiveView view(o, robot, episode.simulation(), *policy, window, session, backends[backend]);
     const EpisodeOutcome outcome = episode.run(policy.get(), settings, length, 0, {&view});
     if (outcome.failed) {
+      // A world that could not be built has no State to show: that is the end of play.
+      if (episode.simulation().state().bodies.size() != robot.bodies.size())
+        throw Error(outcome.error);
       std::cout << "the episode ended: " << outcome.error << std::endl;
       view.hold(episode.simulation().state(), "ended (r restarts)");
     }
