@@ -91,7 +91,9 @@ ModelTree::ModelTree(const ModelTreeParams& params, int inputs, int payload)
   gram_.setZero(inputs + 1, inputs + 1);
   rhs_.setZero(inputs + 1);
   weights_.setZero(inputs + 1);
-  ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(inputs + 1);
+  // Its storage sized once, and its state set: LDLT(size) leaves its info uninitialised, which
+  // moving the tree would then read (UndefinedBehaviorSanitizer's finding).
+  ldlt_.compute(Eigen::MatrixXd::Identity(inputs + 1, inputs + 1));
 }
 
 ModelTree::RowMap ModelTree::mutable_rows(int leaf) {
