@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """A hostile user's robot files: mutations of the shipped models and the test scenes, each run
 through `simulate --json` on every engine, and each run sorted into a clean run, a clean error
-or a failure (issue 15's study, repeatable).
+or a failure (the hardening study, repeatable).
 
   benchmarks/robot_mutations.py [--build DIR] [--files N] [--seed S] [--jobs J]
                                 [--seconds T] [--out DIR]
