@@ -90,7 +90,7 @@ TEST_F(EvaluateProgram, TheWheelIsScoredByItsDistance) {
   const auto table = run_program({kEvaluate, "--robot", wheel_robot, "--backend", "box2d",
                                   "--controller", file, "--seconds", "2"});
   ASSERT_EQ(table.exit_code, 0) << table.err;
-  EXPECT_NE(table.out.find("box2d   off           -        -"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("box2d   off            -        -"), std::string::npos) << table.out;
 }
 
 // An episode that blows up is no score: the rows are printed, failed, and the program fails with
