@@ -160,12 +160,6 @@ int heaviest_body(const RobotDescription& robot) {
   return std::max(best, 0);
 }
 
-double moving_mass(const RobotDescription& robot) {
-  double m = 0.0;
-  for (const BodyDesc& b : robot.bodies) m += b.fixed ? 0.0 : b.mass.mass;
-  return m;
-}
-
 // What stays from one episode to the next: the speed, the controller in control, the count
 // of screenshots.
 struct Session {
@@ -187,7 +181,7 @@ class LiveView final : public EpisodeObserver {
         session_(session),
         backend_(std::move(backend)),
         pushed_body_(heaviest_body(robot)),
-        push_force_(kPushPerKg * moving_mass(robot)),
+        push_force_(kPushPerKg * robot.total_mass()),
         ground_(sim.settings()) {}
 
   Ending ending() const { return ending_; }

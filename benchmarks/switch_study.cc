@@ -80,11 +80,7 @@ std::vector<double> moment_times(const Options& o) {
 }
 
 Moment run_moment(const Options& o, const RobotDescription& robot, const std::string& backend,
-                  const WorldSettings& world, double t) {
-  std::vector<NamedPolicy> p;
-  p.push_back({"walk", make_policy(load_controller(o.walk, robot), robot)});
-  p.push_back({"jump", make_policy(load_controller(o.jump, robot), robot)});
-  SwitchingPolicy policy(std::move(p));
+                  const WorldSettings& world, SwitchingPolicy& policy, double t) {
   const int jump_step = static_cast<int>(std::lround(t / world.control_dt));
   const int back_step =
       jump_step + static_cast<int>(std::lround(o.jump_seconds / world.control_dt));
@@ -108,6 +104,10 @@ void run(const Options& o) {
   const std::vector<std::string> backends =
       o.backend == "all" ? backend_names() : std::vector<std::string>{o.backend};
   const std::vector<double> times = moment_times(o);
+  std::vector<NamedPolicy> p;
+  p.push_back({"walk", make_policy(load_controller(o.walk, robot), robot)});
+  p.push_back({"jump", make_policy(load_controller(o.jump, robot), robot)});
+  SwitchingPolicy policy(std::move(p));  // each episode's set_ground starts it afresh
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   if (!o.json) {
     std::printf(
@@ -120,7 +120,7 @@ void run(const Options& o) {
     double rise = 0.0;
     nlohmann::ordered_json rows = nlohmann::ordered_json::array();
     for (const double t : times) {
-      const Moment m = run_moment(o, robot, backend, world, t);
+      const Moment m = run_moment(o, robot, backend, world, policy, t);
       const bool j = m.rise_m >= o.rise && m.head_high && !m.failed;
       const bool w = m.changes_after >= o.changes && !m.failed;
       jumped += j;

@@ -40,15 +40,15 @@ void StepTermsTracker::measure(const State& state) {
   double m = std::numeric_limits<double>::infinity();
   for (const BodyState& b : state.bodies) m = std::min(m, b.x);
   terms_.min_x = m;
-  const double com = center_of_mass_x(robot_, state);
-  terms_.com_dx = com - terms_.com_x;
-  terms_.com_x = com;
+  const Vec2 com = center_of_mass(robot_, state);  // once a control step, both coordinates
+  terms_.com_dx = com.x - terms_.com_x;
+  terms_.com_x = com.x;
   terms_.head_low = head_ >= 0 && state.bodies[head_].y < head_threshold_;
   terms_.airborne = state.contacts.empty();
   terms_.planted = has_feet() && (foot_planted(state, left_) || foot_planted(state, right_));
   if (config_.clearance) {
     terms_.clearance = clearance(state);
-    terms_.com_y = center_of_mass(robot_, state).y;
+    terms_.com_y = com.y;
   }
 }
 
