@@ -20,7 +20,9 @@ namespace gaitlab {
 // so o1 = 0 is the lower limit, 0.5 the neutral angle and 1 the upper limit, and r is always
 // within the joint's limits (the paper's "resting joint angle" is a rest angle within the
 // limits; it does not say how the output maps onto them). An unlimited joint has lower = -pi,
-// upper = pi, n = 0: r = -pi + o1 2 pi.
+// upper = pi, n = 0: r = -pi + o1 2 pi, an orientation that the spring turns the joint to the
+// short way round (physics/simulation.h, spring_error), so o1 = 0 and o1 = 1 are the same and
+// a rest kept ahead of the joint turns it on and on (a wheel).
 //
 // Why not the plain linear map r = lower + o1 (upper - lower): a network that has not learnt
 // anything yet outputs about 0.5 (a sigmoid of small sums), which that map sends to the MIDDLE

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "physics/engine_limits.h"
@@ -61,6 +62,11 @@ void Simulation::update_anchors() {
   backend_->read_anchors(state_);
 }
 
+double spring_error(const JointDesc& joint, double rest, double angle) {
+  const double error = rest - angle;
+  return joint.limited ? error : std::remainder(error, 2.0 * std::numbers::pi);
+}
+
 void Simulation::substep(double dt) {
   backend_->read_joints(joints_);
   const std::vector<JointDesc>& descs = robot_->joints;
@@ -71,8 +77,8 @@ void Simulation::substep(double dt) {
     // numbers lose all precision.
     if (!(std::abs(joints_[j].rate) <= settings_.explosion.angular_speed)) joint_blown_up(j);
     const SpringCommand& s = springs_[j];
-    const double spring =
-        s.stiffness * (s.rest - joints_[j].angle) - settings_.spring_damping * joints_[j].rate;
+    const double spring = s.stiffness * spring_error(descs[j], s.rest, joints_[j].angle) -
+                          settings_.spring_damping * joints_[j].rate;
     const double limit = descs[j].max_torque;
     const double actuator = std::clamp(spring, -limit, limit);
     torques_[j] = actuator + extra_torques_[j];

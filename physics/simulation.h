@@ -22,6 +22,12 @@ struct SpringCommand {
   double rest = 0.0;       // r, radians (joint angle convention)
 };
 
+// The spring's error r - a for joint angle a. A joint without limits turns without end (the
+// wheel robot's axle): its angle counts whole turns, but a rest angle is an orientation, so the
+// error is taken the short way round, within [-pi, pi]. Otherwise a spring could not turn such a
+// joint more than half a turn from its start, whatever rest angle a controller asked for.
+double spring_error(const JointDesc& joint, double rest, double angle);
+
 class Simulation {
  public:
   explicit Simulation(std::unique_ptr<PhysicsBackend> backend);

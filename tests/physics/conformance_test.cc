@@ -940,6 +940,33 @@ TEST_P(Conformance, SpringTorqueIsClamped) {
   EXPECT_BOUND("omega_relative_error", err, 1e-4);  // against the clamped torque
 }
 
+// A joint without limits (a wheel's axle) keeps turning under a spring whose rest angle, an
+// orientation within [-pi, pi] as the controllers' outputs give it, stays ahead of it: the
+// spring's error is taken the short way round (spring_error), so a flywheel on such a joint,
+// its rest kept 1.5 rad ahead every control step, turns at the clamped torque's acceleration
+// for seven turns. Measured against the error taken as it was, r - a: the flywheel stopped after
+// half a turn.
+TEST_P(Conformance, AnUnlimitedJointTurnsOnUnderItsSpring) {
+  RobotDescription r;
+  r.name = "flywheel";
+  const int wheel = scenes::add_body(r, "wheel", scenes::circle(0.3), 2.0, {0.0, 2.0});
+  scenes::add_joint(r, "axle", kGround, wheel, {0.0, 2.0});
+  r.joints[0].max_torque = 2.0;
+  Simulation sim(make_backend(backend_name()));
+  sim.reset(r, zero_gravity());
+  const double lead = 1.5;
+  while (sim.state().time < 2.0 - 1e-9) {
+    const double angle = sim.state().joints[0].angle;
+    sim.springs()[0] = {1000.0, std::remainder(angle + lead, 2.0 * std::numbers::pi)};
+    sim.step();
+  }
+  const double t = sim.state().time;
+  const double expected = 2.0 * t / r.bodies[0].mass.inertia;
+  const double err = std::abs(sim.state().bodies[0].omega - expected) / expected;
+  EXPECT_GT(sim.state().joints[0].angle, 6.0 * 2.0 * std::numbers::pi);
+  EXPECT_BOUND("omega_relative_error", err, 1e-3);  // against the clamped torque
+}
+
 // Expects `f` to throw SimulationError whose message contains every one of `parts`.
 void expect_simulation_error(const std::function<void()>& f,
                              const std::vector<std::string>& parts) {
