@@ -86,6 +86,11 @@ Schema<QLearnerParams> make_learner_schema() {
       "exploration_sigma", [](Q& q) -> double& { return q.exploration_sigma; },
       Range::between(0.0, 10.0),
       "std dev of the Gaussian noise on each greedy action value while learning");
+  s.real(
+      "exploration_epsilon", [](Q& q) -> double& { return q.exploration_epsilon; },
+      Range::between(0.0, 1.0),
+      "share of the control steps that act uniformly at random instead while learning "
+      "(epsilon-greedy)");
   s.rule({"replay_start", "replay_capacity"}, [](const Q& q) -> std::string {
     if (!q.replay || q.replay_start <= q.replay_capacity) return "";
     return "replay_start " + std::to_string(q.replay_start) + " is more than " +
@@ -107,6 +112,9 @@ Schema<QTreeParams> make_tree_schema() {
   s.real("gamma", &Q::gamma, Range::between(0.0, 1.0), "discount per control step");
   s.real("exploration_sigma", &Q::exploration_sigma, Range::between(0.0, 10.0),
          "std dev of the Gaussian noise on each greedy action value while learning");
+  s.real("exploration_epsilon", &Q::exploration_epsilon, Range::between(0.0, 1.0),
+         "share of the control steps that act uniformly at random instead while learning "
+         "(epsilon-greedy)");
   s.real(
       "split_error", [](Q& q) -> double& { return q.tree.split_error; }, Range::at_least(0.0),
       "a leaf splits in two when the RMS error of its samples passes this (the paper's "

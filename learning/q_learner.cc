@@ -20,7 +20,9 @@ std::vector<int> shape(const QPolicySpec& p, int state_size, int action_size) {
 void check(const QLearnerParams& p) {
   const bool ok = p.gamma >= 0.0 && p.gamma <= 1.0 && p.td_clip >= 0.0 && p.replay_capacity >= 1 &&
                   p.replay_start >= 1 && p.batch_size >= 1 && p.train_every >= 1 &&
-                  p.target_period >= 1 && p.exploration_sigma >= 0.0 && p.step.learning_rate > 0.0;
+                  p.target_period >= 1 && p.exploration_sigma >= 0.0 &&
+                  p.exploration_epsilon >= 0.0 && p.exploration_epsilon <= 1.0 &&
+                  p.step.learning_rate > 0.0;
   if (!ok) throw LearnError("Q-learner: a parameter out of range");
   if (p.replay && p.replay_start > p.replay_capacity) {
     throw LearnError("Q-learner: replay_start " + std::to_string(p.replay_start) +
@@ -55,7 +57,8 @@ QLearner::QLearner(const QPolicySpec& policy, const QLearnerParams& params, int 
 double QLearner::act(std::span<const double> state, std::span<double> action, bool explore,
                      std::mt19937_64& rng) {
   const double q = ascent_.maximize(network_, state, action, rng);
-  if (explore) add_exploration(action, params_.exploration_sigma, noise_, rng);
+  if (explore)
+    add_exploration(action, params_.exploration_sigma, params_.exploration_epsilon, noise_, rng);
   return q;
 }
 

@@ -16,8 +16,8 @@
 //
 // The update is made every train_every control steps; its loss is the Huber loss of the TD
 // error with threshold td_clip (Mnih et al.'s clipping of the error to [-1, 1]; td_clip = 0: the
-// squared error). Exploration: N(0, exploration_sigma) on each component of the greedy action,
-// clamped to [0, 1].
+// squared error). Exploration: with probability exploration_epsilon a uniformly random action,
+// else N(0, exploration_sigma) on each component of the greedy action, clamped to [0, 1].
 //
 // Every random draw (the ascent's restarts, the exploration noise, the replay's batches) comes
 // from the generator the caller passes, so a learner fed the same transitions with generators
@@ -55,6 +55,7 @@ struct QLearnerParams {
   bool target_network = true;
   int target_period = 1'000;  // updates between copies of the network into the target
   double exploration_sigma = 0.1;
+  double exploration_epsilon = 0.0;  // the share of uniformly random actions (add_exploration)
 };
 
 class QLearner final : public ValueLearner {

@@ -10,6 +10,7 @@ namespace {
 
 void check(const QTreeParams& p) {
   const bool ok = p.gamma >= 0.0 && p.gamma <= 1.0 && p.exploration_sigma >= 0.0 &&
+                  p.exploration_epsilon >= 0.0 && p.exploration_epsilon <= 1.0 &&
                   p.refit_every >= 0 && p.capacity >= 1 && p.fit_every >= 1 && p.iterations >= 1 &&
                   p.boost.trees >= 1 && p.boost.max_depth >= 1 && p.boost.eta > 0.0 &&
                   p.boost.lambda >= 0.0 && p.boost.min_child_weight >= 0.0;
@@ -47,7 +48,8 @@ double ModelTreeLearner::act(std::span<const double> state, std::span<double> ac
                              std::mt19937_64& rng) {
   const double q = sampler_.maximize([this](std::span<const double> x) { return tree_.value(x); },
                                      state, action, rng);
-  if (explore) add_exploration(action, params_.exploration_sigma, noise_, rng);
+  if (explore)
+    add_exploration(action, params_.exploration_sigma, params_.exploration_epsilon, noise_, rng);
   return q;
 }
 
@@ -115,7 +117,8 @@ double FittedQLearner::act(std::span<const double> state, std::span<double> acti
                            std::mt19937_64& rng) {
   const double q = sampler_.maximize([this](std::span<const double> x) { return model_.value(x); },
                                      state, action, rng);
-  if (explore) add_exploration(action, params_.exploration_sigma, noise_, rng);
+  if (explore)
+    add_exploration(action, params_.exploration_sigma, params_.exploration_epsilon, noise_, rng);
   return q;
 }
 

@@ -23,8 +23,9 @@
 // BM_XgboostFit, 5000 rows of 39 inputs, 50 trees of depth 6, load average 8.5: 1.2 s at 1
 // thread, 23.6 s at 2; with OMP_WAIT_POLICY=passive 1.2 s at 2, no gain either).
 //
-// Both explore as the network learner does: N(0, exploration_sigma) on each greedy action value,
-// clamped to [0, 1].
+// Both explore as the network learner does (add_exploration): with probability
+// exploration_epsilon a uniformly random action, else N(0, exploration_sigma) on each greedy
+// action value, clamped to [0, 1].
 #pragma once
 
 #include <cstdint>
@@ -48,6 +49,7 @@ struct QTreeParams {
   TreeLearnerKind learner = TreeLearnerKind::kModelTree;
   double gamma = 0.99;  // discount per control step
   double exploration_sigma = 0.1;
+  double exploration_epsilon = 0.0;  // the share of uniformly random actions (add_exploration)
   // model-tree
   ModelTreeParams tree;
   int refit_every = 3000;  // transitions between recomputing every stored target; 0 = never

@@ -45,10 +45,17 @@ class ValueLearner {
   virtual void load(ByteReader& in) = 0;
 };
 
-// Exploration: N(0, sigma) on each action value, clamped to [0, 1]; `noise` is scratch of the
-// action's size. No allocation.
-inline void add_exploration(std::span<double> action, double sigma, std::span<double> noise,
-                            std::mt19937_64& rng) {
+// Exploration: with probability `epsilon` a uniformly random action (every value in [0, 1]:
+// Mnih et al. 2015's epsilon-greedy, which tries actions far from the greedy one, such as a
+// wheel's rest angle anywhere round the turn), else N(0, sigma) on each greedy action value,
+// clamped to [0, 1]; `noise` is scratch of the action's size. Draws nothing for epsilon = 0, so
+// the noise alone is what it was without it. No allocation.
+inline void add_exploration(std::span<double> action, double sigma, double epsilon,
+                            std::span<double> noise, std::mt19937_64& rng) {
+  if (epsilon > 0.0 && uniform01(rng) < epsilon) {
+    for (double& a : action) a = uniform01(rng);
+    return;
+  }
   if (sigma <= 0.0) return;
   fill_gaussian(rng, sigma, noise);
   for (std::size_t i = 0; i < action.size(); ++i) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -67,6 +68,38 @@ TEST(QLearnerTest, ThePapersOnlineVersionSolvesThePointMass) {
 
 // Updates happen every train_every transitions once the replay holds replay_start; the target
 // is copied when made and every target_period updates.
+// Epsilon-greedy: a share epsilon of the actions uniformly random (every value replaced, within
+// [0, 1]), the others the greedy action with its Gaussian noise; epsilon = 0 draws exactly the
+// noise it drew before the option existed.
+TEST(QLearnerTest, ExplorationActsAtRandomAShareEpsilonOfTheTime) {
+  std::mt19937_64 rng(7);
+  std::vector<double> action(3), noise(3), expected_noise(3);
+  int random_actions = 0;
+  const int draws = 20'000;
+  for (int i = 0; i < draws; ++i) {
+    std::fill(action.begin(), action.end(), 0.5);
+    add_exploration(action, 0.0, 0.25, noise, rng);
+    if (action[0] != 0.5) {
+      ++random_actions;
+      for (double a : action) {
+        EXPECT_GE(a, 0.0);
+        EXPECT_LE(a, 1.0);
+        EXPECT_NE(a, 0.5);
+      }
+    }
+  }
+  // Binomial: 0.25 +- 0.0031 (one standard deviation at 20000 draws); 5 of them allowed.
+  EXPECT_NEAR(static_cast<double>(random_actions) / draws, 0.25, 0.016);
+
+  std::mt19937_64 reference(11), with_option(11);
+  std::vector<double> a(3, 0.5), b(3, 0.5);
+  add_exploration(a, 0.1, 0.0, noise, with_option);
+  fill_gaussian(reference, 0.1, expected_noise);
+  for (std::size_t i = 0; i < b.size(); ++i) b[i] = std::clamp(b[i] + expected_noise[i], 0.0, 1.0);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(reference(), with_option());
+}
+
 TEST(QLearnerTest, UpdatesAndTargetCopiesHappenWhenConfigured) {
   QLearnerParams p = point_mass_params();
   p.replay_start = 10;
