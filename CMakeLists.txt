@@ -86,6 +86,10 @@ add_subdirectory(learning)
 
 add_subdirectory(apps)
 add_subdirectory(benchmarks)
+# The Python module (python/CMakeLists.txt says why not in the sanitizer and fuzzing builds).
+if(NOT GAITLAB_SANITIZE AND NOT GAITLAB_FUZZ)
+  add_subdirectory(python)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

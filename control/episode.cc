@@ -65,66 +65,89 @@ EpisodeOutcome Episode::run(Policy* policy, const WorldSettings& world,
                             const EpisodeSettings& settings, std::uint64_t seed,
                             std::span<EpisodeObserver* const> observers,
                             const EpisodeStart& start) {
-  EpisodeOutcome outcome;
-  std::mt19937_64 state_rng(seed);
-  std::mt19937_64 feature_rng(splitmix64(seed ^ kFeatureNoise));
-  std::mt19937_64 torque_rng(splitmix64(seed ^ kTorqueNoise));
-  const int steps = episode_control_steps(settings.seconds, world.control_dt);
+  if (begin(policy, world, settings, seed, observers, start)) {
+    while (advance()) {
+    }
+  }
+  return outcome_;
+}
+
+bool Episode::begin(Policy* policy, const WorldSettings& world, const EpisodeSettings& settings,
+                    std::uint64_t seed, std::span<EpisodeObserver* const> observers,
+                    const EpisodeStart& start) {
+  running_ = false;
+  outcome_ = {};
+  state_rng_.seed(seed);
+  feature_rng_.seed(splitmix64(seed ^ kFeatureNoise));
+  torque_rng_.seed(splitmix64(seed ^ kTorqueNoise));
+  steps_ = episode_control_steps(settings.seconds, world.control_dt);
   try {
     reset(world, settings, seed, start);
   } catch (const std::invalid_argument&) {
     throw;  // the start pose's own problem: a setup error, not the episode's
   } catch (const SimulationError& e) {
-    outcome.failed = true;
-    outcome.error = e.what();
-    return outcome;
+    outcome_.failed = true;
+    outcome_.error = e.what();
+    return false;
   }
+  policy_ = policy;
+  settings_ = settings;
+  observers_.assign(observers.begin(), observers.end());
   const bool feature_noise = policy != nullptr && settings.feature_noise > 0.0;
   feature_noise_.assign(feature_noise ? static_cast<std::size_t>(policy->feature_count()) : 0, 0.0);
   if (policy != nullptr) policy->set_ground(world);
   terms_.set_ground(world);
-  const std::span<double> extra = sim_.extra_torques();
   const StepTerms& begun = terms_.begin(sim_.state());
-  for (EpisodeObserver* o : observers) o->begin(sim_.state(), begun);
+  for (EpisodeObserver* o : observers_) o->begin(sim_.state(), begun);
+  running_ = steps_ > 0;
+  if (running_) draw_step_noise();
+  return true;
+}
+
+void Episode::draw_step_noise() {
+  if (!feature_noise_.empty()) fill_gaussian(feature_rng_, settings_.feature_noise, feature_noise_);
+  if (settings_.torque_noise > 0.0)
+    fill_gaussian(torque_rng_, settings_.torque_noise, sim_.extra_torques());
+  seen_ = &sim_.state();
+  if (policy_ != nullptr && settings_.state_noise > 0.0) {
+    // What the policy sees: every body's pose and velocity with N(0, noise) added.
+    noisy_ = sim_.state();
+    draws_.resize(noisy_.bodies.size() * 6);
+    fill_gaussian(state_rng_, settings_.state_noise, draws_);
+    std::size_t d = 0;
+    for (BodyState& b : noisy_.bodies) {
+      for (double* v : {&b.x, &b.y, &b.angle, &b.vx, &b.vy, &b.omega}) *v += draws_[d++];
+    }
+    seen_ = &noisy_;
+  }
+}
+
+bool Episode::advance() {
+  if (!running_) return false;
+  running_ = false;  // until the step has gone through
+  // A signal the program catches (util/interrupt.h: render, evolve under mpirun) ends the
+  // episode within a control step, by an InterruptedError that no result hides.
+  throw_if_interrupted();
   try {
-    for (int k = 0; k < steps; ++k) {
-      // A signal the program catches (util/interrupt.h: render, evolve under mpirun) ends the
-      // episode within a control step, by an InterruptedError that no result hides.
-      throw_if_interrupted();
-      if (!feature_noise_.empty())
-        fill_gaussian(feature_rng, settings.feature_noise, feature_noise_);
-      if (settings.torque_noise > 0.0) fill_gaussian(torque_rng, settings.torque_noise, extra);
-      if (policy != nullptr) {
-        const State* seen = &sim_.state();
-        if (settings.state_noise > 0.0) {
-          // What the policy sees: every body's pose and velocity with N(0, noise) added.
-          noisy_ = sim_.state();
-          draws_.resize(noisy_.bodies.size() * 6);
-          fill_gaussian(state_rng, settings.state_noise, draws_);
-          std::size_t d = 0;
-          for (BodyState& b : noisy_.bodies) {
-            for (double* v : {&b.x, &b.y, &b.angle, &b.vx, &b.vy, &b.omega}) *v += draws_[d++];
-          }
-          seen = &noisy_;
-        }
-        policy->act(*seen, sim_.springs(), feature_noise_);
-      }
-      sim_.step();
-      ++outcome.steps;
-      const StepTerms& terms = terms_.observe(sim_.state(), sim_.step_energy());
-      const EpisodeStep step{k, sim_.state(), sim_.springs(), terms};
-      bool go_on = true;
-      for (EpisodeObserver* o : observers) go_on = o->observe(step) && go_on;
-      if (!go_on) {
-        outcome.stopped = true;
-        break;
-      }
+    if (policy_ != nullptr) policy_->act(*seen_, sim_.springs(), feature_noise_);
+    sim_.step();
+    const int k = outcome_.steps++;
+    const StepTerms& terms = terms_.observe(sim_.state(), sim_.step_energy());
+    const EpisodeStep step{k, sim_.state(), sim_.springs(), terms};
+    bool go_on = true;
+    for (EpisodeObserver* o : observers_) go_on = o->observe(step) && go_on;
+    if (!go_on) {
+      outcome_.stopped = true;
+      return false;
     }
   } catch (const SimulationError& e) {
-    outcome.failed = true;
-    outcome.error = e.what();
+    outcome_.failed = true;
+    outcome_.error = e.what();
+    return false;
   }
-  return outcome;
+  running_ = outcome_.steps < steps_;
+  if (running_) draw_step_noise();
+  return running_;
 }
 
 }  // namespace gaitlab

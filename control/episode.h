@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <memory>
+#include <random>
 #include <span>
 #include <string>
 #include <vector>
@@ -123,6 +124,29 @@ class Episode {
                std::span<EpisodeObserver* const>(observers.begin(), observers.size()), start);
   }
 
+  // The same loop a control step at a time, for a caller that hands actions in from outside
+  // (the Python environment, python/): begin() is run()'s reset, each advance() one of its
+  // control steps, and begin() followed by advance() until it returns false is run() itself,
+  // with the same random draws in the same order. Each step's noise is drawn at the end of the
+  // step before it (at begin() for the first), so that what the policy will see next (seen(),
+  // seen_feature_noise()) can be read between steps. The pointers must outlive the episode's
+  // steps. begin() returns false when the reset failed (outcome().failed).
+  bool begin(Policy* policy, const WorldSettings& world, const EpisodeSettings& settings,
+             std::uint64_t seed, std::span<EpisodeObserver* const> observers,
+             const EpisodeStart& start = {});
+  // One control step; false once the episode has ended (its time, an observer, a failure).
+  bool advance();
+  // Whether another advance() would run a step.
+  bool running() const { return running_; }
+  const EpisodeOutcome& outcome() const { return outcome_; }
+  // What the policy sees at the next control step: the State with the step's state noise, and
+  // the feature noise it will be given (empty without). Once the episode has ended, the State
+  // itself and no feature noise.
+  const State& seen() const { return running_ && seen_ != nullptr ? *seen_ : sim_.state(); }
+  std::span<const double> seen_feature_noise() const {
+    return running_ ? std::span<const double>(feature_noise_) : std::span<const double>();
+  }
+
   Simulation& simulation() { return sim_; }
   const Simulation& simulation() const { return sim_; }
   const RobotDescription& robot() const { return robot_; }
@@ -131,6 +155,9 @@ class Episode {
   void reset(const WorldSettings& world, const EpisodeSettings& settings, std::uint64_t seed,
              const EpisodeStart& start);
 
+  // Draws the next control step's noise and sets seen_.
+  void draw_step_noise();
+
   const RobotDescription& robot_;
   Simulation sim_;
   StepTermsTracker terms_;
@@ -138,6 +165,15 @@ class Episode {
   std::vector<double> draws_;  // the state noise of one step
   std::vector<double> feature_noise_;
   std::vector<BodyState> initial_;  // the start pose when stride != 0 or pose_noise > 0
+  // The running episode's (begin() to the last advance()).
+  Policy* policy_ = nullptr;
+  EpisodeSettings settings_;
+  std::vector<EpisodeObserver*> observers_;
+  std::mt19937_64 state_rng_, feature_rng_, torque_rng_;
+  const State* seen_ = nullptr;
+  int steps_ = 0;
+  bool running_ = false;
+  EpisodeOutcome outcome_;
 };
 
 }  // namespace gaitlab

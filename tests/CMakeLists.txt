@@ -13,3 +13,6 @@ add_subdirectory(apps)
 add_subdirectory(render)
 add_subdirectory(report)
 add_subdirectory(fuzz)
+if(TARGET gaitlab_core)
+  add_subdirectory(python)  # the Python module's tests
+endif()
