@@ -7,6 +7,7 @@ target_link_libraries(python_rollout PRIVATE gaitlab_control gaitlab_learning ga
 set(python_env
     PYTHONPATH=${CMAKE_BINARY_DIR}/python
     GAITLAB_ROLLOUT=$<TARGET_FILE:python_rollout>
+    GAITLAB_BUILD_DIR=${CMAKE_BINARY_DIR}
     MPLBACKEND=Agg
     PYTHONDONTWRITEBYTECODE=1)
 foreach(name env vector_env results examples)
