@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""The Python binding's cost: steps per second of gaitlab.Env.step called from Python against
+the same loop run in C++ in the same process (gaitlab._core.cpp_step_loop: step with one action,
+reset at the episode's end), and of VectorEnv(n) at 1 and 2 threads. The minimum time of
+several repeats each; read the ratios, not the absolute numbers (the machine is shared).
+
+  PYTHONPATH=build/python python3 benchmarks/python_env_bench.py [--backend all] [--steps N]
+"""
+
+import argparse
+import json
+import os
+import time
+
+import numpy as np
+
+import gaitlab
+from gaitlab import _core
+
+HUMANOID = os.path.join(gaitlab.SOURCE_DIR, "robots/models/humanoid.toml")
+
+
+def best_of(repeats, run):
+    return min(run() for _ in range(repeats))
+
+
+def python_loop(env, action, steps):
+    step, reset = env.step, env.reset
+    reset(seed=0)
+    done = False
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        if done:
+            reset()
+        _, _, terminated, truncated, _ = step(action)
+        done = terminated or truncated
+    return time.perf_counter() - t0
+
+
+def vector_loop(vec, actions, steps):
+    vec.reset(seed=0)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        vec.step(actions)
+    return time.perf_counter() - t0
+
+
+def bench_backend(backend, steps, repeats, robot):
+    env = gaitlab.Env(robot=robot, backend=backend, seconds=steps / 60.0 + 1.0)
+    action = np.full(env.action_space.shape, 0.5)
+    env.reset(seed=0)
+    cpp = best_of(repeats, lambda: (env.reset(seed=0), _core.cpp_step_loop(env._core, action, steps))[1])
+    py = best_of(repeats, lambda: python_loop(env, action, steps))
+    row = {"backend": backend, "steps": steps, "cpp_steps_per_s": steps / cpp,
+           "python_steps_per_s": steps / py, "overhead": py / cpp}
+    for threads in (1, 2):
+        vec = gaitlab.VectorEnv(2, threads=threads, robot=robot, backend=backend,
+                                seconds=steps / 60.0 + 1.0)
+        actions = np.full((2, env.action_space.shape[0]), 0.5)
+        t = best_of(repeats, lambda: vector_loop(vec, actions, steps))
+        row[f"vector2_threads{threads}_env_steps_per_s"] = 2 * steps / t
+    row["vector2_speedup_2_threads"] = (row["vector2_threads2_env_steps_per_s"]
+                                        / row["python_steps_per_s"])
+    return row
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--backend", default="all", help="an engine or all")
+    parser.add_argument("--steps", type=int, default=2000, help="control steps per repeat")
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--robot", default=HUMANOID)
+    parser.add_argument("--json", action="store_true", help="print a JSON array instead")
+    args = parser.parse_args()
+    backends = gaitlab.backend_names() if args.backend == "all" else [args.backend]
+    rows = [bench_backend(b, args.steps, args.repeats, args.robot) for b in backends]
+    if args.json:
+        print(json.dumps(rows, indent=2))
+        return
+    print("| backend | C++ steps/s | Python steps/s | overhead | VectorEnv(2) 1 thread | "
+          "VectorEnv(2) 2 threads | 2 threads / one Env |")
+    print("|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['backend']} | {r['cpp_steps_per_s']:.0f} | {r['python_steps_per_s']:.0f} | "
+              f"{r['overhead']:.3f}x | {r['vector2_threads1_env_steps_per_s']:.0f} | "
+              f"{r['vector2_threads2_env_steps_per_s']:.0f} | "
+              f"{r['vector2_speedup_2_threads']:.2f}x |")
+
+
+if __name__ == "__main__":
+    main()
