@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The Python binding's cost: steps per second of gaitlab.Env.step called from Python against
 the same loop run in C++ in the same process (gaitlab._core.cpp_step_loop: step with one action,
-reset at the episode's end), and of VectorEnv(n) at 1 and 2 threads. The minimum time of
+reset at the episode's end), and of VectorEnv(2) and VectorEnv(8) at 1 and 2 threads (env
+steps per second: n worlds a step). The minimum time of
 several repeats each; read the ratios, not the absolute numbers (the machine is shared).
 
   PYTHONPATH=build/python python3 benchmarks/python_env_bench.py [--backend all] [--steps N]
@@ -53,14 +54,15 @@ def bench_backend(backend, steps, repeats, robot):
     py = best_of(repeats, lambda: python_loop(env, action, steps))
     row = {"backend": backend, "steps": steps, "cpp_steps_per_s": steps / cpp,
            "python_steps_per_s": steps / py, "overhead": py / cpp}
-    for threads in (1, 2):
-        vec = gaitlab.VectorEnv(2, threads=threads, robot=robot, backend=backend,
-                                seconds=steps / 60.0 + 1.0)
-        actions = np.full((2, env.action_space.shape[0]), 0.5)
-        t = best_of(repeats, lambda: vector_loop(vec, actions, steps))
-        row[f"vector2_threads{threads}_env_steps_per_s"] = 2 * steps / t
-    row["vector2_speedup_2_threads"] = (row["vector2_threads2_env_steps_per_s"]
-                                        / row["python_steps_per_s"])
+    for n in (2, 8):
+        for threads in (1, 2):
+            vec = gaitlab.VectorEnv(n, threads=threads, robot=robot, backend=backend,
+                                    seconds=steps / 60.0 + 1.0)
+            actions = np.full((n, env.action_space.shape[0]), 0.5)
+            t = best_of(repeats, lambda: vector_loop(vec, actions, steps // n * 2))
+            row[f"vector{n}_threads{threads}_env_steps_per_s"] = n * (steps // n * 2) / t
+        row[f"vector{n}_speedup_2_threads"] = (row[f"vector{n}_threads2_env_steps_per_s"]
+                                               / row["python_steps_per_s"])
     return row
 
 
@@ -78,13 +80,14 @@ def main():
         print(json.dumps(rows, indent=2))
         return
     print("| backend | C++ steps/s | Python steps/s | overhead | VectorEnv(2) 1 thread | "
-          "VectorEnv(2) 2 threads | 2 threads / one Env |")
-    print("|---|---|---|---|---|---|---|")
+          "2 threads | / one Env | VectorEnv(8) 1 thread | 2 threads | / one Env |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
+        vectors = " | ".join(f"{r[f'vector{n}_threads1_env_steps_per_s']:.0f} | "
+                             f"{r[f'vector{n}_threads2_env_steps_per_s']:.0f} | "
+                             f"{r[f'vector{n}_speedup_2_threads']:.2f}x" for n in (2, 8))
         print(f"| {r['backend']} | {r['cpp_steps_per_s']:.0f} | {r['python_steps_per_s']:.0f} | "
-              f"{r['overhead']:.3f}x | {r['vector2_threads1_env_steps_per_s']:.0f} | "
-              f"{r['vector2_threads2_env_steps_per_s']:.0f} | "
-              f"{r['vector2_speedup_2_threads']:.2f}x |")
+              f"{r['overhead']:.3f}x | {vectors} |")
 
 
 if __name__ == "__main__":

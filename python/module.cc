@@ -193,8 +193,10 @@ double cpp_step_loop(CoreEnv& core, const DoubleArray& action, int steps) {
 // autoreset. Environment i's seeds are those of an Env with seed + i.
 class CoreVectorEnv {
  public:
-  CoreVectorEnv(int n, int threads, const EnvOptions& options, std::uint64_t seed)
-      : pool_(check_count(n, threads)) {
+  CoreVectorEnv(int n, int threads, const EnvOptions& options, std::uint64_t seed) {
+    // One thread steps the worlds itself: a hand-over to a pool's thread and back costs more
+    // than a Box2D step of the humanoid (55 us).
+    if (check_count(n, threads) > 1) pool_.emplace(threads);
     for (int i = 0; i < n; ++i) envs_.push_back(std::make_unique<StepEnv>(options));
     seeds_.assign(n, 0);
     ended_.assign(n, false);
@@ -210,7 +212,7 @@ class CoreVectorEnv {
     double* out = obs.mutable_data();
     {
       py::gil_scoped_release release;
-      pool_.parallel_for(size(), [&](int, int i) { reset_one(i, row(out, i)); });
+      for_each_env([&](int i) { reset_one(i, row(out, i)); });
     }
     return py::make_tuple(obs, py::dict());
   }
@@ -227,7 +229,7 @@ class CoreVectorEnv {
     const double* in = actions.data();
     {
       py::gil_scoped_release release;
-      pool_.parallel_for(size(), [&](int, int i) {
+      for_each_env([&](int i) {
         if (ended_[i] || !envs_[i]->running()) {
           reset_one(i, row(out, i));
           r[i] = 0.0;
@@ -253,6 +255,14 @@ class CoreVectorEnv {
                                   "], not " + std::to_string(threads));
     return threads;
   }
+  template <class Job>
+  void for_each_env(const Job& job) {
+    if (!pool_) {
+      for (int i = 0; i < size(); ++i) job(i);
+      return;
+    }
+    pool_->parallel_for(size(), [&job](int, int i) { job(i); });
+  }
   void set_seeds(std::uint64_t seed) {
     for (int i = 0; i < size(); ++i) seeds_[i] = seed + static_cast<std::uint64_t>(i);
   }
@@ -276,7 +286,7 @@ class CoreVectorEnv {
     return a;
   }
 
-  ThreadPool pool_;
+  std::optional<ThreadPool> pool_;  // none for one thread
   std::vector<std::unique_ptr<StepEnv>> envs_;
   std::vector<std::uint64_t> seeds_;
   std::vector<char> ended_;
