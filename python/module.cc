@@ -194,8 +194,9 @@ double cpp_step_loop(CoreEnv& core, const DoubleArray& action, int steps) {
 class CoreVectorEnv {
  public:
   CoreVectorEnv(int n, int threads, const EnvOptions& options, std::uint64_t seed) {
-    // One thread steps the worlds itself: a hand-over to a pool's thread and back costs more
-    // than a Box2D step of the humanoid (55 us).
+    // One thread steps the worlds itself: through a pool of one thread, VectorEnv(2) of the
+    // humanoid on Box2D made 13800 env steps/s, stepping them itself 17900 (the hand-over and
+    // back costs about as much as a 55 us step).
     if (check_count(n, threads) > 1) pool_.emplace(threads);
     for (int i = 0; i < n; ++i) envs_.push_back(std::make_unique<StepEnv>(options));
     seeds_.assign(n, 0);

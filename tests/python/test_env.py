@@ -2,6 +2,7 @@
 
 import os
 import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -241,6 +242,48 @@ class Gymnasium(unittest.TestCase):
             env = gymnasium.make("gaitlab/Humanoid-box2d-v0")
             env.reset(seed=0)
             self.assertIsInstance(env.observation_space, gymnasium.spaces.Box)
+
+
+# A stand-in for gymnasium with the few names gaitlab uses (the real package is not a Debian
+# package of this machine): what gaitlab registers and builds when gymnasium is importable.
+GYMNASIUM_STUB = """
+registry = {}
+class Env:
+    pass
+def register(id, entry_point, kwargs):
+    registry[id] = (entry_point, kwargs)
+"""
+GYMNASIUM_SPACES_STUB = """
+class Box:
+    def __init__(self, low, high, shape, dtype, seed):
+        self.low, self.high, self.shape, self.dtype = low, high, shape, dtype
+"""
+WITH_STUB = """
+import importlib, gymnasium, gaitlab
+ids = sorted(gymnasium.registry)
+assert ids == sorted(gaitlab.registration.env_ids()), ids
+entry, kwargs = gymnasium.registry["gaitlab/Humanoid-ode-v0"]
+module, name = entry.split(":")
+env = getattr(importlib.import_module(module), name)(**kwargs)
+assert isinstance(env, gymnasium.Env)
+assert isinstance(env.action_space, gymnasium.spaces.Box)
+assert env.action_space.shape == (26,) and kwargs["backend"] == "ode"
+print(len(ids), env.reset(seed=0)[0].shape)
+"""
+
+
+class GymnasiumStandIn(unittest.TestCase):
+    def test_registration_and_spaces_when_gymnasium_is_importable(self):
+        with tempfile.TemporaryDirectory() as d:
+            os.makedirs(os.path.join(d, "gymnasium"))
+            with open(os.path.join(d, "gymnasium", "__init__.py"), "w") as f:
+                f.write(GYMNASIUM_STUB)
+            with open(os.path.join(d, "gymnasium", "spaces.py"), "w") as f:
+                f.write(GYMNASIUM_SPACES_STUB)
+            env = dict(os.environ, PYTHONPATH=d + os.pathsep + os.environ.get("PYTHONPATH", ""))
+            out = subprocess.run([sys.executable, "-c", WITH_STUB], env=env, check=True,
+                                 capture_output=True, text=True).stdout
+        self.assertEqual(out.strip(), f"{2 * len(BACKENDS)} (26,)")
 
 
 if __name__ == "__main__":
