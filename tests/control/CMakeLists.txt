@@ -16,3 +16,9 @@ add_executable(takeover_test takeover_test.cc)
 target_link_libraries(takeover_test PRIVATE gaitlab_control gaitlab_physics gaitlab_robots
                       gaitlab_engine_bounds GTest::gtest_main)
 gtest_discover_tests(takeover_test)
+
+# The episode loop a control step at a time against Episode::run, on the real engines.
+add_executable(episode_test episode_test.cc)
+target_link_libraries(episode_test PRIVATE gaitlab_control gaitlab_physics gaitlab_robots
+                      GTest::gtest_main)
+gtest_discover_tests(episode_test)
