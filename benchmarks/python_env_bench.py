@@ -2,8 +2,10 @@
 """The Python binding's cost: steps per second of gaitlab.Env.step called from Python against
 the same loop run in C++ in the same process (gaitlab._core.cpp_step_loop: step with one action,
 reset at the episode's end), and of VectorEnv(2) and VectorEnv(8) at 1 and 2 threads (env
-steps per second: n worlds a step). The minimum time of
-several repeats each; read the ratios, not the absolute numbers (the machine is shared).
+steps per second: n worlds a step). The minimum time of several repeats each: the single Env's
+loops by the CPU time of the thread that runs them (both run on the calling thread, so what
+other processes take of the cores does not count), VectorEnv by wall time (its point is the
+other threads). Read the ratios, not the absolute numbers.
 
   PYTHONPATH=build/python python3 benchmarks/python_env_bench.py [--backend all] [--steps N]
 """
@@ -29,13 +31,20 @@ def python_loop(env, action, steps):
     step, reset = env.step, env.reset
     reset(seed=0)
     done = False
-    t0 = time.perf_counter()
+    t0, w0 = time.thread_time(), time.perf_counter()
     for _ in range(steps):
         if done:
             reset()
         _, _, terminated, truncated, _ = step(action)
         done = terminated or truncated
-    return time.perf_counter() - t0
+    return time.thread_time() - t0, time.perf_counter() - w0
+
+
+def cpp_loop(env, action, steps):
+    env.reset(seed=0)
+    t0 = time.thread_time()
+    _core.cpp_step_loop(env._core, action, steps)  # on this thread, the GIL released
+    return time.thread_time() - t0
 
 
 def vector_loop(vec, actions, steps):
@@ -49,11 +58,16 @@ def vector_loop(vec, actions, steps):
 def bench_backend(backend, steps, repeats, robot):
     env = gaitlab.Env(robot=robot, backend=backend, seconds=steps / 60.0 + 1.0)
     action = np.full(env.action_space.shape, 0.5)
-    env.reset(seed=0)
-    cpp = best_of(repeats, lambda: (env.reset(seed=0), _core.cpp_step_loop(env._core, action, steps))[1])
-    py = best_of(repeats, lambda: python_loop(env, action, steps))
+    # Both loops run on this thread, timed by its CPU time (what other processes take of the
+    # cores does not count), taking turns so that the machine's state hits both alike.
+    cpp, py, py_wall = float("inf"), float("inf"), float("inf")
+    for _ in range(repeats):
+        cpp = min(cpp, cpp_loop(env, action, steps))
+        cpu, wall = python_loop(env, action, steps)
+        py, py_wall = min(py, cpu), min(py_wall, wall)
     row = {"backend": backend, "steps": steps, "cpp_steps_per_s": steps / cpp,
-           "python_steps_per_s": steps / py, "overhead": py / cpp}
+           "python_steps_per_s": steps / py, "overhead": py / cpp,
+           "python_wall_steps_per_s": steps / py_wall}
     for n in (2, 8):
         for threads in (1, 2):
             vec = gaitlab.VectorEnv(n, threads=threads, robot=robot, backend=backend,
@@ -62,7 +76,7 @@ def bench_backend(backend, steps, repeats, robot):
             t = best_of(repeats, lambda: vector_loop(vec, actions, steps // n * 2))
             row[f"vector{n}_threads{threads}_env_steps_per_s"] = n * (steps // n * 2) / t
         row[f"vector{n}_speedup_2_threads"] = (row[f"vector{n}_threads2_env_steps_per_s"]
-                                               / row["python_steps_per_s"])
+                                               / row["python_wall_steps_per_s"])
     return row
 
 
@@ -79,15 +93,16 @@ def main():
     if args.json:
         print(json.dumps(rows, indent=2))
         return
-    print("| backend | C++ steps/s | Python steps/s | overhead | VectorEnv(2) 1 thread | "
-          "2 threads | / one Env | VectorEnv(8) 1 thread | 2 threads | / one Env |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| backend | C++ steps/s (CPU) | Python steps/s (CPU) | overhead | Python steps/s (wall) "
+          "| VectorEnv(2) 1 thread | 2 threads | / one Env | VectorEnv(8) 1 thread | 2 threads "
+          "| / one Env |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         vectors = " | ".join(f"{r[f'vector{n}_threads1_env_steps_per_s']:.0f} | "
                              f"{r[f'vector{n}_threads2_env_steps_per_s']:.0f} | "
                              f"{r[f'vector{n}_speedup_2_threads']:.2f}x" for n in (2, 8))
         print(f"| {r['backend']} | {r['cpp_steps_per_s']:.0f} | {r['python_steps_per_s']:.0f} | "
-              f"{r['overhead']:.3f}x | {vectors} |")
+              f"{r['overhead']:.3f}x | {r['python_wall_steps_per_s']:.0f} | {vectors} |")
 
 
 if __name__ == "__main__":

@@ -27,7 +27,9 @@ target_link_libraries(gaitlab_python_env PUBLIC gaitlab_control gaitlab_learning
                       gaitlab_viz)
 
 set(package_dir ${CMAKE_BINARY_DIR}/python/gaitlab)
-pybind11_add_module(gaitlab_core module.cc)
+# NO_EXTRAS: no link-time optimisation of the extension alone; the libraries it links are not
+# built for LTO, so it would optimise module.cc only, and its link warned of serial LTRANS jobs.
+pybind11_add_module(gaitlab_core NO_EXTRAS module.cc)
 set_target_properties(gaitlab_core PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_libraries(gaitlab_core PRIVATE gaitlab_python_env gaitlab_evolution gaitlab_learning
                       gaitlab_trajectory)
