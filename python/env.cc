@@ -122,7 +122,8 @@ EnvStep StepEnv::step(std::span<const double> action, std::span<double> observat
   policy_.action = {};
   observe(observation);
   EnvStep out;
-  out.reward = rewards_.last_reward();
+  // A step that blew up reached no observer: it has no terms to reward.
+  out.reward = episode_.outcome().failed ? 0.0 : rewards_.last_reward();
   out.terminated = rewards_.terminal() || episode_.outcome().failed;
   out.truncated = !going_on && !out.terminated;
   return out;

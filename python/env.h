@@ -49,7 +49,7 @@ struct EnvOptions {
 // What one step gives back besides the observation.
 struct EnvStep {
   double reward = 0.0;
-  bool terminated = false;  // a fall (end_on_fall) or a blown-up simulation
+  bool terminated = false;  // a fall (end_on_fall) or a blown-up simulation (reward 0)
   bool truncated = false;   // the episode's time ran out
 };
 

@@ -132,6 +132,26 @@ class Api(unittest.TestCase):
         self.assertTrue(info["head_low"])
         self.assertLess(reward, -0.5)
 
+    def test_a_blow_up_terminates_with_the_engines_message(self):
+        # One substep per control step and stiff springs switching: MuJoCo blows up at 0.18 s.
+        with tempfile.TemporaryDirectory() as d:
+            robot = os.path.join(d, "humanoid-1-substep.toml")
+            with open(HUMANOID) as f, open(robot, "w") as out:
+                out.write(f.read() + "\n[world]\nsubsteps = 1\n")
+            env = gaitlab.Env(robot=robot, backend="mujoco", end_on_fall=False)
+        env.reset()
+        action = np.ones(26)
+        for k in range(300):
+            action[1::2] = (k // 5) % 2
+            obs, reward, terminated, truncated, info = env.step(action)
+            if terminated or truncated:
+                break
+        self.assertEqual((terminated, truncated, reward), (True, False, 0.0))
+        self.assertRegex(info["error"], r"^backend mujoco: body '\w+' moves at .* the simulation "
+                                        r"blew up$")
+        with self.assertRaisesRegex(RuntimeError, r"^step\(\) after the episode ended"):
+            env.step(action)
+
     def test_rest_angle_actions(self):
         env = gaitlab.Env(robot=HUMANOID, backend="box2d", action="rest_angles", stiffness=0.5)
         self.assertEqual(env.action_space.shape, (13,))
