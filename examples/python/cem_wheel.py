@@ -39,9 +39,9 @@ def returns(vec, params, obs_size, act_size):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--backend", default="box2d")
-    parser.add_argument("--generations", type=int, default=15)
-    parser.add_argument("--population", type=int, default=24)
-    parser.add_argument("--elite", type=int, default=6)
+    parser.add_argument("--generations", type=int, default=60)
+    parser.add_argument("--population", type=int, default=48)
+    parser.add_argument("--elite", type=int, default=8)
     parser.add_argument("--seconds", type=float, default=5.0, help="episode length")
     parser.add_argument("--seed", type=int, default=1)
     args = parser.parse_args()

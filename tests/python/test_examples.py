@@ -26,14 +26,16 @@ class Examples(unittest.TestCase):
             self.assertRegex(out, rf"(?m)^{backend} +[-+]\d")
 
     def test_cem_makes_the_wheel_roll(self):
-        out = run("examples/python/cem_wheel.py", "--generations", "6", "--population", "16",
-                  "--elite", "4", "--seconds", "3")
+        out = run("examples/python/cem_wheel.py", "--generations", "20", "--population", "48",
+                  "--elite", "8", "--seconds", "3")
         last = out.strip().splitlines()[-1]
         self.assertRegex(last, r"^the final mean policy moves the wheel \+")
         distance = float(last.split("wheel ")[1].split(" m")[0])
         turn = float(last.split("turning ")[1].split(" rad")[0])
-        self.assertGreater(distance, 0.2)
-        self.assertLess(turn, -1.0)  # it rolled (clockwise is forward), not slid
+        # More than a turn of rolling (measured: +0.78 m, -14.5 rad): the axle's spring drives
+        # the wheel round and round, not only to a rest angle within half a turn of its start.
+        self.assertGreater(distance, 0.5)
+        self.assertLess(turn, -2.0 * 3.14159)  # it rolled (clockwise is forward), not slid
 
     def test_replay_walker_writes_the_plot(self):
         with tempfile.TemporaryDirectory() as d:
