@@ -24,15 +24,23 @@ void outputs_to_springs(std::span<const double> outputs, const RobotDescription&
 
 void outputs_to_springs(std::span<const double> outputs, std::span<const JointDesc> joints,
                         std::span<SpringCommand> springs) {
-  if (outputs.size() != 2 * joints.size() || springs.size() != joints.size()) {
-    throw ControllerError("actuation: " + std::to_string(outputs.size()) + " outputs and " +
-                          std::to_string(springs.size()) + " springs for " +
-                          std::to_string(joints.size()) + " joints (need 2 outputs per joint)");
+  std::size_t driven = 0;
+  for (const JointDesc& joint : joints) driven += joint.driven() ? 1 : 0;
+  if (outputs.size() != 2 * driven || springs.size() != joints.size()) {
+    throw ControllerError(
+        "actuation: " + std::to_string(outputs.size()) + " outputs and " +
+        std::to_string(springs.size()) + " springs for " + std::to_string(joints.size()) +
+        " joints" +
+        (driven == joints.size() ? std::string() : " (" + std::to_string(driven) + " driven)") +
+        " (need 2 outputs per driven joint)");
   }
+  std::size_t slot = 0;  // the next driven joint's outputs
   for (std::size_t j = 0; j < joints.size(); ++j) {
     const JointDesc& joint = joints[j];
-    const double o0 = unit(outputs[2 * j]);
-    const double o1 = unit(outputs[2 * j + 1]);
+    if (!joint.driven()) continue;  // a passive prismatic joint: its spring is its own
+    const std::size_t o = 2 * slot++;
+    const double o0 = unit(outputs[o]);
+    const double o1 = unit(outputs[o + 1]);
     const double lower = joint.limited ? joint.lower : -std::numbers::pi;
     const double upper = joint.limited ? joint.upper : std::numbers::pi;
     const double neutral = std::clamp(0.0, lower, upper);

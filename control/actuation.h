@@ -9,9 +9,12 @@
 
 namespace gaitlab {
 
-// Two outputs per joint, in the description's joint order: outputs[2j] gives the stiffness and
-// outputs[2j + 1] the rest angle of joint j. Each output is clamped to [0, 1] (a NaN counts as
-// 0), then
+// Two outputs per driven joint (JointDesc::driven: every revolute joint and each actuated
+// prismatic one), in the description's joint order: outputs[2j] gives the stiffness and
+// outputs[2j + 1] the rest angle of the j-th driven joint (an actuated prismatic joint: N/m and
+// its rest position in metres, mapped onto its limits the same way); a passive prismatic
+// joint's spring is left alone (its own, physics/simulation.h). Each output is clamped to [0, 1] (a
+// NaN counts as 0), then
 //   k = o0 * max_stiffness                     (so k is in [0, max_stiffness])
 // and the rest angle is piecewise linear in o1 around the joint's neutral angle
 // n = clamp(0, lower, upper), the angle of the robot's start pose:
@@ -31,7 +34,8 @@ namespace gaitlab {
 // stands and has to learn to move, rather than from one that collapses at once and has to
 // learn, first, a posture the map hides at an arbitrary output value per joint. Half the
 // maximum stiffness holds the pose; a quarter does not (falls after 3.2 s).
-// Throws ControllerError unless outputs.size() == 2 * joints and springs.size() == joints.
+// Throws ControllerError unless outputs.size() == 2 * driven joints and springs.size() ==
+// joints.
 void outputs_to_springs(std::span<const double> outputs, const RobotDescription& robot,
                         std::span<SpringCommand> springs);
 // The same over a joint list.

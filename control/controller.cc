@@ -14,10 +14,15 @@ std::vector<int> shape_of(const FeatureExtractor& features, const RobotDescripti
   if (robot.joints.empty()) {
     throw ControllerError("robot '" + robot.name + "': a controller needs at least one joint");
   }
+  const std::vector<int> driven = robot.driven_joints();
+  if (driven.empty()) {
+    throw ControllerError("robot '" + robot.name +
+                          "': a controller needs a joint to drive (its joints are all passive)");
+  }
   std::vector<int> shape;
   shape.push_back(features.size());
   shape.insert(shape.end(), spec.hidden.begin(), spec.hidden.end());
-  shape.push_back(2 * static_cast<int>(robot.joints.size()));
+  shape.push_back(2 * static_cast<int>(driven.size()));
   return shape;
 }
 
@@ -84,6 +89,10 @@ Controller::Controller(const RobotDescription& robot, const ControllerSpec& spec
   outputs_a_.assign(network_.output_size(), 0.0);
   outputs_b_.assign(network_.output_size(), 0.0);
   outputs_.assign(network_.output_size(), 0.0);
+  // Each driven joint's outputs are at its place among the driven joints (its slot); a mirror
+  // partner is driven exactly when the joint is (robots/loader.cc).
+  int next = 0;
+  for (const JointDesc& j : robot.joints) slot_.push_back(j.driven() ? next++ : -1);
 }
 
 void Controller::act(const State& state, std::span<SpringCommand> springs,
@@ -101,11 +110,14 @@ void Controller::act(const State& state, std::span<SpringCommand> springs,
     network_.forward(features_b_, outputs_b_);
     const std::vector<JointMirror>& mirror = features_.mirror();
     for (std::size_t j = 0; j < mirror.size(); ++j) {
+      if (slot_[j] < 0) continue;
       const bool from_b = mirror[j].side == Side::kLeft;
       const std::size_t source = from_b ? static_cast<std::size_t>(mirror[j].partner) : j;
       const std::vector<double>& run = from_b ? outputs_b_ : outputs_a_;
-      outputs_[2 * j] = run[2 * source];
-      outputs_[2 * j + 1] = run[2 * source + 1];
+      const auto to = static_cast<std::size_t>(2 * slot_[j]);
+      const auto from = static_cast<std::size_t>(2 * slot_[source]);
+      outputs_[to] = run[from];
+      outputs_[to + 1] = run[from + 1];
     }
   } else {
     outputs_ = outputs_a_;  // same size: no allocation

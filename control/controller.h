@@ -80,6 +80,7 @@ class Controller final : public Policy {
   FeatureExtractor features_;
   Network network_;
   std::vector<JointDesc> joints_;
+  std::vector<int> slot_;  // per joint: its place among the driven joints, or -1 (passive)
   std::vector<double> features_a_;
   std::vector<double> features_b_;
   std::vector<double> outputs_a_;

@@ -91,8 +91,13 @@ const std::vector<int>& hidden_of(const ControllerFile& file) {
 }
 
 std::string robot_table(const ControllerFile& file) {
-  return "\n[robot]\nname = " + to_toml_text(Value{file.robot_name}) + "\nhash = \"" +
-         format_hex64(file.robot_hash) + "\"\n\n";
+  std::string out = "\n[robot]\nname = " + to_toml_text(Value{file.robot_name}) + "\nhash = \"" +
+                    format_hex64(file.robot_hash) + "\"\n";
+  if (!file.joint_layout.empty()) {
+    out += "joints = \"" + file.joint_layout +
+           "\"  # per joint: r revolute, p passive prismatic, a actuated prismatic\n";
+  }
+  return out + "\n";
 }
 
 // "key = [a, b, ...]" of integers or of doubles (in the exact decimal form).
@@ -328,8 +333,19 @@ void read_robot(const TomlTable& root, ControllerFile& file) {
   const toml::table* t = root.table("robot");
   if (t == nullptr) root.fail_missing("robot", "a [robot] table with name and hash");
   const TomlTable robot(*t, root.source(), "robot");
-  robot.check_keys({"name", "hash"});
+  robot.check_keys({"name", "hash", "joints"});
   file.robot_name = robot.string(robot.required("name", "name = \"ROBOT\""), "name");
+  if (const toml::node* n = robot.get("joints")) {
+    file.joint_layout = robot.string(*n, "joints");
+    const bool ok = !file.joint_layout.empty() &&
+                    file.joint_layout.find_first_not_of("rpa") == std::string::npos;
+    if (!ok) {
+      robot.fail_at(*n, "joints",
+                    "expected one letter per joint (r revolute, p passive prismatic, a actuated "
+                    "prismatic), got " +
+                        quote_for_message(file.joint_layout, '"'));
+    }
+  }
   const toml::node& hash_node = robot.required("hash", "hash = \"0x...\"");
   const std::string hash = robot.string(hash_node, "hash");
   const char* begin = hash.data() + 2;
@@ -446,11 +462,22 @@ ControllerFile parse_controller_text(std::string_view text, const std::string& n
 
 }  // namespace
 
+std::string joint_layout(const RobotDescription& robot) {
+  std::string out;
+  bool prismatic = false;
+  for (const JointDesc& j : robot.joints) {
+    prismatic = prismatic || j.prismatic();
+    out += !j.prismatic() ? 'r' : j.actuated ? 'a' : 'p';
+  }
+  return prismatic ? out : std::string();
+}
+
 ControllerFile make_controller_file(const Controller& controller, const RobotDescription& robot) {
   ControllerFile file;
   file.spec = controller.spec();
   file.robot_name = robot.name;
   file.robot_hash = robot.hash;
+  file.joint_layout = joint_layout(robot);
   file.weights.assign(controller.parameters().begin(), controller.parameters().end());
   file.layers = controller.layer_sizes();
   return file;
@@ -463,6 +490,7 @@ ControllerFile make_controller_file(const QPolicySpec& spec, std::span<const dou
   file.qnet = spec;
   file.robot_name = robot.name;
   file.robot_hash = robot.hash;
+  file.joint_layout = joint_layout(robot);
   file.weights.assign(weights.begin(), weights.end());
   file.layers = q_network_shape(robot, spec);
   return file;
@@ -476,6 +504,7 @@ ControllerFile make_controller_file(const QTreePolicySpec& spec, TreeModel trees
   file.trees = std::move(trees);
   file.robot_name = robot.name;
   file.robot_hash = robot.hash;
+  file.joint_layout = joint_layout(robot);
   return file;
 }
 
@@ -507,6 +536,21 @@ ControllerFile read_controller_file(const fs::path& path) {
 
 namespace {
 
+// "revolute joints only" for the empty layout (files without one), else the counts of each
+// kind and the layout itself: "13 revolute and 2 passive prismatic joints (rrpprrrrrrrrrrr)".
+std::string describe_layout(const std::string& layout) {
+  if (layout.empty()) return "revolute joints only";
+  const auto count = [&](char c) { return std::count(layout.begin(), layout.end(), c); };
+  std::string out;
+  const std::pair<char, const char*> kinds[] = {
+      {'r', "revolute"}, {'p', "passive prismatic"}, {'a', "actuated prismatic"}};
+  for (const auto& [c, what] : kinds) {
+    if (count(c) == 0) continue;
+    out += (out.empty() ? "" : " and ") + std::to_string(count(c)) + " " + what;
+  }
+  return out + (layout.size() == 1 ? " joint (" : " joints (") + layout + ")";
+}
+
 void check_tree_inputs(const ControllerFile& file, const RobotDescription& robot,
                        const std::string& name) {
   int inputs = 0;
@@ -536,6 +580,14 @@ ControllerFile parse_controller(std::string_view text, const std::string& source
 
 ControllerFile checked_for_robot(ControllerFile file, const std::string& name,
                                  const RobotDescription& robot) {
+  // The joint kinds first: they decide the network's inputs and outputs, and say why a
+  // controller of the plain humanoid cannot drive the sprung one.
+  if (const std::string layout = joint_layout(robot); file.joint_layout != layout) {
+    throw ControllerError(name + ": made for robot " + quote_for_message(file.robot_name) +
+                          " with " + describe_layout(file.joint_layout) + ", but robot '" +
+                          robot.name + "' has " + describe_layout(layout) +
+                          ": the controller's inputs and outputs do not fit its joints");
+  }
   if (file.robot_name != robot.name) {
     throw ControllerError(name + ": made for robot " + quote_for_message(file.robot_name) +
                           ", not for robot '" + robot.name + "'" +

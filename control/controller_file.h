@@ -104,11 +104,19 @@ struct ControllerFile {
   TreeModel trees;        // kQTree
   std::string robot_name;
   std::uint64_t robot_hash = 0;
+  // The robot's joint kinds in its joint order (joint_layout), "" for revolute joints only:
+  // written as [robot] joints when the robot has a prismatic joint, and a file without it was
+  // made for revolute joints only (every robot before prismatic joints existed).
+  std::string joint_layout;
   std::vector<double> weights;
   // The full network shape {inputs, hidden..., outputs}. Optional when saving (written and
   // checked against the weight count when set); always filled by loading.
   std::vector<int> layers = {};
 };
+
+// One letter per joint in the description's order, r revolute, p passive prismatic, a actuated
+// prismatic; "" when every joint is revolute.
+std::string joint_layout(const RobotDescription& robot);
 
 // Everything needed to save `controller`, which was built for `robot`.
 ControllerFile make_controller_file(const Controller& controller, const RobotDescription& robot);

@@ -73,11 +73,15 @@ FeatureExtractor::FeatureExtractor(const RobotDescription& robot, FeatureSet set
     throw ControllerError(robot_label(robot) +
                           ": the centre of mass is undefined, the movable bodies have no mass");
   }
-  for (const JointDesc& j : robot.joints) limited_.push_back(j.limited);
+  // A prismatic joint's position is a length, never wrapped like an unlimited angle.
+  for (const JointDesc& j : robot.joints) limited_.push_back(j.limited || j.prismatic());
+  const auto coordinate = [](const JointDesc& j) {
+    return (j.prismatic() ? "position:" : "angle:") + j.name;
+  };
   if (set == FeatureSet::kBodies) {
     for (const JointDesc& j : robot.joints) {
-      if (j.limited) {
-        names_.push_back("angle:" + j.name);
+      if (j.limited || j.prismatic()) {
+        names_.push_back(coordinate(j));
       } else {
         names_.push_back("sin:" + j.name);
         names_.push_back("cos:" + j.name);
@@ -92,7 +96,7 @@ FeatureExtractor::FeatureExtractor(const RobotDescription& robot, FeatureSet set
       }
     }
   } else {
-    for (const JointDesc& j : robot.joints) names_.push_back("angle:" + j.name);
+    for (const JointDesc& j : robot.joints) names_.push_back(coordinate(j));
     for (const char* name : {"com_vx", "com_vy", "com_y", "right_foot_x", "right_foot_y",
                              "right_foot_angle", "left_foot_x", "left_foot_y", "left_foot_angle",
                              "head_x", "head_y", "head_vx", "head_vy"}) {

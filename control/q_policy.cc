@@ -65,7 +65,7 @@ std::vector<int> q_network_shape(const RobotDescription& robot, const QPolicySpe
     throw ControllerError("robot '" + robot.name + "': a Q-network policy needs a joint");
   }
   const FeatureExtractor features(robot, spec.features);
-  std::vector<int> shape = {features.size() + static_cast<int>(robot.joints.size())};
+  std::vector<int> shape = {features.size() + static_cast<int>(robot.driven_joints().size())};
   shape.insert(shape.end(), spec.hidden.begin(), spec.hidden.end());
   shape.push_back(1);
   return shape;
@@ -86,12 +86,12 @@ QPolicy::QPolicy(const RobotDescription& robot, const QPolicySpec& spec,
     : spec_(spec),
       features_(robot, spec.features),
       network_(q_network_shape(robot, spec), spec.activation),
-      ascent_(spec.ascent, features_.size(), static_cast<int>(robot.joints.size())),
+      ascent_(spec.ascent, features_.size(), static_cast<int>(robot.driven_joints().size())),
       rng_(spec.ascent_seed),
       joints_(robot.joints),
       state_(static_cast<std::size_t>(features_.size()), 0.0),
-      actions_(robot.joints.size(), 0.0),
-      outputs_(2 * robot.joints.size(), 0.0) {
+      actions_(robot.driven_joints().size(), 0.0),
+      outputs_(2 * robot.driven_joints().size(), 0.0) {
   network_.set_parameters(weights);
 }
 

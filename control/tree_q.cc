@@ -111,7 +111,8 @@ int q_tree_inputs(const RobotDescription& robot, const QTreePolicySpec& spec) {
   if (robot.joints.empty()) {
     throw ControllerError("robot '" + robot.name + "': a Q-tree policy needs a joint");
   }
-  return FeatureExtractor(robot, spec.features).size() + static_cast<int>(robot.joints.size());
+  return FeatureExtractor(robot, spec.features).size() +
+         static_cast<int>(robot.driven_joints().size());
 }
 
 QTreePolicy::QTreePolicy(const RobotDescription& robot, const QTreePolicySpec& spec,
@@ -119,12 +120,13 @@ QTreePolicy::QTreePolicy(const RobotDescription& robot, const QTreePolicySpec& s
     : spec_(spec),
       features_(robot, spec.features),
       model_(std::move(model)),
-      sampler_(spec.action_samples, features_.size(), static_cast<int>(robot.joints.size())),
+      sampler_(spec.action_samples, features_.size(),
+               static_cast<int>(robot.driven_joints().size())),
       rng_(spec.action_seed),
       joints_(robot.joints),
       state_(static_cast<std::size_t>(features_.size()), 0.0),
-      actions_(robot.joints.size(), 0.0),
-      outputs_(2 * robot.joints.size(), 0.0) {
+      actions_(robot.driven_joints().size(), 0.0),
+      outputs_(2 * robot.driven_joints().size(), 0.0) {
   const int inputs = q_tree_inputs(robot, spec);
   if (model_.inputs != inputs) {
     throw ControllerError("a Q-tree of " + std::to_string(model_.inputs) + " inputs for robot '" +

@@ -43,14 +43,14 @@ QAgent::QAgent(const RobotDescription& robot, FeatureSet features, const ActionS
       joints_(robot.joints),
       state_(static_cast<std::size_t>(features_.size()), 0.0),
       next_state_(static_cast<std::size_t>(features_.size()), 0.0),
-      actions_(robot.joints.size(), 0.0),
-      outputs_(2 * robot.joints.size(), 0.0) {
+      actions_(robot.driven_joints().size(), 0.0),
+      outputs_(2 * robot.driven_joints().size(), 0.0) {
   if (learner.state_size() != features_.size() ||
-      learner.action_size() != static_cast<int>(robot.joints.size())) {
+      learner.action_size() != static_cast<int>(robot.driven_joints().size())) {
     throw LearnError("a Q-learner for " + std::to_string(learner.state_size()) + " features and " +
                      std::to_string(learner.action_size()) + " actions on robot '" + robot.name +
                      "', which has " + std::to_string(features_.size()) + " and " +
-                     std::to_string(robot.joints.size()));
+                     std::to_string(robot.driven_joints().size()));
   }
 }
 

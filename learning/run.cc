@@ -236,7 +236,7 @@ class Progress {
 // The method's learner, for the robot's features and joints.
 std::unique_ptr<ValueLearner> make_learner(const LearnConfig& c, const RobotDescription& robot) {
   const int features = FeatureExtractor(robot, policy_features(c)).size();
-  const int joints = static_cast<int>(robot.joints.size());
+  const int joints = static_cast<int>(robot.driven_joints().size());
   if (c.method == Method::kQTree) {
     return make_tree_learner(c.tree_policy, c.tree, features, joints);
   }

@@ -42,10 +42,12 @@ class PhysicsBackend {
   void reset(const RobotDescription& robot, const WorldSettings& settings,
              std::span<const BodyState> initial = {}, double time = 0.0);
 
-  // Joint angles and rates; cheap, called at every physics substep. out.size() == joints.
+  // Joint angles and rates (a prismatic joint: its position along the axis, m, and its rate,
+  // m/s; robots/description.h); cheap, called at every physics substep. out.size() == joints.
   void read_joints(std::span<JointState> out) const;
   // Applies one torque per joint (positive accelerates the child counter-clockwise relative to
-  // the parent; the parent gets the reaction) for one substep of dt seconds, and advances.
+  // the parent; the parent gets the reaction; a prismatic joint's is a force in N pushing the
+  // child along the axis, at its anchor) for one substep of dt seconds, and advances.
   // A non-finite torque throws SimulationError naming the joint and its child body; it never
   // reaches the engine.
   void step(std::span<const double> torques, double dt);

@@ -37,6 +37,35 @@ void check_body(const BodyDesc& b) {
   check(context, "restitution", out_of_bounds(b.restitution, kRestitutionBounds));
 }
 
+std::string travel_problem(double x) {
+  if (std::abs(x) <= kMaxTravel) return "";
+  return "expected a position within " + format_double(kMaxTravel) + " m in size, got " +
+         format_double(x);
+}
+
+// A prismatic joint: a unit axis, limits and rest in metres, its spring, damper and force.
+void check_prismatic(const std::string& context, const JointDesc& j) {
+  if (!(std::abs(std::hypot(j.axis.x, j.axis.y) - 1.0) <= 1e-9)) {
+    fail(context, "axis: expected a unit vector, got [" + format_double(j.axis.x) + ", " +
+                      format_double(j.axis.y) + "]");
+  }
+  if (j.limited) {
+    check(context, "limits", travel_problem(j.lower));
+    check(context, "limits", travel_problem(j.upper));
+    if (!(j.lower <= j.upper)) {
+      fail(context,
+           "limits: lower " + format_double(j.lower) + " is above upper " + format_double(j.upper));
+    }
+  }
+  check(context, "rest", travel_problem(j.rest));
+  check(context, "stiffness", out_of_bounds(j.stiffness, kLinearStiffnessBounds));
+  check(context, "damping", out_of_bounds(j.damping, kLinearDampingBounds));
+  check(context, "max_stiffness", out_of_bounds(j.max_stiffness, kLinearStiffnessBounds));
+  check(context, "max_force", out_of_bounds(j.max_torque, kForceBounds));
+}
+
+void check_mirror(const RobotDescription& robot, const std::string& context, const JointDesc& j);
+
 void check_joint(const RobotDescription& robot, const JointDesc& j) {
   const std::string context = "joint " + quote_for_message(j.name);
   const int n = static_cast<int>(robot.bodies.size());
@@ -53,6 +82,10 @@ void check_joint(const RobotDescription& robot, const JointDesc& j) {
     }
   }
   check(context, "reference angle", angle_problem(j.reference_angle, 2.0 * kMaxAngle));
+  if (j.prismatic()) {
+    check_prismatic(context, j);
+    return check_mirror(robot, context, j);
+  }
   if (j.limited) {
     check(context, "limits", angle_problem(j.lower, kMaxAngle));
     check(context, "limits", angle_problem(j.upper, kMaxAngle));
@@ -63,6 +96,10 @@ void check_joint(const RobotDescription& robot, const JointDesc& j) {
   }
   check(context, "max_stiffness", out_of_bounds(j.max_stiffness, kStiffnessBounds));
   check(context, "max_torque", out_of_bounds(j.max_torque, kTorqueBounds));
+  check_mirror(robot, context, j);
+}
+
+void check_mirror(const RobotDescription& robot, const std::string& context, const JointDesc& j) {
   if (j.mirror < -1 || j.mirror >= static_cast<int>(robot.joints.size())) {
     fail(context, "mirror " + std::to_string(j.mirror) + " is not a joint");
   }

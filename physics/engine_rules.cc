@@ -146,4 +146,24 @@ BodyCollisions::BodyCollisions(const RobotDescription& robot)
   }
 }
 
+Vec2 prismatic_world_axis(const JointDesc& joint, const PlanarFrame& parent) {
+  return rotate(joint.axis, parent.angle);
+}
+
+JointState prismatic_state(const JointDesc& joint, const PlanarFrame& parent, Vec2 parent_anchor,
+                           const PlanarFrame& child, Vec2 child_anchor) {
+  const Vec2 axis = prismatic_world_axis(joint, parent);
+  const Vec2 rp = rotate(parent_anchor, parent.angle);
+  const Vec2 rc = rotate(child_anchor, child.angle);
+  const Vec2 d = (child.position + rc) - (parent.position + rp);
+  const auto cross = [](double w, Vec2 r) { return Vec2{-w * r.y, w * r.x}; };
+  const Vec2 dv =
+      (child.velocity + cross(child.omega, rc)) - (parent.velocity + cross(parent.omega, rp));
+  const Vec2 axis_rate = cross(parent.omega, axis);
+  JointState out;
+  out.angle = axis.x * d.x + axis.y * d.y;
+  out.rate = axis_rate.x * d.x + axis_rate.y * d.y + axis.x * dv.x + axis.y * dv.y;
+  return out;
+}
+
 }  // namespace gaitlab

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "physics/settings.h"
+#include "physics/state.h"
 #include "robots/description.h"
 
 namespace gaitlab {
@@ -28,6 +29,25 @@ double unwrap_angle(double previous, double wrapped);
 enum class StopToEngage { kNone, kLower, kUpper };
 StopToEngage stop_reached_within_step(double angle, double rate, double dt, double lower,
                                       double upper);
+
+// A prismatic joint (robots/description.h) seen from its two bodies, each given by a point of
+// its own (its centre of mass, or its origin) with that point's world position and velocity,
+// its world angle and angular velocity. The ground is a PlanarFrame of zeros.
+struct PlanarFrame {
+  Vec2 position;
+  double angle = 0.0;
+  Vec2 velocity;
+  double omega = 0.0;
+};
+// The axis in the world: the joint's axis turned with the parent.
+Vec2 prismatic_world_axis(const JointDesc& joint, const PlanarFrame& parent);
+// The joint's position along its axis and its rate, from the two bodies: the child's anchor
+// relative to the parent's, along the parent's axis. `parent_anchor` and `child_anchor` are the
+// anchors from each frame's point in that body's frame (the ground's: the world anchor). What
+// Box2D's b2PrismaticJoint::GetJointTranslation and GetJointSpeed report, for the engines that
+// do not report it in gaitlab's terms.
+JointState prismatic_state(const JointDesc& joint, const PlanarFrame& parent, Vec2 parent_anchor,
+                           const PlanarFrame& child, Vec2 child_anchor);
 
 // A force-limited foot anchor gave way in a step when its horizontal force reached its bound
 // (up to round-off): it then holds the foot where it is, not where it was anchored.

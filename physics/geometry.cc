@@ -182,6 +182,13 @@ double mechanical_energy(const RobotDescription& robot, const WorldSettings& set
     e += 0.5 * m * (v.x * v.x + v.y * v.y) + 0.5 * b.mass.inertia * s.omega * s.omega;
     e -= m * (settings.gravity.x * c.x + settings.gravity.y * (c.y - settings.ground_height));
   }
+  // The passive prismatic springs are part of the scene: their energy is the scene's.
+  for (std::size_t j = 0; j < robot.joints.size() && j < state.joints.size(); ++j) {
+    const JointDesc& d = robot.joints[j];
+    if (d.driven()) continue;
+    const double stretch = state.joints[j].angle - d.rest;
+    e += 0.5 * d.stiffness * stretch * stretch;
+  }
   return e;
 }
 

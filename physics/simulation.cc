@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "physics/engine_limits.h"
@@ -37,6 +38,8 @@ void Simulation::reset(const RobotDescription& robot, const WorldSettings& setti
   const std::size_t joints = robot.joints.size();
   springs_.assign(joints, SpringCommand{});
   extra_torques_.assign(joints, 0.0);
+  drives_.clear();
+  for (const JointDesc& j : robot.joints) drives_.push_back(drive_of(j, settings));
   joints_.assign(joints, JointState{});
   torques_.assign(joints, 0.0);
   energy_ = 0.0;
@@ -61,22 +64,41 @@ void Simulation::update_anchors() {
   backend_->read_anchors(state_);
 }
 
+Simulation::JointDrive Simulation::drive_of(const JointDesc& joint, const WorldSettings& settings) {
+  JointDrive d;
+  if (!joint.prismatic()) {
+    d.damping = settings.spring_damping;
+    d.limit = joint.max_torque;
+    d.max_rate = settings.explosion.angular_speed;
+    return d;
+  }
+  // A shock absorber's damper is a part of the leg, not of the actuator: it acts whatever the
+  // spring's clamp, and on a passive joint, whose spring is its own, unclamped.
+  d.linear = true;
+  d.damping = joint.damping;
+  d.max_rate = settings.explosion.speed;
+  d.own_spring = !joint.actuated;
+  d.limit = joint.actuated ? joint.max_torque : std::numeric_limits<double>::infinity();
+  d.spring = SpringCommand{joint.stiffness, joint.rest};
+  return d;
+}
+
 void Simulation::substep(double dt) {
   backend_->read_joints(joints_);
-  const std::vector<JointDesc>& descs = robot_->joints;
   double power = 0.0;  // W: the actuators' |torque x rate|, summed over the joints
-  for (std::size_t j = 0; j < descs.size(); ++j) {
+  for (std::size_t j = 0; j < drives_.size(); ++j) {
+    const JointDrive& d = drives_[j];
+    const JointState& q = joints_[j];
     // Here, at the substep: an explicit spring on a body too light for it at this timestep
     // blows up within a control step, and ODE would go on to abort (dxLDLTRemove) once its
     // numbers lose all precision.
-    if (!(std::abs(joints_[j].rate) <= settings_.explosion.angular_speed)) joint_blown_up(j);
-    const SpringCommand& s = springs_[j];
-    const double spring =
-        s.stiffness * (s.rest - joints_[j].angle) - settings_.spring_damping * joints_[j].rate;
-    const double limit = descs[j].max_torque;
-    const double actuator = std::clamp(spring, -limit, limit);
-    torques_[j] = actuator + extra_torques_[j];
-    power += std::abs(actuator * joints_[j].rate);
+    if (!(std::abs(q.rate) <= d.max_rate)) joint_blown_up(j);
+    const SpringCommand& s = d.own_spring ? d.spring : springs_[j];
+    const double damper = d.damping * q.rate;
+    const double spring = s.stiffness * (s.rest - q.angle) - (d.linear ? 0.0 : damper);
+    const double actuator = std::clamp(spring, -d.limit, d.limit);
+    torques_[j] = actuator - (d.linear ? damper : 0.0) + extra_torques_[j];
+    if (!d.own_spring) power += std::abs(actuator * q.rate);
   }
   energy_ += power * dt;
   backend_->step(torques_, dt);
@@ -98,8 +120,8 @@ void Simulation::step() {
 }
 
 bool Simulation::passive() const {
-  for (const SpringCommand& s : springs_) {
-    if (s.stiffness != 0.0) return false;
+  for (std::size_t j = 0; j < springs_.size(); ++j) {
+    if (!drives_[j].own_spring && springs_[j].stiffness != 0.0) return false;
   }
   for (double t : extra_torques_) {
     if (t != 0.0) return false;
@@ -160,12 +182,16 @@ void Simulation::blown_up(std::size_t body, const std::string& why) const {
 }
 
 void Simulation::joint_blown_up(std::size_t joint) const {
+  const bool linear = drives_[joint].linear;
   throw SimulationError(
       "backend " + std::string(backend_->name()) + ": joint " +
-      quote_for_message(robot_->joints[joint].name) + " turns at " +
-      format_double(joints_[joint].rate) + " rad/s, beyond explosion_angular_speed (" +
-      format_double(settings_.explosion.angular_speed) +
-      " rad/s) at t = " + format_double(backend_->time()) + " s: the simulation blew up");
+      quote_for_message(robot_->joints[joint].name) + (linear ? " slides at " : " turns at ") +
+      format_double(joints_[joint].rate) +
+      (linear
+           ? " m/s, beyond explosion_speed (" + format_double(settings_.explosion.speed) + " m/s)"
+           : " rad/s, beyond explosion_angular_speed (" +
+                 format_double(settings_.explosion.angular_speed) + " rad/s)") +
+      " at t = " + format_double(backend_->time()) + " s: the simulation blew up");
 }
 
 }  // namespace gaitlab

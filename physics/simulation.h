@@ -17,9 +17,11 @@
 
 namespace gaitlab {
 
+// A joint's spring. For a prismatic joint (robots/description.h) the same Hooke's law along its
+// axis: k in N/m, r in metres.
 struct SpringCommand {
-  double stiffness = 0.0;  // k, N m/rad
-  double rest = 0.0;       // r, radians (joint angle convention)
+  double stiffness = 0.0;  // k, N m/rad (N/m)
+  double rest = 0.0;       // r, radians (joint angle convention), or metres
 };
 
 class Simulation {
@@ -31,7 +33,8 @@ class Simulation {
   void reset(const RobotDescription& robot, const WorldSettings& settings,
              std::span<const BodyState> initial = {}, double time = 0.0);
 
-  // One spring per joint, held until changed; write them between control steps.
+  // One spring per joint, held until changed; write them between control steps. A passive
+  // prismatic joint (not JointDesc::driven) ignores its entry: its spring is the description's.
   std::span<SpringCommand> springs() { return springs_; }
   // Extra torque per joint, added after the spring's clamp (tests, scripted pushes).
   std::span<double> extra_torques() { return extra_torques_; }
@@ -69,11 +72,25 @@ class Simulation {
   [[noreturn]] void joint_blown_up(std::size_t joint) const;
   void update_anchors();
 
+  // How each joint's force is made at a substep, fixed for the episode: the spring's damping,
+  // its clamp, the rate beyond which the joint has blown up, and a passive prismatic joint's
+  // own spring.
+  struct JointDrive {
+    double damping = 0.0;     // revolute: spring_damping, inside the clamp; prismatic: its damper
+    double limit = 0.0;       // the clamp of the spring (max_torque, max_force; inf when passive)
+    double max_rate = 0.0;    // rad/s or m/s: explosion.angular_speed or explosion.speed
+    bool linear = false;      // prismatic: the damper acts outside the clamp
+    bool own_spring = false;  // passive prismatic: `spring` instead of springs_[j]
+    SpringCommand spring;
+  };
+  static JointDrive drive_of(const JointDesc& joint, const WorldSettings& settings);
+
   std::unique_ptr<PhysicsBackend> backend_;
   const RobotDescription* robot_ = nullptr;
   WorldSettings settings_;
   std::vector<SpringCommand> springs_;
   std::vector<double> extra_torques_;
+  std::vector<JointDrive> drives_;
   std::vector<JointState> joints_;  // scratch, reused every substep
   std::vector<double> torques_;     // scratch, reused every substep
   State state_;

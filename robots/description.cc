@@ -35,6 +35,14 @@ int RobotDescription::body_with_role(BodyRole role) const {
   return -1;
 }
 
+std::vector<int> RobotDescription::driven_joints() const {
+  std::vector<int> out;
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    if (joints[j].driven()) out.push_back(static_cast<int>(j));
+  }
+  return out;
+}
+
 double RobotDescription::total_mass() const {
   double sum = 0.0;
   for (const BodyDesc& b : bodies) {

@@ -76,12 +76,18 @@ struct BodyDesc {
   std::string collision_group;
 };
 
-// Revolute now; a sprung prismatic joint (the seed paper's leg shock absorbers) comes later.
-enum class JointType { kRevolute };
+// A revolute joint turns the child about the anchor; a prismatic joint slides it along an
+// axis fixed in the parent (the seed paper's leg shock absorbers), its relative rotation locked.
+enum class JointType { kRevolute, kPrismatic };
 
 // Index of the world's static ground when used as a joint's parent.
 inline constexpr int kGround = -1;
 
+// One joint. A joint has one coordinate, in the State's JointState::angle: for a revolute joint
+// the angle (rad), child angle - parent angle - reference_angle; for a prismatic joint the
+// position (m) of the child's anchor relative to the parent's along `axis`. Both are zero in the
+// initial pose. Its "torque" (Simulation, PhysicsBackend::step) is a torque (N m) about the
+// anchor, or for a prismatic joint a force (N) pushing the child along +axis.
 struct JointDesc {
   std::string name;
   JointType type = JointType::kRevolute;
@@ -90,15 +96,31 @@ struct JointDesc {
   Vec2 anchor;               // world position in the initial pose
   Vec2 local_anchor_parent;  // the anchor in the parent's frame (world frame for kGround)
   Vec2 local_anchor_child;   // the anchor in the child's frame
-  // Joint angle = child angle - parent angle - reference_angle; zero in the initial pose.
+  // Joint angle = child angle - parent angle - reference_angle; zero in the initial pose. A
+  // prismatic joint holds it at zero.
   double reference_angle = 0.0;
   bool limited = false;
-  double lower = 0.0;  // radians, relative to the reference
+  double lower = 0.0;  // radians relative to the reference, or metres along the axis
   double upper = 0.0;
-  // Strength: the largest spring constant (N m/rad) and torque (N m) the controller may use.
+  // Strength: the largest spring constant (N m/rad, or N/m) and torque (N m, or force N) the
+  // controller may use.
   double max_stiffness = 0.0;
   double max_torque = 0.0;
   int mirror = -1;  // index of the left/right partner joint, or -1
+  // Prismatic only. The axis: a unit vector in the parent's frame (the world's for kGround).
+  Vec2 axis{1.0, 0.0};
+  // The passive spring and damper along it: force = stiffness (rest - x) - damping v. When
+  // `actuated`, the controller chooses stiffness (0 to max_stiffness) and rest (within the
+  // limits) at the control rate instead, and `damping` still acts.
+  double stiffness = 0.0;  // N/m
+  double rest = 0.0;       // m, the spring's rest position along the axis
+  double damping = 0.0;    // N s/m
+  bool actuated = false;
+
+  bool prismatic() const { return type == JointType::kPrismatic; }
+  // Whether the controller drives this joint (two outputs): revolute joints always, prismatic
+  // ones only when actuated.
+  bool driven() const { return !prismatic() || actuated; }
 };
 
 struct RobotDescription {
@@ -114,6 +136,8 @@ struct RobotDescription {
   int find_body(std::string_view body_name) const;  // -1 if absent
   int find_joint(std::string_view joint_name) const;
   int body_with_role(BodyRole role) const;  // -1 if no body has it
+  // The joints the controller drives (JointDesc::driven), in the description's order.
+  std::vector<int> driven_joints() const;
   double total_mass() const;
 };
 

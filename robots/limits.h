@@ -44,6 +44,13 @@ inline constexpr std::size_t kMaxBodies = 64;
 inline constexpr double kMaxFriction = 1e3;
 inline constexpr Bounds kStiffnessBounds{0.0, 1e7, "a spring constant", "N m/rad"};
 inline constexpr Bounds kTorqueBounds{0.0, 1e6, "a torque", "N m"};
+// A prismatic joint's spring and damper and its force: the same engine reasons as a revolute
+// joint's (k dt^2 / m, forces as float in Box2D).
+inline constexpr Bounds kLinearStiffnessBounds{0.0, 1e7, "a spring constant", "N/m"};
+inline constexpr Bounds kLinearDampingBounds{0.0, 1e6, "a damping", "N s/m"};
+inline constexpr Bounds kForceBounds{0.0, 1e6, "a force", "N"};
+// A prismatic joint's travel (limits, rest position): as the lengths.
+inline constexpr double kMaxTravel = 1e3;  // m
 inline constexpr Bounds kRestitutionBounds{0.0, 1.0, "a restitution", "(1: elastic)"};
 // Angles: Box2D keeps them as float; a full turn is what any pose needs.
 inline constexpr double kMaxAngle = 2.0 * 3.14159265358979323846;  // rad

@@ -167,6 +167,14 @@ std::uint64_t canonical_hash(const RobotDescription& r) {
     h.real(j.max_stiffness);
     h.real(j.max_torque);
     h.i64(j.mirror);
+    // Only for prismatic joints, so that the hash of every revolute robot stays what it was.
+    if (j.prismatic()) {
+      hash_vec(h, j.axis);
+      h.real(j.stiffness);
+      h.real(j.rest);
+      h.real(j.damping);
+      h.u64(j.actuated ? 1 : 0);
+    }
   }
   hash_world(h, r.world);
   return h.value();
@@ -295,6 +303,9 @@ class Loader {
   void read_joint_bodies(const Table& t, JointDesc& joint);
   void read_joint_anchor(const Table& t, JointDesc& joint);
   void read_joint_limits(const Table& t, JointDesc& joint);
+  void read_joint_type(const Table& t, JointDesc& joint);
+  void read_joint_strength(const Table& t, JointDesc& joint);
+  void read_prismatic(const Table& t, JointDesc& joint);
   void check_mirrors();
   void check_tree();
   std::string source_;
@@ -676,10 +687,126 @@ void Loader::read_joint_limits(const Table& t, JointDesc& joint) {
   }
 }
 
+// `type`: revolute (the default) or prismatic. A key that only the other type uses is a mistake
+// (a revolute joint with an axis): say so, as for a shape's keys.
+void Loader::read_joint_type(const Table& t, JointDesc& joint) {
+  std::string type = "revolute";
+  if (const toml::node* n = t.get("type")) {
+    type = t.string(*n, "type");
+    if (type == "prismatic") {
+      joint.type = JointType::kPrismatic;
+    } else if (type != "revolute") {
+      t.fail_at(*n, "type",
+                "unknown joint type " + in_quotes(type) + "; expected 'revolute' or 'prismatic'");
+    }
+  }
+  const std::vector<std::string> prismatic_only = {"axis",    "stiffness", "rest",
+                                                   "damping", "actuated",  "max_force"};
+  const std::vector<std::string> revolute_only = {"limits_deg", "max_torque"};
+  const std::vector<std::string>& unused = joint.prismatic() ? revolute_only : prismatic_only;
+  const char* other = joint.prismatic() ? "revolute" : "prismatic";
+  for (const std::string& key : unused) {
+    if (const toml::node* n = t.get(key)) {
+      t.fail_at(*n, key,
+                "not used by a " + type + " joint (only " + other + " joints take " + key + ")");
+    }
+  }
+}
+
+// max_stiffness and max_torque (a prismatic joint: max_force), what the controller may use.
+void Loader::read_joint_strength(const Table& t, JointDesc& joint) {
+  const bool linear = joint.prismatic();
+  if (const toml::node* n = t.get("max_stiffness")) {
+    t.non_negative(*n, "max_stiffness", linear ? "N/m" : "N m/rad");
+    joint.max_stiffness =
+        t.bounded(*n, "max_stiffness", linear ? kLinearStiffnessBounds : kStiffnessBounds);
+  }
+  const char* force_key = linear ? "max_force" : "max_torque";
+  if (const toml::node* n = t.get(force_key)) {
+    t.non_negative(*n, force_key, linear ? "N" : "N m");
+    joint.max_torque = t.bounded(*n, force_key, linear ? kForceBounds : kTorqueBounds);
+  }
+  if (!linear || joint.actuated) return;
+  // A passive prismatic joint has no controller: what only a controller uses is a mistake.
+  for (const char* key : {"max_stiffness", "max_force"}) {
+    if (const toml::node* n = t.get(key)) {
+      t.fail_at(*n, key, "only an actuated prismatic joint takes it; add actuated = true");
+    }
+  }
+}
+
+// A prismatic joint's axis (in the parent's frame), its limits in metres and its spring and
+// damper; the rest position lies within the limits.
+void Loader::read_prismatic(const Table& t, JointDesc& joint) {
+  const toml::node& axis_node = t.required("axis", "axis = [x, y] (in the parent's frame)");
+  const Vec2 axis = t.vec2(axis_node, "axis", "[x, y] (a direction in the parent's frame)");
+  const double length = std::hypot(axis.x, axis.y);
+  if (!(length > 1e-9)) {
+    t.fail_at(axis_node, "axis",
+              "the direction " + fmt(axis) + " has no length; expected [x, y], not both 0");
+  }
+  joint.axis = (1.0 / length) * axis;
+  if (const toml::node* n = t.get("limits")) {
+    const Vec2 v = t.vec2(*n, "limits", "[lower, upper] (m)");
+    if (!(v.x < v.y)) {
+      t.fail_at(*n, "limits",
+                "lower " + fmt(v.x) + " is not less than upper " + fmt(v.y) +
+                    "; expected [lower, upper] with lower < upper");
+    }
+    if (v.x > 0.0 || v.y < 0.0) {
+      t.fail_at(*n, "limits",
+                fmt(v) +
+                    " does not contain 0, the initial pose; limits are relative to the initial "
+                    "pose, expected lower <= 0 <= upper");
+    }
+    if (v.y - v.x > kMaxTravel) {
+      t.fail_at(*n, "limits", fmt(v) + " spans more than " + fmt(kMaxTravel) + " m");
+    }
+    joint.limited = true;
+    joint.lower = v.x;
+    joint.upper = v.y;
+  }
+  if (const toml::node* n = t.get("actuated")) joint.actuated = t.boolean(*n, "actuated");
+  if (joint.actuated && !joint.limited) {
+    t.fail_at(*t.get("actuated"), "actuated",
+              "an actuated prismatic joint needs limits = [lower, upper] (m), the range the "
+              "controller's rest position is chosen in");
+  }
+  if (joint.actuated) {
+    for (const char* key : {"stiffness", "rest"}) {
+      if (const toml::node* n = t.get(key)) {
+        t.fail_at(*n, key,
+                  "an actuated joint's spring comes from the controller; give max_stiffness "
+                  "instead, or remove actuated");
+      }
+    }
+  }
+  if (const toml::node* n = t.get("stiffness")) {
+    t.non_negative(*n, "stiffness", "N/m");
+    joint.stiffness = t.bounded(*n, "stiffness", kLinearStiffnessBounds);
+  }
+  if (const toml::node* n = t.get("damping")) {
+    t.non_negative(*n, "damping", "N s/m");
+    joint.damping = t.bounded(*n, "damping", kLinearDampingBounds);
+  }
+  if (const toml::node* n = t.get("rest")) {
+    const double rest = t.finite(*n, "rest", "a position along the axis (m)");
+    const double lo = joint.limited ? joint.lower : -kMaxTravel;
+    const double hi = joint.limited ? joint.upper : kMaxTravel;
+    if (!(rest >= lo && rest <= hi)) {
+      t.fail_at(*n, "rest",
+                fmt(rest) + " m is outside " + (joint.limited ? "the limits " : "") + "[" +
+                    fmt(lo) + ", " + fmt(hi) + "] m");
+    }
+    joint.rest = rest;
+  }
+}
+
 void Loader::read_joint(Table t, std::size_t index) {
   t.use_name_in_context("joint");
   t.check_keys({"name", "type", "parent", "child", "anchor", "limits", "limits_deg",
-                "max_stiffness", "max_torque", "mirror"});
+                "max_stiffness", "max_torque", "mirror", "axis", "stiffness", "rest", "damping",
+                "actuated", "max_force"});
   JointDesc joint;
   const toml::node& name_node = t.required("name", "name = \"...\" (a unique joint name)");
   joint.name = t.name(name_node, "name");
@@ -690,29 +817,18 @@ void Loader::read_joint(Table t, std::size_t index) {
               in_quotes(joint.name) + " is already the name of joint #" +
                   std::to_string(existing + 1) + "; joint names must be unique");
   }
-  if (const toml::node* n = t.get("type")) {
-    const std::string type = t.string(*n, "type");
-    if (type == "prismatic") {
-      t.fail_at(*n, "type", "'prismatic' joints are not supported yet; expected 'revolute'");
-    }
-    if (type != "revolute") {
-      t.fail_at(*n, "type", "unknown joint type " + in_quotes(type) + "; expected 'revolute'");
-    }
-  }
+  read_joint_type(t, joint);
 
   read_joint_bodies(t, joint);
   const BodyDesc& child_body = robot_.bodies[joint.child];
   const BodyDesc* parent_body = joint.parent == kGround ? nullptr : &robot_.bodies[joint.parent];
   read_joint_anchor(t, joint);
-  read_joint_limits(t, joint);
-  if (const toml::node* n = t.get("max_stiffness")) {
-    t.non_negative(*n, "max_stiffness", "N m/rad");
-    joint.max_stiffness = t.bounded(*n, "max_stiffness", kStiffnessBounds);
+  if (joint.prismatic()) {
+    read_prismatic(t, joint);
+  } else {
+    read_joint_limits(t, joint);
   }
-  if (const toml::node* n = t.get("max_torque")) {
-    t.non_negative(*n, "max_torque", "N m");
-    joint.max_torque = t.bounded(*n, "max_torque", kTorqueBounds);
-  }
+  read_joint_strength(t, joint);
   std::string mirror;
   if (const toml::node* n = t.get("mirror")) mirror = t.name(*n, "mirror");
 
@@ -751,6 +867,18 @@ void Loader::check_mirrors() {
                 "joint " + in_quotes(partner) + " names " + in_quotes(back) +
                     " as its mirror, not " + in_quotes(self) +
                     "; mirror partners must name each other");
+    }
+    const JointDesc& a = robot_.joints[i];
+    const JointDesc& b = robot_.joints[static_cast<std::size_t>(j)];
+    if (a.type != b.type || a.driven() != b.driven()) {
+      const auto kind = [](const JointDesc& d) {
+        return std::string(!d.prismatic() ? "revolute"
+                           : d.actuated   ? "actuated prismatic"
+                                          : "passive prismatic");
+      };
+      t.fail_at(n, "mirror",
+                "joint " + in_quotes(partner) + " is " + kind(b) + ", this one " + kind(a) +
+                    "; mirror partners are joints of one kind");
     }
     robot_.joints[i].mirror = j;
   }

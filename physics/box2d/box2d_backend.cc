@@ -24,6 +24,10 @@
 //   it always was (the seed paper's choice): its parts collide only with the ground. Friction
 //   and restitution of a contact between two bodies are mixed from both bodies by the same
 //   rules as with the ground, and their contacts are read into State::body_contacts.
+// - Prismatic joints (the shock absorbers): a b2PrismaticJoint (bodyA the parent, the axis in
+//   its frame, the description's limits, no motor); its translation and speed are the joint's
+//   position and rate, and its force (Simulation's spring and damper) is applied along the
+//   axis at the child's anchor, the reaction on the parent at the same point.
 // - Sleeping is off: a sleeping body would hide drift and make results depend on its timer.
 // - Continuous collision (Box2D's time of impact) is off by default (box2d.continuous): at 8
 // substeps of 1/60 s a body
@@ -116,6 +120,7 @@ class Box2dBackend final : public PhysicsBackend, private b2ContactListener {
   void build_body(int index, const BodyDesc& desc, const BodyState* start, int group);
   void add_fixtures(b2Body* body, const BodyDesc& desc, int group);
   void build_joint(const JointDesc& desc);
+  void apply_slider_force(std::size_t joint, float force);
   int robot_index(const b2Body* body) const;
 
   const RobotDescription* robot_ = nullptr;
@@ -125,8 +130,9 @@ class Box2dBackend final : public PhysicsBackend, private b2ContactListener {
   std::unique_ptr<b2World> world_;
   b2Body* ground_ = nullptr;
   std::vector<b2Body*> bodies_;
-  std::vector<b2RevoluteJoint*> joints_;
-  std::vector<b2Body*> joint_parent_;  // nullptr for a joint to the ground
+  std::vector<b2RevoluteJoint*> joints_;    // per joint; nullptr for a prismatic one
+  std::vector<b2PrismaticJoint*> sliders_;  // per joint; nullptr for a revolute one
+  std::vector<b2Body*> joint_parent_;       // nullptr for a joint to the ground
   std::vector<b2Body*> joint_child_;
   std::vector<b2Vec2> forces_;  // held external forces, at the centre of mass
   struct AnchorJoints {
@@ -167,9 +173,11 @@ void Box2dBackend::DoReset(const RobotDescription& robot, const WorldSettings& s
                collisions.group(index));
   }
   joints_.clear();
+  sliders_.clear();
   joint_parent_.clear();
   joint_child_.clear();
   joints_.reserve(robot.joints.size());
+  sliders_.reserve(robot.joints.size());
   joint_parent_.reserve(robot.joints.size());
   joint_child_.reserve(robot.joints.size());
   for (const JointDesc& j : robot.joints) build_joint(j);
@@ -357,6 +365,26 @@ void Box2dBackend::add_fixtures(b2Body* body, const BodyDesc& desc, int group) {
 void Box2dBackend::build_joint(const JointDesc& desc) {
   b2Body* parent = desc.parent == kGround ? ground_ : bodies_[desc.parent];
   b2Body* child = bodies_[desc.child];
+  joint_parent_.push_back(parent->GetType() == b2_dynamicBody ? parent : nullptr);
+  joint_child_.push_back(child->GetType() == b2_dynamicBody ? child : nullptr);
+  if (desc.prismatic()) {
+    // bodyA = parent, bodyB = child, the axis in A's frame: GetJointTranslation() is then the
+    // child's anchor relative to the parent's along the axis, zero in the initial pose.
+    b2PrismaticJointDef def;
+    def.bodyA = parent;
+    def.bodyB = child;
+    def.localAnchorA = to_b2(desc.local_anchor_parent);
+    def.localAnchorB = to_b2(desc.local_anchor_child);
+    def.localAxisA = to_b2(desc.axis);
+    def.referenceAngle = static_cast<float>(desc.reference_angle);
+    def.enableLimit = desc.limited;
+    def.lowerTranslation = static_cast<float>(desc.lower);
+    def.upperTranslation = static_cast<float>(desc.upper);
+    def.collideConnected = false;
+    joints_.push_back(nullptr);
+    sliders_.push_back(static_cast<b2PrismaticJoint*>(world_->CreateJoint(&def)));
+    return;
+  }
   b2RevoluteJointDef def;
   // bodyA = parent, bodyB = child: GetJointAngle() is then child - parent - reference.
   def.bodyA = parent;
@@ -369,8 +397,7 @@ void Box2dBackend::build_joint(const JointDesc& desc) {
   def.upperAngle = static_cast<float>(desc.upper);
   def.collideConnected = false;
   joints_.push_back(static_cast<b2RevoluteJoint*>(world_->CreateJoint(&def)));
-  joint_parent_.push_back(parent->GetType() == b2_dynamicBody ? parent : nullptr);
-  joint_child_.push_back(child->GetType() == b2_dynamicBody ? child : nullptr);
+  sliders_.push_back(nullptr);
 }
 
 void Box2dBackend::DoAddAnchor(int body, Vec2 ground_point) {
@@ -437,6 +464,17 @@ void Box2dBackend::DoRemoveAnchor(int body) {
   a = AnchorJoints{};
 }
 
+// A prismatic joint's force: along the axis as the parent holds it now, on the child at its
+// anchor and the reaction on the parent at the same point, so the pair gets no net torque.
+void Box2dBackend::apply_slider_force(std::size_t j, float force) {
+  b2PrismaticJoint& s = *sliders_[j];  // 2.4.1 has no const GetBodyA
+  const b2Vec2 axis = s.GetBodyA()->GetWorldVector(s.GetLocalAxisA());
+  const b2Vec2 at = s.GetAnchorB();
+  const b2Vec2 f = force * axis;
+  if (joint_child_[j] != nullptr) joint_child_[j]->ApplyForce(f, at, true);
+  if (joint_parent_[j] != nullptr) joint_parent_[j]->ApplyForce(-f, at, true);
+}
+
 int Box2dBackend::robot_index(const b2Body* body) const {
   const std::uintptr_t tag =
       const_cast<b2Body*>(body)->GetUserData().pointer;  // 2.4.1 has no const getter
@@ -458,6 +496,11 @@ void Box2dBackend::BeginContact(b2Contact* contact) {
 
 void Box2dBackend::DoReadJoints(std::span<JointState> out) const {
   for (std::size_t j = 0; j < joints_.size(); ++j) {
+    if (const b2PrismaticJoint* s = sliders_[j]) {
+      out[j].angle = s->GetJointTranslation();
+      out[j].rate = s->GetJointSpeed();
+      continue;
+    }
     out[j].angle = joints_[j]->GetJointAngle();
     out[j].rate = joints_[j]->GetJointSpeed();
   }
@@ -472,6 +515,10 @@ void Box2dBackend::DoStep(std::span<const double> torques, double dt) {
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     const float tau = static_cast<float>(torques[j]);
     if (tau == 0.0f) continue;
+    if (sliders_[j] != nullptr) {
+      apply_slider_force(j, tau);
+      continue;
+    }
     if (joint_child_[j] != nullptr) joint_child_[j]->ApplyTorque(tau, true);
     if (joint_parent_[j] != nullptr) joint_parent_[j]->ApplyTorque(-tau, true);
   }

@@ -76,6 +76,10 @@
 // bounce at the stop). The joint angle and rate that read_joints reports are computed from the
 // bodies' (unwrapped) angles, so they do not wrap at +-pi.
 //
+// Prismatic joints: a btGeneric6DofSpring2Constraint with x free within the limits and the rest
+// locked (build_slider); position and rate from the bodies (prismatic_state), the force as an
+// impulse at the child's anchor, as the torques are.
+//
 // Foot anchors (add_anchor): a btGeneric6DofSpring2Constraint from the ground body to the foot
 // with its frame at the anchor point (in the foot: the point relative to the centre of mass),
 // x locked and everything else free: one solver row, with the joint ERP's position correction.
@@ -425,8 +429,10 @@ struct World {
   std::unique_ptr<btTriangleMesh> terrain_mesh;  // the terrain's triangles, outlive its shape
   std::vector<std::unique_ptr<btCollisionShape>> shapes;  // children before compounds
   std::unique_ptr<btRigidBody> ground;
-  std::vector<std::unique_ptr<btRigidBody>> bodies;  // one per description body
-  std::vector<std::unique_ptr<btHingeConstraint>> hinges;
+  std::vector<std::unique_ptr<btRigidBody>> bodies;        // one per description body
+  std::vector<std::unique_ptr<btHingeConstraint>> hinges;  // per joint; null for a prismatic
+  // Per joint; null for a revolute one.
+  std::vector<std::unique_ptr<btGeneric6DofSpring2Constraint>> sliders;
   // Per body: its anchor, made on its first add_anchor and kept (added to and removed from the
   // world) for the rest of the episode, so that anchoring again does not allocate.
   std::vector<std::unique_ptr<AnchorConstraint>> anchors;
@@ -440,13 +446,19 @@ struct World {
       for (std::size_t b = 0; b < anchors.size(); ++b) {
         if (anchored[b]) world->removeConstraint(anchors[b].get());
       }
-      for (auto& h : hinges) world->removeConstraint(h.get());
+      for (auto& h : hinges) {
+        if (h) world->removeConstraint(h.get());
+      }
+      for (auto& c : sliders) {
+        if (c) world->removeConstraint(c.get());
+      }
       for (auto& b : bodies) world->removeRigidBody(b.get());
       if (ground) world->removeRigidBody(ground.get());
     }
     world.reset();
     anchors.clear();
     hinges.clear();
+    sliders.clear();
     bodies.clear();
     ground.reset();
     while (!shapes.empty()) shapes.pop_back();  // compounds (added last) first
@@ -512,6 +524,9 @@ class BulletBackend final : public PhysicsBackend {
   double DoAnchorForce(int body) const override;
 
   btCollisionShape* make_shape(const BodyDesc& body, const WorldSettings& settings);
+  void build_slider(const RobotDescription& robot, std::size_t joint);
+  PlanarFrame com_frame(int body) const;
+  void apply_slider_force(std::size_t joint, double force, double dt);
   void update_angles();
   void engage_stops_early(double dt);
   void slide_anchors();
@@ -529,6 +544,10 @@ class BulletBackend final : public PhysicsBackend {
   std::vector<double> joint_lower_, joint_upper_;  // limits (Bullet hinge angles), if limited
   std::vector<char> joint_limited_;
   std::vector<char> stop_early_;  // the limit is moved to the current angle for this step
+  // Per joint: a prismatic joint's description (null for a revolute one); its anchors from the
+  // two bodies' centres of mass (the ground's: the world anchor) are in slider_anchors_.
+  std::vector<const JointDesc*> joint_desc_;
+  std::vector<std::pair<Vec2, Vec2>> slider_anchors_;  // per joint: (parent's, child's)
   double last_dt_ = 0.0;
 };
 
@@ -748,8 +767,19 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
   joint_limited_.assign(nj, 0);
   stop_early_.assign(nj, 0);
   world.hinges.reserve(nj);
+  world.sliders.reserve(nj);
+  joint_desc_.assign(nj, nullptr);
+  slider_anchors_.assign(nj, {});
   for (std::size_t j = 0; j < nj; ++j) {
     const JointDesc& desc = robot.joints[j];
+    joint_child_[j] = desc.child;
+    joint_parent_[j] = desc.parent;
+    if (desc.prismatic()) {
+      build_slider(robot, j);
+      world.hinges.emplace_back();
+      continue;
+    }
+    world.sliders.emplace_back();
     btRigidBody& child = *world.bodies[static_cast<std::size_t>(desc.child)];
     const Vec2 child_com = robot.bodies[static_cast<std::size_t>(desc.child)].mass.center;
     btTransform frame_child;
@@ -786,14 +816,96 @@ void BulletBackend::DoReset(const RobotDescription& robot, const WorldSettings& 
     }
     dw.addConstraint(hinge.get(), false);
     world.hinges.push_back(std::move(hinge));
-    joint_child_[j] = desc.child;
-    joint_parent_[j] = desc.parent;
     joint_reference_[j] = desc.reference_angle;
   }
   world.anchors.resize(n);
   world.anchored.assign(n, 0);
   anchor_max_force_ = settings.anchoring.max_force;
   last_dt_ = settings.physics_dt();
+}
+
+// A prismatic joint: a btGeneric6DofSpring2Constraint from the parent (rbA, or the ground body)
+// to the child (rbB), both frames at the anchor with their x along the joint's axis (the
+// parent's at its axis angle phi, the child's at phi - reference, so that they coincide in the
+// initial pose); x free within the limits (lower > upper: free), y, z and the three rotations
+// locked. Its position and rate are read from the bodies (prismatic_state), its force given at
+// the child's anchor (apply_slider_force). Not a btSliderConstraint: it measures its position
+// between the frames' projections and leaves the rotation about the axis to a second limit.
+void BulletBackend::build_slider(const RobotDescription& robot, std::size_t j) {
+  World& world = *w_;
+  const JointDesc& desc = robot.joints[j];
+  const double phi = std::atan2(desc.axis.y, desc.axis.x);
+  const Vec2 child_com = robot.bodies[static_cast<std::size_t>(desc.child)].mass.center;
+  btRigidBody& child = *world.bodies[static_cast<std::size_t>(desc.child)];
+  const btTransform frame_child =
+      planar_transform(desc.local_anchor_child - child_com, phi - desc.reference_angle);
+  btRigidBody* parent = world.ground.get();
+  btTransform frame_parent;
+  Vec2 parent_anchor = desc.local_anchor_parent;
+  if (desc.parent == kGround) {
+    frame_parent = world.ground->getCenterOfMassTransform().inverse() *
+                   planar_transform(desc.local_anchor_parent, phi);
+  } else {
+    parent = world.bodies[static_cast<std::size_t>(desc.parent)].get();
+    parent_anchor =
+        desc.local_anchor_parent - robot.bodies[static_cast<std::size_t>(desc.parent)].mass.center;
+    frame_parent = planar_transform(parent_anchor, phi);
+  }
+  auto c =
+      std::make_unique<btGeneric6DofSpring2Constraint>(*parent, child, frame_parent, frame_child);
+  c->setUserConstraintId(-1);  // not a hinge: PlanarSolver's joint warm starting skips it
+  const double lo = desc.limited ? desc.lower : 1.0, hi = desc.limited ? desc.upper : -1.0;
+  c->setLinearLowerLimit(btVector3(lo, 0.0, 0.0));
+  c->setLinearUpperLimit(btVector3(hi, 0.0, 0.0));
+  c->setAngularLowerLimit(btVector3(0.0, 0.0, 0.0));
+  c->setAngularUpperLimit(btVector3(0.0, 0.0, 0.0));
+  // The stop as firm as the hinges' (stop ERP 0.8): Bullet's 0.2 lets a limit sink.
+  c->setParam(BT_CONSTRAINT_STOP_ERP, 0.8, 0);
+  if (options_.joint_iterations > 0) c->setOverrideNumSolverIterations(options_.joint_iterations);
+  world.world->addConstraint(c.get(), false);  // collisions: BodyPairFilter, as for hinges
+  world.sliders.push_back(std::move(c));
+  joint_desc_[j] = &desc;
+  slider_anchors_[j] = {parent_anchor, desc.local_anchor_child - child_com};
+}
+
+// A body as a PlanarFrame at its centre of mass (the ground, kGround: zeros).
+PlanarFrame BulletBackend::com_frame(int body) const {
+  PlanarFrame f;
+  if (body == kGround) return f;
+  const auto b = static_cast<std::size_t>(body);
+  const btRigidBody& r = *w_->bodies[b];
+  const btVector3& p = r.getCenterOfMassPosition();
+  f.position = {p.x(), p.y()};
+  f.angle = angle_[b];
+  f.velocity = {r.getLinearVelocity().x(), r.getLinearVelocity().y()};
+  f.omega = r.getAngularVelocity().z();
+  return f;
+}
+
+// A prismatic joint's force along the axis as the parent holds it now, at the child's anchor
+// on the child and at the same point on the parent (no net torque on the pair); as an impulse
+// f dt before the step, as the torques are (torques_as_impulses).
+void BulletBackend::apply_slider_force(std::size_t j, double force, double dt) {
+  const JointDesc& desc = *joint_desc_[j];
+  const PlanarFrame parent = com_frame(joint_parent_[j]);
+  const PlanarFrame child = com_frame(joint_child_[j]);
+  const Vec2 axis = prismatic_world_axis(desc, parent);
+  const Vec2 arm_child = rotate(slider_anchors_[j].second, child.angle);
+  const Vec2 at = child.position + arm_child;
+  const bool impulses = options_.torques_as_impulses;
+  const btVector3 f = bt(force * axis);
+  auto apply = [&](btRigidBody& body, const btVector3& push, Vec2 arm) {
+    if (body.isStaticObject()) return;
+    if (impulses) {
+      body.applyImpulse(push * dt, bt(arm));
+    } else {
+      body.applyForce(push, bt(arm));
+    }
+  };
+  apply(*w_->bodies[static_cast<std::size_t>(joint_child_[j])], f, arm_child);
+  if (joint_parent_[j] != kGround) {
+    apply(*w_->bodies[static_cast<std::size_t>(joint_parent_[j])], -f, at - parent.position);
+  }
 }
 
 // The anchor's frame: at p with the world's axes, expressed in the ground body's frame (which is
@@ -868,6 +980,10 @@ void BulletBackend::DoStep(std::span<const double> torques, double dt) {
     }
   };
   for (std::size_t j = 0; j < torques.size(); ++j) {
+    if (joint_desc_[j] != nullptr) {
+      if (torques[j] != 0.0) apply_slider_force(j, torques[j], dt);
+      continue;
+    }
     const btVector3 tau(0.0, 0.0, torques[j]);
     btRigidBody& child = *world.bodies[static_cast<std::size_t>(joint_child_[j])];
     if (!child.isStaticObject()) apply(child, tau);
@@ -934,6 +1050,12 @@ void BulletBackend::engage_stops_early(double dt) {
 void BulletBackend::DoReadJoints(std::span<JointState> out) const {
   const World& world = *w_;
   for (std::size_t j = 0; j < out.size(); ++j) {
+    if (joint_desc_[j] != nullptr) {
+      out[j] =
+          prismatic_state(*joint_desc_[j], com_frame(joint_parent_[j]), slider_anchors_[j].first,
+                          com_frame(joint_child_[j]), slider_anchors_[j].second);
+      continue;
+    }
     const auto c = static_cast<std::size_t>(joint_child_[j]);
     double parent_angle = 0.0, parent_omega = 0.0;
     if (joint_parent_[j] != kGround) {

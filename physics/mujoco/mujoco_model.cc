@@ -40,6 +40,23 @@ std::string named(const char* prefix, std::size_t index) {
   return out;
 }
 
+// The link of a body that hangs from a joint: a hinge or a slide, `reversed` when the
+// description's child is MuJoCo's parent. A reversed hinge turns the other way, and a reversed
+// slide's axis points back (the parent moves against the axis as the child moves along it), so
+// that qpos is the description's joint coordinate either way.
+MujocoLink joint_link(const JointDesc& jd, bool reversed) {
+  MujocoLink l;
+  l.kind = jd.prismatic() ? MujocoLink::kSlide : MujocoLink::kHinge;
+  l.rho = reversed ? -jd.reference_angle : jd.reference_angle;
+  l.sign = reversed ? -1.0 : 1.0;
+  l.at_parent = reversed ? jd.local_anchor_child : jd.local_anchor_parent;
+  l.at_body = reversed ? jd.local_anchor_parent : jd.local_anchor_child;
+  const Vec2 in_child = rotate(jd.axis, -jd.reference_angle);  // the axis in the child's frame
+  l.axis_body = reversed ? -1.0 * jd.axis : in_child;
+  l.axis_parent = reversed ? -1.0 * in_child : jd.axis;
+  return l;
+}
+
 // The kinematic tree (MujocoLink): fixed bodies first, then the bodies hanging from the ground,
 // then one floating root per remaining group, preferring a body that is no joint's child (the
 // description's own root); each grown breadth-first along the joints.
@@ -61,16 +78,10 @@ std::vector<MujocoLink> build_tree(const RobotDescription& robot) {
         }
         used[j] = 1;
         placed[static_cast<std::size_t>(v)] = 1;
-        MujocoLink l;
-        l.kind = MujocoLink::kHinge;
+        MujocoLink l = joint_link(jd, jd.child == u);
         l.body = v;
         l.parent = u;
         l.joint = static_cast<int>(j);
-        const bool reversed = jd.child == u;
-        l.rho = reversed ? -jd.reference_angle : jd.reference_angle;
-        l.sign = reversed ? -1.0 : 1.0;
-        l.at_parent = reversed ? jd.local_anchor_child : jd.local_anchor_parent;
-        l.at_body = reversed ? jd.local_anchor_parent : jd.local_anchor_child;
         links.push_back(l);
       }
     }
@@ -96,13 +107,9 @@ std::vector<MujocoLink> build_tree(const RobotDescription& robot) {
     }
     used[j] = 1;
     placed[static_cast<std::size_t>(jd.child)] = 1;
-    MujocoLink l;
-    l.kind = MujocoLink::kHinge;
+    MujocoLink l = joint_link(jd, false);
     l.body = jd.child;
     l.joint = static_cast<int>(j);
-    l.rho = jd.reference_angle;
-    l.at_parent = jd.local_anchor_parent;
-    l.at_body = jd.local_anchor_child;
     const std::size_t from = links.size();
     links.push_back(l);
     grow(from);
@@ -259,7 +266,7 @@ std::string mujoco_xml(const RobotDescription& robot, const WorldSettings& setti
     if (l.kind == MujocoLink::kFixed) {
       pos = bd.position;
       angle = bd.angle;
-    } else if (l.kind == MujocoLink::kHinge) {
+    } else if (l.kind == MujocoLink::kHinge || l.kind == MujocoLink::kSlide) {
       // The parent frame is the parent body's, a fixed body's or the world's.
       hinge_at = l.at_body;
       pos = l.at_parent - rotate(hinge_at, l.rho);
@@ -281,6 +288,17 @@ std::string mujoco_xml(const RobotDescription& robot, const WorldSettings& setti
       const JointDesc& jd = robot.joints[static_cast<std::size_t>(l.joint)];
       x << "<joint name=\"j" << l.joint << "\" type=\"hinge\" pos=\"" << point(hinge_at)
         << "\" axis=\"" << (l.sign < 0.0 ? "0 1 0" : "0 -1 0") << "\"";
+      if (jd.limited) {
+        x << " limited=\"true\" range=\"" << num(jd.lower) << " " << num(jd.upper)
+          << "\" solreflimit=\"" << stiff_solref << "\" solimplimit=\"" << limit_solimp << "\"";
+      } else {
+        x << " limited=\"false\"";
+      }
+      x << "/>\n";
+    } else if (l.kind == MujocoLink::kSlide) {
+      const JointDesc& jd = robot.joints[static_cast<std::size_t>(l.joint)];
+      x << "<joint name=\"j" << l.joint << "\" type=\"slide\" pos=\"" << point(hinge_at)
+        << "\" axis=\"" << point(l.axis_body) << "\"";
       if (jd.limited) {
         x << " limited=\"true\" range=\"" << num(jd.lower) << " " << num(jd.upper)
           << "\" solreflimit=\"" << stiff_solref << "\" solimplimit=\"" << limit_solimp << "\"";
@@ -436,7 +454,7 @@ MujocoLayout mujoco_layout(const RobotDescription& robot, const mjModel& m) {
       const int j = id(mjOBJ_JOINT, "rx", l.body);
       l.qpos = m.jnt_qposadr[j];
       l.dof = m.jnt_dofadr[j];
-    } else if (l.kind == MujocoLink::kHinge) {
+    } else if (l.kind == MujocoLink::kHinge || l.kind == MujocoLink::kSlide) {
       const int j = id(mjOBJ_JOINT, "j", l.joint);
       l.qpos = m.jnt_qposadr[j];
       l.dof = m.jnt_dofadr[j];
@@ -448,6 +466,15 @@ MujocoLayout mujoco_layout(const RobotDescription& robot, const mjModel& m) {
   }
   return out;
 }
+
+namespace {
+// A body's origin as a PlanarFrame (a fixed body at rest where the description puts it).
+PlanarFrame origin_frame(const RobotDescription& robot, int body, const BodyState& s) {
+  const BodyDesc& bd = robot.bodies[static_cast<std::size_t>(body)];
+  if (bd.fixed) return PlanarFrame{bd.position, bd.angle, {}, 0.0};
+  return PlanarFrame{{s.x, s.y}, s.angle, {s.vx, s.vy}, s.omega};
+}
+}  // namespace
 
 void set_mujoco_pose(const RobotDescription& robot, const MujocoLayout& layout, const mjModel& m,
                      mjData& d, std::span<const BodyState> initial) {
@@ -483,6 +510,15 @@ void set_mujoco_pose(const RobotDescription& robot, const MujocoLayout& layout, 
       const BodyState c = pose(jd.child);
       d.qpos[l.qpos] = c.angle - parent_angle - jd.reference_angle;
       d.qvel[l.dof] = c.omega - parent_omega;
+    } else if (l.kind == MujocoLink::kSlide) {
+      const JointDesc& jd = robot.joints[static_cast<std::size_t>(l.joint)];
+      PlanarFrame parent;
+      if (jd.parent != kGround) parent = origin_frame(robot, jd.parent, pose(jd.parent));
+      const JointState q =
+          prismatic_state(jd, parent, jd.local_anchor_parent,
+                          origin_frame(robot, jd.child, pose(jd.child)), jd.local_anchor_child);
+      d.qpos[l.qpos] = q.angle;
+      d.qvel[l.dof] = q.rate;
     }
   }
 }
@@ -519,6 +555,31 @@ void planar_state(const MujocoLayout& layout, const mjData& d, std::span<double>
         }
         angle[b] = parent_angle + l.rho + l.sign * d.qpos[l.qpos];
         omega[b] = parent_omega + l.sign * d.qvel[l.dof];
+        const Vec2 r = rotate(l.at_body, angle[b]);  // from the origin to the anchor
+        position[b] = anchor - r;
+        velocity[b] = anchor_velocity + Vec2{omega[b] * r.y, -omega[b] * r.x};
+        break;
+      }
+      case MujocoLink::kSlide: {
+        // The parent's anchor, moved qpos along the axis as the parent holds it; no turn of
+        // its own.
+        double parent_angle = 0.0, parent_omega = 0.0;
+        Vec2 base{0.0, 0.0}, base_velocity{0.0, 0.0};
+        if (l.parent >= 0) {
+          const auto p = static_cast<std::size_t>(l.parent);
+          parent_angle = angle[p];
+          parent_omega = omega[p];
+          base = position[p];
+          base_velocity = velocity[p];
+        }
+        const double q = d.qpos[l.qpos], qd = d.qvel[l.dof];
+        const Vec2 axis = rotate(l.axis_parent, parent_angle);
+        const Vec2 arm = rotate(l.at_parent, parent_angle) + q * axis;  // parent origin -> anchor
+        const Vec2 anchor = base + arm;
+        const Vec2 anchor_velocity =
+            base_velocity + Vec2{-parent_omega * arm.y, parent_omega * arm.x} + qd * axis;
+        angle[b] = parent_angle + l.rho;
+        omega[b] = parent_omega;
         const Vec2 r = rotate(l.at_body, angle[b]);  // from the origin to the anchor
         position[b] = anchor - r;
         velocity[b] = anchor_velocity + Vec2{omega[b] * r.y, -omega[b] * r.x};

@@ -21,10 +21,11 @@ namespace gaitlab {
 // MuJoCo's kinematic tree for the description's bodies. Bodies joined by the description's
 // joints become one tree, as in MuJoCo's walker2d: its root has slide x, slide z and a hinge
 // about y (the description's plane x-y is MuJoCo's x-z; counter-clockwise is about -y), every
-// other body a hinge at the joint's anchor. A fixed body is welded to the world, and a joint
-// whose parent is the ground or a fixed body hangs its child from it.
+// other body a hinge at the joint's anchor (a prismatic joint: a slide along its axis, whose
+// qpos is the description's joint position either way round). A fixed body is welded to the
+// world, and a joint whose parent is the ground or a fixed body hangs its child from it.
 struct MujocoLink {
-  enum Kind { kFixed, kRoot, kHinge };
+  enum Kind { kFixed, kRoot, kHinge, kSlide };
   Kind kind = kFixed;
   int body = 0;       // description body
   int parent = -1;    // description body it hangs from (kHinge), -1: the world
@@ -33,9 +34,12 @@ struct MujocoLink {
   double sign = 1.0;  // -1 when the description's child is MuJoCo's parent (the hinge flips)
   // A kHinge's anchor in its parent's frame (the world's: a world point); a kFixed's position.
   Vec2 at_parent;
-  Vec2 at_body;           // and in its own
-  double angle = 0.0;     // a kFixed body's angle
-  int qpos = 0, dof = 0;  // a kRoot's three (x, z, angle) or a kHinge's one
+  Vec2 at_body;        // and in its own
+  double angle = 0.0;  // a kFixed body's angle
+  // A kSlide's axis, in the body's own frame (MJCF's joint axis) and in its parent's, pointing
+  // where the description's joint position grows.
+  Vec2 axis_body, axis_parent;
+  int qpos = 0, dof = 0;  // a kRoot's three (x, z, angle) or a kHinge's or kSlide's one
 };
 
 struct ModelDeleter {

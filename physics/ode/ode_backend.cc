@@ -35,6 +35,10 @@
 //   angle, which wraps at pi; a test checks that the two agree. ODE's stops act only within (-pi,
 //   pi); a stop the joint would pass within a step is engaged one step early (engage_stops_early),
 //   since ODE's engages only once the joint is past it.
+// - Prismatic joints: dJointCreateSlider attached as (child, parent) like the hinges, its axis
+//   set in the description's pose, stops from the limits (engaged early as the hinges' are), the
+//   force by dJointAddSliderForce. The position and rate read out are computed from the bodies
+//   (prismatic_state, engine_rules.h): ODE's own position rate leaves out the turn of the axis.
 // - Terrain: the ground plane becomes a dGeomHeightfield through the terrain's samples
 //   (build_terrain_ground); everything below treats it as "the ground" unchanged.
 // - Contacts. dSpaceCollide2 of the moving bodies' space against the ground plane; friction
@@ -285,6 +289,10 @@ struct JointRec {
   bool limited = false;
   double lo = 0.0, hi = 0.0;  // the stops in ODE's sign
   bool early = false;         // a stop is moved to the current angle for this step
+  // A prismatic joint: a dJointCreateSlider, its position read from the bodies
+  // (prismatic_state) with the anchors from each body's centre of mass.
+  const JointDesc* slider = nullptr;
+  Vec2 parent_anchor, child_anchor;
 };
 
 // A foot anchor: the pinned point and where its x is held.
@@ -468,7 +476,7 @@ class OdeBackend final : public PhysicsBackend {
 
   double ode_hinge_angle(int joint) const {
     const JointRec& j = joints_.at(static_cast<std::size_t>(joint));
-    if (j.joint == nullptr) return std::numeric_limits<double>::quiet_NaN();
+    if (j.joint == nullptr || j.slider != nullptr) return std::numeric_limits<double>::quiet_NaN();
     return j.sign * dJointGetHingeAngle(j.joint);
   }
 
@@ -506,7 +514,10 @@ class OdeBackend final : public PhysicsBackend {
   void build_joint(const JointDesc& desc, JointRec& rec);
   void set_body_state(BodyRec& rec, const BodyState& s);
   void hold_to_plane(BodyRec& rec);
+  void build_slider(const JointDesc& desc, JointRec& rec, dBodyID parent, dBodyID child);
   void engage_stops_early(JointRec& rec, double dt);
+  void set_stops(const JointRec& rec, double lo, double hi);
+  PlanarFrame com_frame(int body) const;
   double body_angle(int body) const;
   double body_omega(int body) const;
 
@@ -661,6 +672,7 @@ void OdeBackend::build_joint(const JointDesc& desc, JointRec& rec) {
   dBodyID child = bodies_[static_cast<std::size_t>(desc.child)].body;
   if (parent == nullptr && child == nullptr) return;
 
+  if (desc.prismatic()) return build_slider(desc, rec, parent, child);
   // ODE's hinge angle is body 1's rotation minus body 2's, and dJointAddHingeTorque(+t) turns
   // body 1 counter-clockwise and body 2 clockwise (measured; tests/physics/ode_test.cc). So a
   // hinge is attached as (child, parent), the ground being 0. A fixed child is not attached as
@@ -684,6 +696,39 @@ void OdeBackend::build_joint(const JointDesc& desc, JointRec& rec) {
     dJointSetHingeParam(h, dParamHiStop, rec.hi);
   }
   rec.joint = h;
+}
+
+// A slider attached as (child, parent), as the hinges are: dJointAddSliderForce(+f) then pushes
+// the child along +axis and the parent back, and ODE's slider position, which its stops act
+// on, is the child's relative to the parent (a fixed child: (parent, 0), negated). The axis is
+// set in the description's pose, where ODE takes the position's zero.
+void OdeBackend::build_slider(const JointDesc& desc, JointRec& rec, dBodyID parent, dBodyID child) {
+  dJointID s = dJointCreateSlider(world_->world, nullptr);
+  if (child != nullptr) {
+    dJointAttach(s, child, parent);
+    rec.sign = 1.0;
+  } else {
+    dJointAttach(s, parent, nullptr);
+    rec.sign = -1.0;
+  }
+  const double parent_angle =
+      desc.parent == kGround ? 0.0 : bodies_[static_cast<std::size_t>(desc.parent)].angle;
+  const Vec2 axis = rotate(desc.axis, parent_angle);
+  dJointSetSliderAxis(s, axis.x, axis.y, 0);
+  if (desc.limited) {
+    rec.limited = true;
+    rec.lo = rec.sign > 0 ? desc.lower : -desc.upper;
+    rec.hi = rec.sign > 0 ? desc.upper : -desc.lower;
+    dJointSetSliderParam(s, dParamLoStop, rec.lo);
+    dJointSetSliderParam(s, dParamHiStop, rec.hi);
+  }
+  rec.slider = &desc;
+  rec.parent_anchor =
+      desc.parent == kGround
+          ? desc.local_anchor_parent
+          : desc.local_anchor_parent - bodies_[static_cast<std::size_t>(desc.parent)].center;
+  rec.child_anchor = desc.local_anchor_child - bodies_[static_cast<std::size_t>(desc.child)].center;
+  rec.joint = s;
 }
 
 void OdeBackend::set_body_state(BodyRec& rec, const BodyState& s) {
@@ -786,7 +831,11 @@ void OdeBackend::DoStep(std::span<const double> torques, double dt) {
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     JointRec& rec = joints_[j];
     if (rec.joint == nullptr) continue;
-    dJointAddHingeTorque(rec.joint, rec.sign * torques[j]);
+    if (rec.slider != nullptr) {
+      dJointAddSliderForce(rec.joint, rec.sign * torques[j]);
+    } else {
+      dJointAddHingeTorque(rec.joint, rec.sign * torques[j]);
+    }
     if (rec.limited) engage_stops_early(rec, dt);
   }
   for (const BodyRec& b : bodies_) {
@@ -810,8 +859,7 @@ void OdeBackend::DoStep(std::span<const double> torques, double dt) {
   update_anchor_references();
   for (JointRec& rec : joints_) {
     if (rec.early) {
-      dJointSetHingeParam(rec.joint, dParamLoStop, rec.lo);
-      dJointSetHingeParam(rec.joint, dParamHiStop, rec.hi);
+      set_stops(rec, rec.lo, rec.hi);
       rec.early = false;
     }
   }
@@ -882,19 +930,50 @@ void OdeBackend::update_anchor_references() {
 // JointLimitsHoldHeldOut (5.8e-3 rad). Where a step's torque alone moves the joint far
 // (torque dt^2 / I = 0.39 rad) the stop is passed by 0.53 rad.
 void OdeBackend::engage_stops_early(JointRec& rec, double dt) {
-  const double angle = dJointGetHingeAngle(rec.joint);
-  switch (stop_reached_within_step(angle, dJointGetHingeAngleRate(rec.joint), dt, rec.lo, rec.hi)) {
+  const bool slider = rec.slider != nullptr;
+  const double at = slider ? dJointGetSliderPosition(rec.joint) : dJointGetHingeAngle(rec.joint);
+  const double rate =
+      slider ? dJointGetSliderPositionRate(rec.joint) : dJointGetHingeAngleRate(rec.joint);
+  switch (stop_reached_within_step(at, rate, dt, rec.lo, rec.hi)) {
     case StopToEngage::kUpper:
-      dJointSetHingeParam(rec.joint, dParamHiStop, angle);
+      set_stops(rec, rec.lo, at);
       rec.early = true;
       break;
     case StopToEngage::kLower:
-      dJointSetHingeParam(rec.joint, dParamLoStop, angle);
+      set_stops(rec, at, rec.hi);
       rec.early = true;
       break;
     case StopToEngage::kNone:
       break;
   }
+}
+
+void OdeBackend::set_stops(const JointRec& rec, double lo, double hi) {
+  if (rec.slider != nullptr) {
+    dJointSetSliderParam(rec.joint, dParamLoStop, lo);
+    dJointSetSliderParam(rec.joint, dParamHiStop, hi);
+  } else {
+    dJointSetHingeParam(rec.joint, dParamLoStop, lo);
+    dJointSetHingeParam(rec.joint, dParamHiStop, hi);
+  }
+}
+
+// A body as a PlanarFrame at its centre of mass (the ground, kGround: zeros).
+PlanarFrame OdeBackend::com_frame(int body) const {
+  PlanarFrame f;
+  if (body == kGround) return f;
+  const BodyRec& rec = bodies_[static_cast<std::size_t>(body)];
+  f.angle = rec.angle;
+  if (rec.body == nullptr) {
+    f.position = to_world(rec.center, rec.fixed_position, rec.angle);
+    return f;
+  }
+  const dReal* p = dBodyGetPosition(rec.body);
+  const dReal* v = dBodyGetLinearVel(rec.body);
+  f.position = {p[0], p[1]};
+  f.velocity = {v[0], v[1]};
+  f.omega = dBodyGetAngularVel(rec.body)[2];
+  return f;
 }
 
 void OdeBackend::hold_to_plane(BodyRec& rec) {
@@ -929,6 +1008,11 @@ double OdeBackend::body_omega(int body) const {
 void OdeBackend::DoReadJoints(std::span<JointState> out) const {
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     const JointRec& rec = joints_[j];
+    if (rec.slider != nullptr) {
+      out[j] = prismatic_state(*rec.slider, com_frame(rec.parent), rec.parent_anchor,
+                               com_frame(rec.child), rec.child_anchor);
+      continue;
+    }
     out[j].angle = body_angle(rec.child) - body_angle(rec.parent) - rec.reference;
     out[j].rate = body_omega(rec.child) - body_omega(rec.parent);
   }

@@ -400,6 +400,190 @@ TEST_P(Conformance, JointAngleSignConvention) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Prismatic joints: a mass on a sprung slide (the leg's shock absorber), its spring and damper
+// computed by the engine-neutral Simulation at every substep and applied through each engine's
+// own prismatic joint.
+
+// A 2 kg box on a prismatic joint to the ground along a tilted axis (30 degrees), in zero
+// gravity, with spring k and damper c; started `offset` m along the axis from the spring's rest.
+struct SprungMass {
+  RobotDescription robot;
+  std::vector<BodyState> initial;
+  double mass = 2.0, k = 200.0;
+};
+SprungMass sprung_mass(double damping, double offset, double lower = 0.0, double upper = 0.0) {
+  SprungMass m;
+  const Vec2 at{0.3, 1.5};
+  scenes::add_body(m.robot, "mass", scenes::box(0.2, 0.1), m.mass, at, 0.4);
+  const double tilt = std::numbers::pi / 6.0;
+  scenes::add_prismatic_joint(m.robot, "slide", kGround, 0, at, {std::cos(tilt), std::sin(tilt)},
+                              m.k, damping, lower, upper);
+  m.robot.name = "sprung_mass";
+  BodyState s;
+  s.x = at.x + offset * std::cos(tilt);
+  s.y = at.y + offset * std::sin(tilt);
+  s.angle = 0.4;
+  m.initial = {s};
+  return m;
+}
+
+// The joint position at every control step of `seconds` of a Simulation over this backend.
+std::vector<double> joint_positions(Simulation& sim, double seconds) {
+  const int n = static_cast<int>(std::lround(seconds / sim.settings().control_dt));
+  std::vector<double> x;
+  x.push_back(sim.state().joints[0].angle);
+  for (int i = 0; i < n; ++i) {
+    sim.step();
+    x.push_back(sim.state().joints[0].angle);
+  }
+  return x;
+}
+
+// Undamped: the period is 2 pi sqrt(m / k) (0.628 s), measured from the zero crossings over 10 s.
+TEST_P(Conformance, PrismaticSpringPeriod) {
+  SprungMass m = sprung_mass(0.0, 0.05);
+  Simulation sim(make_backend(backend_name()));
+  sim.reset(m.robot, zero_gravity(), m.initial);
+  const double dt = sim.settings().control_dt;
+  const std::vector<double> x = joint_positions(sim, 10.0);
+  double first = -1.0, last = -1.0;
+  int crossings = 0;
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    if ((x[i - 1] < 0.0) == (x[i] < 0.0)) continue;
+    const double t = (static_cast<double>(i) - 1.0 + x[i - 1] / (x[i - 1] - x[i])) * dt;
+    if (first < 0.0) first = t;
+    last = t;
+    ++crossings;
+  }
+  ASSERT_GE(crossings, 3) << "the mass did not oscillate";
+  const double period = 2.0 * (last - first) / (crossings - 1);
+  const double expected = 2.0 * std::numbers::pi * std::sqrt(m.mass / m.k);
+  measured("period s", period);
+  EXPECT_BOUND("period_relative_error", std::abs(period - expected) / expected, 1e-3);
+}
+
+// Damped (damping ratio 0.05): successive peaks fall by the logarithmic decrement
+// 2 pi z / sqrt(1 - z^2), each peak found by a parabola through its three samples.
+TEST_P(Conformance, PrismaticDampingDecay) {
+  const double zeta = 0.05;
+  SprungMass probe = sprung_mass(0.0, 0.0);
+  const double c = 2.0 * zeta * std::sqrt(probe.k * probe.mass);
+  SprungMass m = sprung_mass(c, 0.05);
+  Simulation sim(make_backend(backend_name()));
+  sim.reset(m.robot, zero_gravity(), m.initial);
+  const std::vector<double> x = joint_positions(sim, 6.0);
+  std::vector<double> peaks;
+  for (std::size_t i = 1; i + 1 < x.size(); ++i) {
+    if (!(x[i] > x[i - 1] && x[i] >= x[i + 1] && x[i] > 0.0)) continue;
+    const double a = 0.5 * (x[i - 1] + x[i + 1]) - x[i], b = 0.5 * (x[i + 1] - x[i - 1]);
+    peaks.push_back(x[i] - b * b / (4.0 * a));
+  }
+  ASSERT_GE(peaks.size(), 5u) << "the mass did not oscillate";
+  const double decrement =
+      std::log(peaks.front() / peaks.back()) / static_cast<double>(peaks.size() - 1);
+  const double expected = 2.0 * std::numbers::pi * zeta / std::sqrt(1.0 - zeta * zeta);
+  measured("log decrement", decrement);
+  EXPECT_BOUND("decrement_relative_error", std::abs(decrement - expected) / expected, 0.01);
+}
+
+// A force ten times the spring's at the limits, one way then the other: the slide stops at its
+// limits, and the force's sign is the convention's (positive pushes the child along +axis).
+TEST_P(Conformance, PrismaticLimitsHold) {
+  const double lower = -0.04, upper = 0.02;
+  SprungMass m = sprung_mass(0.0, 0.0, lower, upper);
+  Simulation sim(make_backend(backend_name()));
+  sim.reset(m.robot, zero_gravity(), m.initial);
+  double excess = 0.0, reached_upper = -1.0, reached_lower = 1.0;
+  const auto run_for = [&](double seconds) {
+    for (int i = 0; i < static_cast<int>(std::lround(seconds / sim.settings().control_dt)); ++i) {
+      sim.step();
+      const double x = sim.state().joints[0].angle;
+      excess = std::max({excess, x - upper, lower - x});
+      reached_upper = std::max(reached_upper, x);
+      reached_lower = std::min(reached_lower, x);
+    }
+  };
+  const double force = 10.0 * m.k * std::max(-lower, upper);
+  sim.extra_torques()[0] = force;
+  run_for(1.0);
+  sim.extra_torques()[0] = -force;
+  run_for(1.0);
+  EXPECT_GT(reached_upper, upper - 1e-3) << "the force did not drive the slide to its limit";
+  EXPECT_LT(reached_lower, lower + 1e-3);
+  measured("reached upper m", reached_upper);
+  EXPECT_BOUND("excess_m", excess, 2e-3);
+}
+
+// Motion off the axis is blocked: under gravity across the tilted axis, a sideways push and the
+// torque of both about the anchor (a corner of the box, not its centre of mass), the anchor
+// stays on the axis's line and the box keeps its angle while it slides and bounces.
+TEST_P(Conformance, PrismaticBlocksMotionOffTheAxis) {
+  SprungMass m;
+  const Vec2 at{0.3, 1.5}, corner{0.4, 1.55};
+  scenes::add_body(m.robot, "mass", scenes::box(0.2, 0.1), m.mass, at, 0.0);
+  const Vec2 axis{std::cos(std::numbers::pi / 6.0), std::sin(std::numbers::pi / 6.0)};
+  scenes::add_prismatic_joint(m.robot, "slide", kGround, 0, corner, axis, m.k, 0.0);
+  Simulation sim(make_backend(backend_name()));
+  sim.reset(m.robot, WorldSettings{});
+  sim.backend().set_external_force(0, {-15.0, 5.0});
+  const Vec2 local = m.robot.joints[0].local_anchor_child;
+  double off_axis = 0.0, turn = 0.0, travel = 0.0;
+  for (int i = 0; i < 120; ++i) {
+    sim.step();
+    const BodyState& b = sim.state().bodies[0];
+    const Vec2 d = to_world(local, {b.x, b.y}, b.angle) - corner;
+    off_axis = std::max(off_axis, std::abs(-axis.y * d.x + axis.x * d.y));
+    turn = std::max(turn, std::abs(b.angle));
+    travel = std::max(travel, std::abs(sim.state().joints[0].angle));
+  }
+  EXPECT_GT(travel, 0.01) << "the slide did not move";
+  EXPECT_BOUND("off_axis_m", off_axis, 1e-3);
+  EXPECT_BOUND("turn_rad", turn, 1e-3);
+}
+
+// Two free bodies joined by a sprung slide (zero gravity) oscillate against each other with
+// the period 2 pi sqrt(mu / k) of their reduced mass mu: the parent gets the reaction.
+TEST_P(Conformance, PrismaticPairPeriod) {
+  RobotDescription r;
+  r.name = "sprung_pair";
+  const double m1 = 3.0, m2 = 1.0, k = 300.0;
+  // Both centres of mass on the axis's line, so that sliding gives the pair no spin.
+  const Vec2 top{0.0, 2.0}, along = rotate({0.0, -1.0}, 0.2);
+  const Vec2 bottom = top + 0.4 * along, shifted = bottom + 0.03 * along;
+  scenes::add_body(r, "upper", scenes::box(0.1, 0.3), m1, top, 0.2);
+  scenes::add_body(r, "lower", scenes::box(0.1, 0.3), m2, bottom, 0.2);
+  scenes::add_prismatic_joint(r, "shock", 0, 1, top + 0.2 * along, {0.0, -1.0}, k, 0.0);
+  std::vector<BodyState> initial(2);
+  initial[0] = BodyState{top.x, top.y, 0.2};
+  initial[1] = BodyState{shifted.x, shifted.y, 0.2};
+  Simulation sim(make_backend(backend_name()));
+  sim.reset(r, zero_gravity(), initial);
+  const double dt = sim.settings().control_dt;
+  const std::vector<double> x = joint_positions(sim, 5.0);
+  double first = -1.0, last = -1.0;
+  int crossings = 0;
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    if ((x[i - 1] < 0.0) == (x[i] < 0.0)) continue;
+    const double t = (static_cast<double>(i) - 1.0 + x[i - 1] / (x[i - 1] - x[i])) * dt;
+    if (first < 0.0) first = t;
+    last = t;
+    ++crossings;
+  }
+  ASSERT_GE(crossings, 3) << "the pair did not oscillate";
+  const double period = 2.0 * (last - first) / (crossings - 1);
+  const double expected = 2.0 * std::numbers::pi * std::sqrt(m1 * m2 / (m1 + m2) / k);
+  measured("period s", period);
+  EXPECT_BOUND("period_relative_error", std::abs(period - expected) / expected, 1e-3);
+  // The pair's centre of mass stays where it was: no net force from the joint.
+  const State& s = sim.state();
+  const Vec2 c1 = center_of_mass(r.bodies[0], s.bodies[0]),
+             c2 = center_of_mass(r.bodies[1], s.bodies[1]);
+  const Vec2 c0 = (1.0 / (m1 + m2)) * (m1 * top + m2 * shifted);
+  const Vec2 c = (1.0 / (m1 + m2)) * (m1 * c1 + m2 * c2);
+  EXPECT_BOUND("center_of_mass_drift_m", std::hypot(c.x - c0.x, c.y - c0.y), 1e-4);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Contact and friction.
 
 // A box on flat ground with gravity tilted by a: stays put when tan a < mu, slides with

@@ -3,6 +3,7 @@
 // compute_mass_properties and joint frames from the initial pose, as the loader makes them.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -126,6 +127,29 @@ inline RobotDescription chain_scene(int links, double y) {
     r.joints[j].upper = 1.5;
   }
   return r;
+}
+
+// Adds a passive prismatic joint at the world point `anchor` of the initial pose, sliding along
+// `axis` (in the parent's frame; normalised here) with a spring `stiffness` (N/m, rest at the
+// initial pose) and a damper `damping` (N s/m); limited when lower < upper. Returns its index.
+inline int add_prismatic_joint(RobotDescription& robot, std::string name, int parent, int child,
+                               Vec2 anchor, Vec2 axis, double stiffness, double damping,
+                               double lower = 0.0, double upper = 0.0) {
+  const int j = add_joint(robot, std::move(name), parent, child, anchor);
+  JointDesc& d = robot.joints[static_cast<std::size_t>(j)];
+  d.type = JointType::kPrismatic;
+  const double length = std::hypot(axis.x, axis.y);
+  d.axis = {axis.x / length, axis.y / length};
+  d.stiffness = stiffness;
+  d.damping = damping;
+  d.max_stiffness = 0.0;
+  d.max_torque = 0.0;
+  if (lower < upper) {
+    d.limited = true;
+    d.lower = lower;
+    d.upper = upper;
+  }
+  return j;
 }
 
 }  // namespace gaitlab::scenes

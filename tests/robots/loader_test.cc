@@ -761,8 +761,10 @@ position = [1, 2, 3]
             "elements");
 }
 
-TEST(LoadErrors, PrismaticNotYetSupported) {
-  EXPECT_EQ(error_of(R"([robot]
+// Two boxes and a joint from `b` to `a`: the joint's own lines (after `[[joint]]` and its
+// name "shock", from line 20 on) are `joint`.
+std::string two_boxes_and(const std::string& joint) {
+  return R"([robot]
 name = "r"
 
 [[body]]
@@ -781,10 +783,123 @@ mass = 1.0
 
 [[joint]]
 name = "shock"
-type = "prismatic"
+)" + joint;
+}
+
+TEST(PrismaticJoint, LoadsItsAxisLimitsSpringAndDamper) {
+  const RobotDescription r = parse_robot(two_boxes_and(R"(type = "prismatic"
+parent = "a"
+child = "b"
+anchor = [0.0, 0.2]
+axis = [0.0, 2.0]
+limits = [-0.05, 0.02]
+stiffness = 1000.0
+rest = -0.01
+damping = 20
 )"),
-            "t.toml:20:8: joint 'shock': type: 'prismatic' joints are not supported yet; expected "
-            "'revolute'");
+                                         "t.toml");
+  ASSERT_EQ(r.joints.size(), 1u);
+  const JointDesc& j = r.joints[0];
+  EXPECT_EQ(j.type, JointType::kPrismatic);
+  EXPECT_EQ(j.axis, (Vec2{0.0, 1.0}));  // normalised
+  EXPECT_TRUE(j.limited);
+  EXPECT_EQ(j.lower, -0.05);
+  EXPECT_EQ(j.upper, 0.02);
+  EXPECT_EQ(j.stiffness, 1000.0);
+  EXPECT_EQ(j.rest, -0.01);
+  EXPECT_EQ(j.damping, 20.0);
+  EXPECT_FALSE(j.actuated);
+  EXPECT_FALSE(j.driven());
+  EXPECT_TRUE(r.driven_joints().empty());
+}
+
+// The sprung humanoid: humanoid.toml's bodies with each shin split by a passive shock absorber,
+// which gives its hash and its joint kinds; the plain humanoid's hash is what it was.
+TEST(PrismaticJoint, TheSprungHumanoidHasTwoPassiveShocks) {
+  const RobotDescription r = load_robot(kSourceDir + "/robots/models/humanoid-shocks.toml");
+  EXPECT_EQ(r.name, "humanoid-shocks");
+  EXPECT_EQ(r.bodies.size(), 16u);
+  ASSERT_EQ(r.joints.size(), 15u);
+  EXPECT_EQ(r.driven_joints().size(), 13u);
+  for (const char* name : {"shock_l", "shock_r"}) {
+    const int j = r.find_joint(name);
+    ASSERT_GE(j, 0) << name;
+    EXPECT_TRUE(r.joints[j].prismatic());
+    EXPECT_EQ(r.joints[j].stiffness, 31000.0);
+    EXPECT_EQ(r.joints[j].damping, 1800.0);
+  }
+  EXPECT_EQ(r.joints[r.find_joint("shock_l")].mirror, r.find_joint("shock_r"));
+  // The weight on each shock, over its stiffness: about 1 cm of sag standing.
+  double unsprung = 0.0;
+  for (const char* name : {"foot_l", "foot_r", "lower_shin_l", "lower_shin_r"}) {
+    unsprung += r.bodies[r.find_body(name)].mass.mass;
+  }
+  const double sag = 0.5 * (r.total_mass() - unsprung) * 9.81 / 31000.0;
+  EXPECT_NEAR(sag, 0.01, 0.0005);
+  EXPECT_NEAR(r.total_mass(), 70.0, 1e-3);
+}
+
+TEST(LoadErrors, PrismaticJointWithoutAxis) {
+  EXPECT_EQ(error_of(two_boxes_and("type = \"prismatic\"\nparent = \"a\"\nchild = \"b\"\n"
+                                   "anchor = [0.0, 0.2]\n")),
+            "t.toml:18:1: joint 'shock': axis: missing; expected axis = [x, y] (in the parent's "
+            "frame)");
+}
+
+TEST(LoadErrors, PrismaticAxisOfNoLength) {
+  EXPECT_EQ(
+      error_of(two_boxes_and("type = \"prismatic\"\nparent = \"a\"\nchild = \"b\"\n"
+                             "anchor = [0.0, 0.2]\naxis = [0, 0]\n")),
+      "t.toml:24:8: joint 'shock': axis: the direction [0, 0] has no length; expected [x, y], "
+      "not both 0");
+}
+
+TEST(LoadErrors, PrismaticLimitsInDegrees) {
+  EXPECT_EQ(error_of(two_boxes_and("type = \"prismatic\"\nparent = \"a\"\nchild = \"b\"\n"
+                                   "anchor = [0.0, 0.2]\naxis = [0, 1]\nlimits_deg = [-5, 5]\n")),
+            "t.toml:25:14: joint 'shock': limits_deg: not used by a prismatic joint (only revolute "
+            "joints take limits_deg)");
+}
+
+TEST(LoadErrors, AxisOnARevoluteJoint) {
+  EXPECT_EQ(error_of(two_boxes_and("parent = \"a\"\nchild = \"b\"\n"
+                                   "anchor = [0.0, 0.2]\naxis = [0, 1]\n")),
+            "t.toml:23:8: joint 'shock': axis: not used by a revolute joint (only prismatic joints "
+            "take axis)");
+}
+
+TEST(LoadErrors, PrismaticRestOutsideItsLimits) {
+  EXPECT_EQ(error_of(two_boxes_and("type = \"prismatic\"\nparent = \"a\"\nchild = \"b\"\n"
+                                   "anchor = [0.0, 0.2]\naxis = [0, 1]\nlimits = [-0.05, 0.02]\n"
+                                   "rest = 0.03\n")),
+            "t.toml:26:8: joint 'shock': rest: 0.03 m is outside the limits [-0.05, 0.02] m");
+}
+
+TEST(LoadErrors, PassivePrismaticJointWithAForceLimit) {
+  EXPECT_EQ(
+      error_of(two_boxes_and("type = \"prismatic\"\nparent = \"a\"\nchild = \"b\"\n"
+                             "anchor = [0.0, 0.2]\naxis = [0, 1]\nmax_force = 100\n")),
+      "t.toml:25:13: joint 'shock': max_force: only an actuated prismatic joint takes it; add "
+      "actuated = true");
+}
+
+TEST(LoadErrors, ActuatedPrismaticJointWithoutLimits) {
+  EXPECT_EQ(error_of(two_boxes_and("type = \"prismatic\"\nparent = \"a\"\nchild = \"b\"\n"
+                                   "anchor = [0.0, 0.2]\naxis = [0, 1]\nactuated = true\n")),
+            "t.toml:25:12: joint 'shock': actuated: an actuated prismatic joint needs limits = "
+            "[lower, upper] (m), the range the controller's rest position is chosen in");
+}
+
+TEST(LoadErrors, NegativePrismaticDamping) {
+  EXPECT_EQ(error_of(two_boxes_and("type = \"prismatic\"\nparent = \"a\"\nchild = \"b\"\n"
+                                   "anchor = [0.0, 0.2]\naxis = [0, 1]\ndamping = -1\n")),
+            "t.toml:25:11: joint 'shock': damping: expected a number >= 0 (N s/m), got -1");
+}
+
+TEST(LoadErrors, UnknownJointType) {
+  EXPECT_EQ(error_of(two_boxes_and("type = \"ball\"\n")),
+            "t.toml:20:8: joint 'shock': type: unknown joint type 'ball'; expected 'revolute' or "
+            "'prismatic'");
 }
 
 TEST(LoadErrors, KeyNotUsedByTheShape) {
@@ -1076,7 +1191,8 @@ name = "j"
 colour = "red"
 )"),
             "t.toml:20:1: joint 'j': colour: unknown key; expected one of name, type, parent, "
-            "child, anchor, limits, limits_deg, max_stiffness, max_torque, mirror");
+            "child, anchor, limits, limits_deg, max_stiffness, max_torque, mirror, axis, "
+            "stiffness, rest, damping, actuated, max_force");
 }
 
 TEST(LoadErrors, UnknownTopLevelKey) {
