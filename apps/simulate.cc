@@ -121,6 +121,15 @@ void print_json(const Options& o, const RobotDescription& robot, const Simulatio
                              {"y", c.point.y},
                              {"normal_force", c.normal_force}});
   }
+  // Each joint's coordinate at the end: an angle (rad) or, for a prismatic joint, a position (m).
+  nlohmann::ordered_json joints = nlohmann::ordered_json::array();
+  for (std::size_t j = 0; j < robot.joints.size(); ++j) {
+    const JointState& q = sim.state().joints[j];
+    joints.push_back({{"name", robot.joints[j].name},
+                      {"type", robot.joints[j].prismatic() ? "prismatic" : "revolute"},
+                      {"position", q.angle},
+                      {"rate", q.rate}});
+  }
   const nlohmann::ordered_json out{{"robot", robot.name},
                                    {"backend", o.backend},
                                    {"seconds", sim.state().time},
@@ -131,6 +140,7 @@ void print_json(const Options& o, const RobotDescription& robot, const Simulatio
                                    {"terrain_seed", o.terrain.seed},
                                    {"wall_s", wall_s},
                                    {"bodies", bodies},
+                                   {"joints", joints},
                                    {"contacts", contacts},
                                    {"body_contacts", body_contacts},
                                    {"engine_messages", engine_messages_json(sim)}};

@@ -230,6 +230,7 @@ void EvolutionRun::save_controller(const fs::path& path, const Genome& weights) 
   file.spec = spec_;
   file.robot_name = in_.robot.name;
   file.robot_hash = in_.robot.hash;
+  file.joint_layout = joint_layout(in_.robot);
   file.weights = weights;
   gaitlab::save_controller(path, file);
 }

@@ -96,7 +96,14 @@ void ArtefactProbes::observe(const State& state) {
     m_.out_of_plane_tilt = std::max(m_.out_of_plane_tilt, std::abs(s.tilt));
   }
   for (const JointDesc& j : robot_.joints) {
-    const Vec2 d = parent_anchor(j, state) - child_anchor(j, state);
+    Vec2 d = parent_anchor(j, state) - child_anchor(j, state);
+    if (j.prismatic()) {
+      // A slide's anchors part along its axis by design: only the distance across it counts.
+      const double parent_angle = j.parent == kGround ? 0.0 : state.bodies[j.parent].angle;
+      const Vec2 axis = rotate(j.axis, parent_angle);
+      const double along = axis.x * d.x + axis.y * d.y;
+      d = d - along * axis;
+    }
     m_.joint_separation_m = std::max(m_.joint_separation_m, std::hypot(d.x, d.y));
   }
   for (Foot& foot : feet_) observe_foot(foot, state);

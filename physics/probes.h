@@ -25,7 +25,8 @@ struct ArtefactMetrics {
   double max_penetration_m = 0.0;              // deepest point of any body below the ground surface
   double out_of_plane_m = 0.0;                 // largest |z| of any body (3D engines)
   double out_of_plane_tilt = 0.0;              // largest tilt of any body, radians
-  double joint_separation_m = 0.0;  // largest distance between a joint's two anchor copies
+  // Largest distance between a joint's two anchor copies (a prismatic joint's: across its axis).
+  double joint_separation_m = 0.0;
   // Passive scenes only: (E_end - E_start) / (E_start - E_rest), the change of the mechanical
   // energy over the energy that can move (ProbeOptions::rest_energy): a pendulum that stops
   // has lost 100%, whatever height its pivot is at above the ground.

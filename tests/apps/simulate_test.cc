@@ -114,6 +114,43 @@ TEST_P(SimulateOnBackend, PassiveHumanoidCollapsesOntoTheGround) {
   EXPECT_LT(head_y, 0.6);
 }
 
+// The sprung humanoid (robots/models/humanoid-shocks.toml) for 5 s, passive: it collapses and
+// comes to rest like the plain one, every value finite, no body more than 2 cm below the
+// ground or faster than 0.05 m/s at the end, and each shock absorber at rest within its limits
+// (a slide that blew up or came apart would not be), at a rate under 1 mm/s.
+TEST_P(SimulateOnBackend, PassiveSprungHumanoidComesToRest) {
+  const std::string robot_file =
+      std::string(GAITLAB_SOURCE_DIR) + "/robots/models/humanoid-shocks.toml";
+  const auto r = run_program(
+      {kSimulate, "--robot", robot_file, "--backend", GetParam(), "--seconds", "5", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["substeps"].get<int>(), 16);  // the robot's own [world]
+  const RobotDescription robot = load_robot(robot_file);
+  ASSERT_EQ(j["bodies"].size(), robot.bodies.size());
+  for (std::size_t i = 0; i < robot.bodies.size(); ++i) {
+    const nlohmann::json& b = j["bodies"][i];
+    const BodyState s{b["x"], b["y"], b["angle"], b["vx"], b["vy"], b["omega"]};
+    for (double v : {s.x, s.y, s.angle, s.vx, s.vy, s.omega}) EXPECT_TRUE(std::isfinite(v));
+    EXPECT_GT(lowest_point(robot.bodies[i], s).y, -0.02) << robot.bodies[i].name;
+    EXPECT_LT(std::hypot(s.vx, s.vy), 0.05) << robot.bodies[i].name;
+  }
+  ASSERT_EQ(j["joints"].size(), robot.joints.size());
+  int shocks = 0;
+  for (std::size_t k = 0; k < robot.joints.size(); ++k) {
+    const JointDesc& d = robot.joints[k];
+    const nlohmann::json& q = j["joints"][k];
+    EXPECT_EQ(q["name"], d.name);
+    EXPECT_EQ(q["type"], d.prismatic() ? "prismatic" : "revolute");
+    if (!d.prismatic()) continue;
+    ++shocks;
+    EXPECT_GE(q["position"].get<double>(), d.lower - 1e-3) << d.name;
+    EXPECT_LE(q["position"].get<double>(), d.upper + 1e-3) << d.name;
+    EXPECT_LT(std::abs(q["rate"].get<double>()), 1e-3) << d.name;
+  }
+  EXPECT_EQ(shocks, 2);
+}
+
 // On a terrain: the passive humanoid collapses onto the bumpy ground, not into it (no body
 // more than 2 cm below the profile), the same ground on every backend.
 TEST_P(SimulateOnBackend, PassiveHumanoidCollapsesOntoATerrain) {

@@ -552,6 +552,63 @@ TEST_F(EvolveProgram, ResumeNeedsOnlyTheRunFolder) {
   EXPECT_EQ(read(a / "config.toml"), read(root_ / "whole" / "config.toml"));
 }
 
+// The sprung humanoid (two passive shock absorbers) evolves: its controllers drive the 13
+// revolute joints (26 outputs) and see the 15 joint coordinates, record the joint kinds, and a
+// run killed half way (here: stopped after 3 generations) resumes to end exactly where the
+// whole run does. The plain humanoid's controller is refused for it with one line, and its
+// controller for the plain humanoid.
+TEST_F(EvolveProgram, TheSprungHumanoidEvolvesAndResumesIdentically) {
+  const std::string sprung =
+      std::string(GAITLAB_SOURCE_DIR) + "/robots/models/humanoid-shocks.toml";
+  const auto with_shocks = [&](const fs::path& out, const char* generations) {
+    std::vector<std::string> a = args(out, {"--generations", generations, "--threads", "2"});
+    a[1] = sprung;  // args() puts the robot file after "--robot"
+    return a;
+  };
+  const Result whole = evolve(with_shocks(root_ / "whole", "4"), root_);
+  ASSERT_EQ(whole.code, 0) << whole.err;
+  const fs::path part = root_ / "part";
+  ASSERT_EQ(evolve(with_shocks(part, "2"), root_).code, 0);
+  const Result resumed =
+      evolve({"--resume", part.string(), "--generations", "4", "--no-report"}, root_);
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("(resumed)"), std::string::npos) << resumed.out;
+  expect_same_run(root_ / "whole", part);
+
+  const RobotDescription robot = load_robot(sprung);
+  const ControllerFile best = load_controller(part / "best.controller.toml", robot);
+  EXPECT_EQ(best.joint_layout, "rrpprrrrrrrrrrr");
+  ASSERT_FALSE(best.layers.empty());
+  EXPECT_EQ(best.layers.front(), 28);  // 15 joint coordinates + 13
+  EXPECT_EQ(best.layers.back(), 26);   // two outputs per revolute joint
+  EXPECT_NE(read(part / "best.controller.toml").find("joints = \"rrpprrrrrrrrrrr\""),
+            std::string::npos);
+
+  const std::string walker =
+      std::string(GAITLAB_SOURCE_DIR) + "/robots/controllers/humanoid/walker-1.controller.toml";
+  try {
+    load_controller(walker, robot);
+    ADD_FAILURE() << "the plain humanoid's controller was accepted for the sprung one";
+  } catch (const ControllerError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              walker +
+                  ": made for robot 'humanoid' with revolute joints only, but robot "
+                  "'humanoid-shocks' has 13 revolute and 2 passive prismatic joints "
+                  "(rrpprrrrrrrrrrr): the controller's inputs and outputs do not fit its "
+                  "joints");
+  }
+  try {
+    load_controller(part / "best.controller.toml", load_robot(kHumanoid));
+    ADD_FAILURE() << "the sprung humanoid's controller was accepted for the plain one";
+  } catch (const ControllerError& e) {
+    EXPECT_NE(std::string(e.what()).find("with 13 revolute and 2 passive prismatic joints "
+                                         "(rrpprrrrrrrrrrr), but robot 'humanoid' has revolute "
+                                         "joints only"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // A folder made before run folders kept robot.toml (the same files but that one) resumes with
 // --robot, says so without it, and keeps its copy from then on.
 TEST_F(EvolveProgram, AnOldFolderWithoutItsRobotResumesWithTheRobotGiven) {
