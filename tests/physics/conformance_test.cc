@@ -1104,6 +1104,23 @@ TEST_P(Conformance, SteppingDoesNotAllocate) {
   EXPECT_EQ(allocations, 0u) << "allocations in 60 control steps";
 }
 
+// The same with sprung prismatic joints (the shock absorbers): the sprung humanoid standing
+// on its revolute springs while its shocks work.
+TEST_P(Conformance, SteppingWithPrismaticJointsDoesNotAllocate) {
+  const RobotDescription r = load_robot(source_path("robots/models/humanoid-shocks.toml"));
+  Simulation sim(make_backend(backend_name()));
+  sim.reset(r, world_for(r));
+  for (std::size_t j = 0; j < r.joints.size(); ++j) sim.springs()[j] = {400.0, 0.0};
+  for (int i = 0; i < 60; ++i) sim.step();
+  std::size_t allocations = 0;
+  {
+    const ::gaitlab::testing::AllocationCounter counter;
+    for (int i = 0; i < 60; ++i) sim.step();
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0u) << "allocations in 60 control steps";
+}
+
 // ---------------------------------------------------------------------------------------------
 // Simulation (the engine-neutral stepping loop) on this backend.
 
