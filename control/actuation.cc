@@ -27,12 +27,13 @@ void outputs_to_springs(std::span<const double> outputs, std::span<const JointDe
   std::size_t driven = 0;
   for (const JointDesc& joint : joints) driven += joint.driven() ? 1 : 0;
   if (outputs.size() != 2 * driven || springs.size() != joints.size()) {
+    const bool all = driven == joints.size();
     throw ControllerError(
         "actuation: " + std::to_string(outputs.size()) + " outputs and " +
         std::to_string(springs.size()) + " springs for " + std::to_string(joints.size()) +
         " joints" +
-        (driven == joints.size() ? std::string() : " (" + std::to_string(driven) + " driven)") +
-        " (need 2 outputs per driven joint)");
+        (all ? " (need 2 outputs per joint)"
+             : ", " + std::to_string(driven) + " driven (need 2 outputs per driven joint)"));
   }
   std::size_t slot = 0;  // the next driven joint's outputs
   for (std::size_t j = 0; j < joints.size(); ++j) {

@@ -190,5 +190,44 @@ TEST(ActuationTest, WrongSizesAreErrors) {
   }
 }
 
+// A passive prismatic joint takes no outputs and keeps its spring; an actuated one takes two,
+// in its place among the driven joints, its rest position mapped onto its limits in metres.
+TEST(ActuationTest, PrismaticJointsArePassiveUnlessActuated) {
+  std::vector<JointDesc> joints = two_joints();
+  JointDesc passive;
+  passive.name = "shock";
+  passive.type = JointType::kPrismatic;
+  JointDesc actuated = passive;
+  actuated.name = "leg";
+  actuated.actuated = true;
+  actuated.limited = true;
+  actuated.lower = -0.04;
+  actuated.upper = 0.02;
+  actuated.max_stiffness = 20000.0;
+  joints.insert(joints.begin() + 1, passive);
+  joints.push_back(actuated);
+  // revolute, passive prismatic, revolute, actuated prismatic: three driven joints.
+  const double outputs[] = {0.0, 0.0, 1.0, 1.0, 0.5, 1.0};
+  SpringCommand springs[4];
+  springs[1] = {123.0, 0.004};  // left alone
+  outputs_to_springs(outputs, joints, springs);
+  EXPECT_EQ(springs[0].stiffness, 0.0);
+  EXPECT_EQ(springs[1].stiffness, 123.0);
+  EXPECT_EQ(springs[1].rest, 0.004);
+  EXPECT_EQ(springs[2].stiffness, joints[2].max_stiffness);
+  EXPECT_EQ(springs[2].rest, std::numbers::pi);  // unlimited: the upper end of [-pi, pi]
+  EXPECT_EQ(springs[3].stiffness, 10000.0);
+  EXPECT_EQ(springs[3].rest, 0.02);
+  try {
+    const double four[] = {0.5, 0.5, 0.5, 0.5};
+    outputs_to_springs(four, joints, springs);
+    FAIL();
+  } catch (const ControllerError& e) {
+    EXPECT_STREQ(e.what(),
+                 "actuation: 4 outputs and 4 springs for 4 joints, 3 driven (need 2 outputs per "
+                 "driven joint)");
+  }
+}
+
 }  // namespace
 }  // namespace gaitlab
