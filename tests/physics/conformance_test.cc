@@ -541,6 +541,35 @@ TEST_P(Conformance, PrismaticBlocksMotionOffTheAxis) {
   EXPECT_BOUND("turn_rad", turn, 1e-3);
 }
 
+// An actuated prismatic joint takes its spring from the controller (Simulation::springs, in
+// N/m and m) and its damper from the description: a mass hanging on a vertical slide settles
+// where the spring carries its weight, x = rest - m g / k, and the spring's force is clamped
+// to max_force (here below the weight: the mass then rests on the lower limit).
+TEST_P(Conformance, ActuatedPrismaticSpringCarriesTheWeight) {
+  RobotDescription r;
+  r.name = "actuated_slide";
+  const double m = 2.0, k = 2000.0, rest = 0.01;
+  scenes::add_body(r, "mass", scenes::box(0.2, 0.1), m, {0.0, 1.0});
+  scenes::add_prismatic_joint(r, "slide", kGround, 0, {0.0, 1.0}, {0.0, 1.0}, 0.0, 60.0, -0.1,
+                              0.05);
+  JointDesc& j = r.joints[0];
+  j.actuated = true;
+  j.max_stiffness = 5000.0;
+  j.max_torque = 1000.0;
+  Simulation sim(make_backend(backend_name()));
+  sim.reset(r, WorldSettings{});
+  sim.springs()[0] = {k, rest};
+  for (int i = 0; i < 180; ++i) sim.step();
+  const double expected = rest - m * kG / k;
+  EXPECT_BOUND("rest_position_error_m", std::abs(sim.state().joints[0].angle - expected), 1e-4);
+  // A force limit below the weight: the spring cannot hold it, the limit does.
+  r.joints[0].max_torque = 0.5 * m * kG;
+  sim.reset(r, WorldSettings{});
+  sim.springs()[0] = {k, rest};
+  for (int i = 0; i < 180; ++i) sim.step();
+  EXPECT_BOUND("clamped_at_limit_error_m", std::abs(sim.state().joints[0].angle - (-0.1)), 2e-3);
+}
+
 // Two free bodies joined by a sprung slide (zero gravity) oscillate against each other with
 // the period 2 pi sqrt(mu / k) of their reduced mass mu: the parent gets the reaction.
 TEST_P(Conformance, PrismaticPairPeriod) {
