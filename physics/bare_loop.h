@@ -69,12 +69,19 @@ using BareLoop = BareLoopRun (*)(const RobotDescription& robot, const WorldSetti
                                  std::span<const SpringCommand> schedule, int control_steps);
 
 // Throws std::invalid_argument naming the body when the robot has a shape the bare loops do
-// not build (anything but a box) or a fixed body.
+// not build (anything but a box) or a fixed body, or naming the joint when it is prismatic (the
+// bare loops build hinges only).
 inline void check_bare_loop_supported(const RobotDescription& robot) {
   for (const BodyDesc& b : robot.bodies) {
     if (b.shape.kind != ShapeKind::kBox || b.fixed) {
       throw std::invalid_argument("the bare engine loops build moving boxes only; body '" + b.name +
                                   "' of robot '" + robot.name + "' is not one");
+    }
+  }
+  for (const JointDesc& j : robot.joints) {
+    if (j.prismatic()) {
+      throw std::invalid_argument("the bare engine loops build revolute joints only; joint '" +
+                                  j.name + "' of robot '" + robot.name + "' is prismatic");
     }
   }
 }
