@@ -13,8 +13,8 @@ namespace gaitlab {
 // prismatic one), in the description's joint order: outputs[2j] gives the stiffness and
 // outputs[2j + 1] the rest angle of the j-th driven joint (an actuated prismatic joint: N/m and
 // its rest position in metres, mapped onto its limits the same way); a passive prismatic
-// joint's spring is left alone (its own, physics/simulation.h). Each output is clamped to [0, 1] (a
-// NaN counts as 0), then
+// joint's spring is left alone (its own, physics/simulation.h). Each output is clamped to
+// [0, 1] (a NaN counts as 0), then
 //   k = o0 * max_stiffness                     (so k is in [0, max_stiffness])
 // and the rest angle is piecewise linear in o1 around the joint's neutral angle
 // n = clamp(0, lower, upper), the angle of the robot's start pose:
@@ -23,7 +23,9 @@ namespace gaitlab {
 // so o1 = 0 is the lower limit, 0.5 the neutral angle and 1 the upper limit, and r is always
 // within the joint's limits (the paper's "resting joint angle" is a rest angle within the
 // limits; it does not say how the output maps onto them). An unlimited joint has lower = -pi,
-// upper = pi, n = 0: r = -pi + o1 2 pi.
+// upper = pi, n = 0: r = -pi + o1 2 pi, an orientation that the spring turns the joint to the
+// short way round (physics/simulation.h, spring_error), so o1 = 0 and o1 = 1 are the same and
+// a rest kept ahead of the joint turns it on and on (a wheel).
 //
 // Why not the plain linear map r = lower + o1 (upper - lower): a network that has not learnt
 // anything yet outputs about 0.5 (a sigmoid of small sums), which that map sends to the MIDDLE

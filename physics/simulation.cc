@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <string>
 
 #include "physics/engine_limits.h"
@@ -83,6 +84,12 @@ Simulation::JointDrive Simulation::drive_of(const JointDesc& joint, const WorldS
   return d;
 }
 
+// A prismatic joint's position is a length, never an orientation: its error is never wrapped.
+double spring_error(const JointDesc& joint, double rest, double angle) {
+  const double error = rest - angle;
+  return joint.limited || joint.prismatic() ? error : std::remainder(error, 2.0 * std::numbers::pi);
+}
+
 void Simulation::substep(double dt) {
   backend_->read_joints(joints_);
   double power = 0.0;  // W: the actuators' |torque x rate|, summed over the joints
@@ -95,7 +102,8 @@ void Simulation::substep(double dt) {
     if (!(std::abs(q.rate) <= d.max_rate)) joint_blown_up(j);
     const SpringCommand& s = d.own_spring ? d.spring : springs_[j];
     const double damper = d.damping * q.rate;
-    const double spring = s.stiffness * (s.rest - q.angle) - (d.linear ? 0.0 : damper);
+    const double spring =
+        s.stiffness * spring_error(robot_->joints[j], s.rest, q.angle) - (d.linear ? 0.0 : damper);
     const double actuator = std::clamp(spring, -d.limit, d.limit);
     torques_[j] = actuator - (d.linear ? damper : 0.0) + extra_torques_[j];
     if (!d.own_spring) power += std::abs(actuator * q.rate);
