@@ -284,21 +284,12 @@ std::string mujoco_xml(const RobotDescription& robot, const WorldSettings& setti
       x << "<joint name=\"rx" << n << "\" type=\"slide\" axis=\"1 0 0\" limited=\"false\"/>\n"
         << "<joint name=\"rz" << n << "\" type=\"slide\" axis=\"0 0 1\" limited=\"false\"/>\n"
         << "<joint name=\"ra" << n << "\" type=\"hinge\" axis=\"0 -1 0\" limited=\"false\"/>\n";
-    } else if (l.kind == MujocoLink::kHinge) {
+    } else if (l.kind == MujocoLink::kHinge || l.kind == MujocoLink::kSlide) {
       const JointDesc& jd = robot.joints[static_cast<std::size_t>(l.joint)];
-      x << "<joint name=\"j" << l.joint << "\" type=\"hinge\" pos=\"" << point(hinge_at)
-        << "\" axis=\"" << (l.sign < 0.0 ? "0 1 0" : "0 -1 0") << "\"";
-      if (jd.limited) {
-        x << " limited=\"true\" range=\"" << num(jd.lower) << " " << num(jd.upper)
-          << "\" solreflimit=\"" << stiff_solref << "\" solimplimit=\"" << limit_solimp << "\"";
-      } else {
-        x << " limited=\"false\"";
-      }
-      x << "/>\n";
-    } else if (l.kind == MujocoLink::kSlide) {
-      const JointDesc& jd = robot.joints[static_cast<std::size_t>(l.joint)];
-      x << "<joint name=\"j" << l.joint << "\" type=\"slide\" pos=\"" << point(hinge_at)
-        << "\" axis=\"" << point(l.axis_body) << "\"";
+      const bool hinge = l.kind == MujocoLink::kHinge;
+      x << "<joint name=\"j" << l.joint << "\" type=\"" << (hinge ? "hinge" : "slide")
+        << "\" pos=\"" << point(hinge_at) << "\" axis=\""
+        << (hinge ? (l.sign < 0.0 ? "0 1 0" : "0 -1 0") : point(l.axis_body)) << "\"";
       if (jd.limited) {
         x << " limited=\"true\" range=\"" << num(jd.lower) << " " << num(jd.upper)
           << "\" solreflimit=\"" << stiff_solref << "\" solimplimit=\"" << limit_solimp << "\"";

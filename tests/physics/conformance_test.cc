@@ -439,6 +439,26 @@ std::vector<double> joint_positions(Simulation& sim, double seconds) {
   return x;
 }
 
+// The zero crossings of a joint position sampled every dt (linearly interpolated): the first and
+// last crossing times and their count; period() is two half-periods apart on average.
+struct Oscillation {
+  double first = -1.0, last = -1.0;
+  int crossings = 0;
+  double period() const { return 2.0 * (last - first) / (crossings - 1); }
+};
+
+Oscillation zero_crossings(const std::vector<double>& x, double dt) {
+  Oscillation o;
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    if ((x[i - 1] < 0.0) == (x[i] < 0.0)) continue;
+    const double t = (static_cast<double>(i) - 1.0 + x[i - 1] / (x[i - 1] - x[i])) * dt;
+    if (o.first < 0.0) o.first = t;
+    o.last = t;
+    ++o.crossings;
+  }
+  return o;
+}
+
 // Undamped: the period is 2 pi sqrt(m / k) (0.628 s), measured from the zero crossings over 10 s.
 TEST_P(Conformance, PrismaticSpringPeriod) {
   SprungMass m = sprung_mass(0.0, 0.05);
@@ -446,17 +466,9 @@ TEST_P(Conformance, PrismaticSpringPeriod) {
   sim.reset(m.robot, zero_gravity(), m.initial);
   const double dt = sim.settings().control_dt;
   const std::vector<double> x = joint_positions(sim, 10.0);
-  double first = -1.0, last = -1.0;
-  int crossings = 0;
-  for (std::size_t i = 1; i < x.size(); ++i) {
-    if ((x[i - 1] < 0.0) == (x[i] < 0.0)) continue;
-    const double t = (static_cast<double>(i) - 1.0 + x[i - 1] / (x[i - 1] - x[i])) * dt;
-    if (first < 0.0) first = t;
-    last = t;
-    ++crossings;
-  }
-  ASSERT_GE(crossings, 3) << "the mass did not oscillate";
-  const double period = 2.0 * (last - first) / (crossings - 1);
+  const Oscillation o = zero_crossings(x, dt);
+  ASSERT_GE(o.crossings, 3) << "the mass did not oscillate";
+  const double period = o.period();
   const double expected = 2.0 * std::numbers::pi * std::sqrt(m.mass / m.k);
   measured("period s", period);
   EXPECT_BOUND("period_relative_error", std::abs(period - expected) / expected, 1e-3);
@@ -589,17 +601,9 @@ TEST_P(Conformance, PrismaticPairPeriod) {
   sim.reset(r, zero_gravity(), initial);
   const double dt = sim.settings().control_dt;
   const std::vector<double> x = joint_positions(sim, 5.0);
-  double first = -1.0, last = -1.0;
-  int crossings = 0;
-  for (std::size_t i = 1; i < x.size(); ++i) {
-    if ((x[i - 1] < 0.0) == (x[i] < 0.0)) continue;
-    const double t = (static_cast<double>(i) - 1.0 + x[i - 1] / (x[i - 1] - x[i])) * dt;
-    if (first < 0.0) first = t;
-    last = t;
-    ++crossings;
-  }
-  ASSERT_GE(crossings, 3) << "the pair did not oscillate";
-  const double period = 2.0 * (last - first) / (crossings - 1);
+  const Oscillation o = zero_crossings(x, dt);
+  ASSERT_GE(o.crossings, 3) << "the pair did not oscillate";
+  const double period = o.period();
   const double expected = 2.0 * std::numbers::pi * std::sqrt(m1 * m2 / (m1 + m2) / k);
   measured("period s", period);
   EXPECT_BOUND("period_relative_error", std::abs(period - expected) / expected, 1e-3);
