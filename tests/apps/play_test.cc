@@ -85,8 +85,17 @@ class Play : public ::testing::Test {
   std::string title(const std::string& id) {
     return trimmed(run_program({"/usr/bin/xdotool", "getwindowname", id}).out);
   }
+  // Sends a key to the window, retried until xdotool succeeds: under load it has failed (exit
+  // 1) on a window it had just found, once in a CI run.
   void key(const std::string& id, const std::string& name) {
-    ASSERT_EQ(run_program({"/usr/bin/xdotool", "key", "--window", id, name}).exit_code, 0);
+    ProgramResult r;
+    EXPECT_TRUE(eventually(
+        [&] {
+          r = run_program({"/usr/bin/xdotool", "key", "--window", id, name});
+          return r.exit_code == 0;
+        },
+        10.0))
+        << "xdotool key " << name << ": " << r.err;
   }
   std::string out() { return read(dir_ / "stdout"); }
 
