@@ -71,6 +71,7 @@ Simulation::JointDrive Simulation::drive_of(const JointDesc& joint, const WorldS
     d.damping = settings.spring_damping;
     d.limit = joint.max_torque;
     d.max_rate = settings.explosion.angular_speed;
+    d.wraps = !joint.limited;
     return d;
   }
   // A shock absorber's damper is a part of the leg, not of the actuator: it acts whatever the
@@ -82,12 +83,6 @@ Simulation::JointDrive Simulation::drive_of(const JointDesc& joint, const WorldS
   d.limit = joint.actuated ? joint.max_torque : std::numeric_limits<double>::infinity();
   d.spring = SpringCommand{joint.stiffness, joint.rest};
   return d;
-}
-
-// A prismatic joint's position is a length, never an orientation: its error is never wrapped.
-double spring_error(const JointDesc& joint, double rest, double angle) {
-  const double error = rest - angle;
-  return joint.limited || joint.prismatic() ? error : std::remainder(error, 2.0 * std::numbers::pi);
 }
 
 void Simulation::substep(double dt) {
@@ -103,7 +98,7 @@ void Simulation::substep(double dt) {
     const SpringCommand& s = d.own_spring ? d.spring : springs_[j];
     const double damper = d.damping * q.rate;
     const double spring =
-        s.stiffness * spring_error(robot_->joints[j], s.rest, q.angle) - (d.linear ? 0.0 : damper);
+        s.stiffness * spring_error(d.wraps, s.rest, q.angle) - (d.linear ? 0.0 : damper);
     const double actuator = std::clamp(spring, -d.limit, d.limit);
     torques_[j] = actuator - (d.linear ? damper : 0.0) + extra_torques_[j];
     if (!d.own_spring) power += std::abs(actuator * q.rate);

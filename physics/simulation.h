@@ -6,7 +6,9 @@
 // 1/60 s the humanoid blows apart; at 8 substeps of 1/480 s it stands).
 #pragma once
 
+#include <cmath>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <span>
 #include <string>
@@ -28,8 +30,11 @@ struct SpringCommand {
 // wheel robot's axle): its angle counts whole turns, but a rest angle is an orientation, so the
 // error is taken the short way round, within [-pi, pi]. Otherwise a spring could not turn such a
 // joint more than half a turn from its start, whatever rest angle a controller asked for. A
-// prismatic joint's error is a length, never wrapped.
-double spring_error(const JointDesc& joint, double rest, double angle);
+// prismatic joint's error is a length, never wrapped. `wraps`: a revolute joint without limits.
+inline double spring_error(bool wraps, double rest, double angle) {
+  const double error = rest - angle;
+  return wraps ? std::remainder(error, 2.0 * std::numbers::pi) : error;
+}
 
 class Simulation {
  public:
@@ -88,6 +93,7 @@ class Simulation {
     double max_rate = 0.0;    // rad/s or m/s: explosion.angular_speed or explosion.speed
     bool linear = false;      // prismatic: the damper acts outside the clamp
     bool own_spring = false;  // passive prismatic: `spring` instead of springs_[j]
+    bool wraps = false;       // a revolute joint without limits: spring_error's short way round
     SpringCommand spring;
   };
   static JointDrive drive_of(const JointDesc& joint, const WorldSettings& settings);
