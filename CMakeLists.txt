@@ -83,6 +83,7 @@ add_subdirectory(physics)
 add_subdirectory(control)
 add_subdirectory(evolution)
 add_subdirectory(learning)
+add_subdirectory(search)
 
 add_subdirectory(apps)
 add_subdirectory(benchmarks)

@@ -29,6 +29,9 @@ target_link_libraries(robustness PRIVATE gaitlab_cli gaitlab_control gaitlab_evo
 add_executable(learn learn.cc)
 target_link_libraries(learn PRIVATE gaitlab_cli gaitlab_learning)
 
+add_executable(search search.cc)
+target_link_libraries(search PRIVATE gaitlab_cli gaitlab_search)
+
 # play: a live window (SDL2), frames drawn as render draws them.
 add_executable(play play.cc)
 target_link_libraries(play PRIVATE gaitlab_cli gaitlab_viz PkgConfig::SDL2)

@@ -1,6 +1,7 @@
 #include "control/actuation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 #include <string>
 
@@ -62,6 +63,17 @@ void outputs_to_springs(std::span<const double> outputs, std::span<const JointDe
     }
     springs[j].rest = rest;
   }
+}
+
+double rest_output(const JointDesc& joint, double rest) {
+  const double lower = joint.limited ? joint.lower : -std::numbers::pi;
+  const double upper = joint.limited ? joint.upper : std::numbers::pi;
+  const double neutral = std::clamp(0.0, lower, upper);
+  if (!joint.limited) rest = std::remainder(rest, 2.0 * std::numbers::pi);
+  rest = std::clamp(rest, lower, upper);
+  if (rest < neutral) return 0.5 - 0.5 * (neutral - rest) / (neutral - lower);
+  if (rest > neutral) return 0.5 + 0.5 * (rest - neutral) / (upper - neutral);
+  return 0.5;
 }
 
 }  // namespace gaitlab

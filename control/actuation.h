@@ -44,4 +44,10 @@ void outputs_to_springs(std::span<const double> outputs, const RobotDescription&
 void outputs_to_springs(std::span<const double> outputs, std::span<const JointDesc> joints,
                         std::span<SpringCommand> springs);
 
+// The rest output o1 in [0, 1] that gives rest angle (or position) `rest`, clamped to the
+// joint's limits first: the inverse of the map above (an unlimited joint's rest is taken as an
+// orientation, within [-pi, pi]). What a target for the network is when the spring is known
+// (search/imitation.h).
+double rest_output(const JointDesc& joint, double rest);
+
 }  // namespace gaitlab

@@ -4,7 +4,6 @@
 add_library(gaitlab_learning
   checkpoint.cc
   config.cc
-  gradient_step.cc
   model_tree.cc
   q_agent.cc
   q_learner.cc

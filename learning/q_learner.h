@@ -34,7 +34,7 @@
 #include "control/action_ascent.h"
 #include "control/q_network.h"
 #include "control/q_policy.h"
-#include "learning/gradient_step.h"
+#include "util/gradient_step.h"
 #include "learning/replay_buffer.h"
 #include "learning/value_learner.h"
 #include "util/bytes.h"

@@ -36,3 +36,12 @@ target_link_libraries(play_test PRIVATE gaitlab_test_support PkgConfig::CAIRO GT
 target_compile_definitions(play_test PRIVATE GAITLAB_PLAY="$<TARGET_FILE:play>")
 add_dependencies(play_test play)
 gtest_discover_tests(play_test DISCOVERY_TIMEOUT 60)
+
+# The search program, run as a user runs it (its imitated controller run by simulate).
+add_executable(search_program_test search_test.cc)
+target_link_libraries(search_program_test PRIVATE gaitlab_test_support nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
+target_compile_definitions(search_program_test PRIVATE GAITLAB_SEARCH="$<TARGET_FILE:search>"
+                                                       GAITLAB_SIMULATE="$<TARGET_FILE:simulate>")
+add_dependencies(search_program_test search simulate)
+gtest_discover_tests(search_program_test DISCOVERY_TIMEOUT 60)

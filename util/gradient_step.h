@@ -1,4 +1,5 @@
-// The step a Q-network's parameters take down the gradient of the TD loss: plain SGD
+// The step a network's parameters take down the gradient of its loss (a Q-network's TD loss,
+// learning/; an imitated controller's regression loss, search/): plain SGD
 // (p -= rate g, the paper's backpropagation "with some decay") or Adam (Kingma and Ba 2015:
 // per-parameter step sizes from running moments of the gradient, the usual optimizer of DQN's
 // successors). Its state (the moments and the step count) is saved bit-exactly for resume.

@@ -1,4 +1,4 @@
-#include "learning/gradient_step.h"
+#include "util/gradient_step.h"
 
 #include <cmath>
 #include <string>
