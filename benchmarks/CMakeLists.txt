@@ -67,3 +67,8 @@ endif()
 add_executable(switch_study switch_study.cc)
 target_link_libraries(switch_study PRIVATE gaitlab_control gaitlab_physics gaitlab_cli
                       nlohmann_json::nlohmann_json)
+
+# search_study: the step cycle search's replay against restore, per engine: cost per node at
+# each depth and restore's drift from the exact world (search/README.md).
+add_executable(search_study search_study.cc)
+target_link_libraries(search_study PRIVATE gaitlab_search gaitlab_cli)

@@ -19,6 +19,7 @@ struct TopKeys {
   SearchAlgorithm algorithm = SearchAlgorithm::kIdaStar;
   double weight = SearchConfig{}.weight;
   bool imitate = SearchConfig{}.imitate;
+  WorldRemake successor = WorldRemake::kReplay;
 };
 
 Schema<TopKeys> make_top_schema() {
@@ -30,6 +31,12 @@ Schema<TopKeys> make_top_schema() {
   s.real("weight", &TopKeys::weight, Range::at_least(1.0),
          "wastar: f = g + weight h (1: A*; more: greedier, a path at most weight times the "
          "cheapest)");
+  s.choice("successor", &TopKeys::successor,
+           std::vector<std::pair<std::string, WorldRemake>>{{"replay", WorldRemake::kReplay},
+                                                          {"restore", WorldRemake::kRestore}},
+           "how a node's world is made again: replay (its actions from the start, exact) or "
+           "restore (a fresh world started in its bodies' states: one action's steps a node, "
+           "not exact; search/step_cycle.h)");
   s.flag("imitate", &TopKeys::imitate,
          "teach a controller the found cycle (search/imitation.h): DIR/imitation.controller.toml");
   return s;
@@ -269,6 +276,7 @@ SearchConfig parse_search_config(std::string_view text, std::string_view source)
     c.algorithm = t.algorithm;
     c.weight = t.weight;
     c.imitate = t.imitate;
+    c.cycle.successor = t.successor;
     read_table(root, actions_schema(), c.cycle, {"pose"});
     c.cycle.actions.poses = read_poses(root);
     read_table(root, goal_schema(), c.cycle);
@@ -307,7 +315,7 @@ WorldSettings world_settings(const SearchConfig& config, const RobotDescription&
 }
 
 std::string to_toml(const SearchConfig& c) {
-  TopKeys t{c.algorithm, c.weight, c.imitate};
+  TopKeys t{c.algorithm, c.weight, c.imitate, c.cycle.successor};
   std::string s = "# gaitlab search config (resolved: every value)\n";
   s += top_schema().to_toml(t);
   s += "\n[actions]\n" + actions_schema().to_toml(c.cycle);

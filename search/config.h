@@ -4,7 +4,7 @@
 // prints every key). The resolved config (every value, the world after the robot's [world]) is
 // what the run folder keeps.
 //
-//   algorithm, weight, imitate
+//   algorithm, weight, successor, imitate
 //   [actions]     what an action is and how long it is held (search/action_set.h), mirrored;
 //                 [[actions.pose]] name = "...", rest_deg = { JOINT = DEGREES, ... } (mode pose)
 //   [goal]        the step cycle (search/step_cycle.h)

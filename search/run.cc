@@ -157,6 +157,7 @@ int run_search(const SearchOptions& o, std::ostream& out) {
   toml::table result{
       {"status", std::string(to_string(r.status))},
       {"algorithm", std::string(to_string(c.algorithm))},
+      {"successor", std::string(c.cycle.successor == WorldRemake::kRestore ? "restore" : "replay")},
       {"backend", o.backend},
       {"actions", problem.actions().size()},
       {"hold_s", problem.hold_steps() * world.control_dt},
@@ -188,6 +189,8 @@ int run_search(const SearchOptions& o, std::ostream& out) {
     found.insert("actions", static_cast<std::int64_t>(cycle.size()));
     found.insert("search_depth", static_cast<std::int64_t>(r.path.size() - 1));
     found.insert("repeats", c.cycle.goal.repeats);
+    // What the search saw at its goal node (with restore, not the replay's exact figures).
+    found.insert("search_advance_m", r.path.back().advance);
     result.insert("cycle", std::move(found));
     write_file_atomically(o.out / "cycle.csv", cycle_csv(problem, cycle));
     out << "search: the cycle: " << cycle.size() << " actions; walked " << c.cycle.goal.repeats

@@ -40,6 +40,12 @@ void CycleMeter::begin(const State&, const StepTerms& terms) {
   head_low_ = false;
 }
 
+void CycleMeter::resume(double start_x, int changes, bool head_low) {
+  start_x_ = start_x;
+  changes_ = changes;
+  head_low_ = head_low;
+}
+
 bool CycleMeter::observe(const EpisodeStep& step) {
   if (step.terms.foot_changed) ++changes_;
   head_low_ = head_low_ || step.terms.head_low;
@@ -106,11 +112,23 @@ StepCycleProblem::StepCycleProblem(const RobotDescription& robot, const std::str
 
 StepCycleProblem::~StepCycleProblem() = default;
 
-void StepCycleProblem::begin_world() {
+void StepCycleProblem::begin_world() { begin_world(EpisodeStart{}); }
+
+void StepCycleProblem::begin_world(const EpisodeStart& start) {
   ++worlds_;
   live_.clear();
   EpisodeObserver* observers[] = {tracker_.get()};
-  live_ok_ = episode_.begin(script_.get(), world_, config_.episode, 0, observers);
+  live_ok_ = episode_.begin(script_.get(), world_, config_.episode, 0, observers, start);
+}
+
+void StepCycleProblem::restore(const Node& node) {
+  if (node.actions.empty()) {
+    begin_world();
+    return;
+  }
+  begin_world(EpisodeStart{node.bodies, node.time});
+  tracker_->resume(node.start_x, node.foot_changes, node.head_low);
+  live_ = node.actions;
 }
 
 bool StepCycleProblem::run_action(int action) {
@@ -155,6 +173,12 @@ StepCycleProblem::Node StepCycleProblem::node_of(std::vector<std::uint16_t> acti
   n.advance = tracker_->advance();
   n.com_vx = tracker_->com_vx();
   n.foot_changes = tracker_->changes();
+  n.head_low = tracker_->head_low();
+  if (config_.successor == WorldRemake::kRestore && live_ok_) {
+    n.bodies = episode_.simulation().state().bodies;
+    n.time = episode_.simulation().state().time;
+    n.start_x = tracker_->start_x();
+  }
   if (config_.duplicates.enabled && live_ok_) {
     n.key = quantized_key();
   } else {
@@ -175,7 +199,11 @@ void StepCycleProblem::expand(const Node& node, std::vector<Successor<Node>>& ou
   out.clear();
   if (node.dead) return;
   for (int a = 0; a < actions_.size(); ++a) {
-    reach(node.actions);
+    if (config_.successor == WorldRemake::kRestore) {
+      restore(node);
+    } else {
+      reach(node.actions);
+    }
     run_action(a);
     out.push_back({node_of(live_), 1.0});
   }

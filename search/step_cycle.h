@@ -5,11 +5,20 @@
 // high all along (a node whose head drops is a dead end). A robot without feet (the wheel) has
 // the advance alone as its goal.
 //
-// Successors: every search node is an action sequence from the start pose, and its world is
-// made by replaying that sequence in a fresh world (Box2D and Bullet reproduce exactly only from
-// a fresh world, physics/: replay is exact on every engine by construction). The world of the
-// last node made is kept: a node that extends it only steps on (a depth-first search's first
-// child is free; its siblings each replay their parent).
+// Successors: every search node is an action sequence from the start pose. Two ways to make a
+// node's world again (`successor`):
+//   replay   the sequence replayed in a fresh world (Box2D and Bullet reproduce exactly only
+//            from a fresh world, physics/: exact on every engine by construction). The world
+//            of the last node made is kept: a node that extends it only steps on (a
+//            depth-first search's first child is free; its siblings each replay their parent).
+//   restore  the node keeps its bodies' states and time, and a child's world is a fresh world
+//            started in them (PhysicsBackend::reset's `initial`, the take-over episodes' way,
+//            which every backend implements). One action's steps per node, whatever its depth;
+//            but not exact: what the engine carried from step to step (its contacts' warm
+//            starts, Box2D's and Bullet's contact caches, the springs' last torques) starts
+//            afresh at every node, and a foot change across a node's boundary is not counted
+//            (the order of the feet is established anew). A found cycle is always judged by
+//            replay (cycle(), replay(), run.h's result).
 //
 // The heuristic (the paper's: "the least number of simulation steps each body would need to
 // reach a goal position at a maximum speed or acceleration"): the least number of actions in
@@ -71,7 +80,10 @@ struct DuplicateQuanta {
   double angular_speed = 0.5;  // rad/s
 };
 
+enum class WorldRemake { kReplay, kRestore };
+
 struct StepCycleConfig {
+  WorldRemake successor = WorldRemake::kReplay;
   ActionSetConfig actions;
   bool mirrored = false;
   CycleGoal goal;
@@ -87,6 +99,12 @@ struct CycleNode {
   int foot_changes = 0;
   bool dead = false;  // the head dropped or the world failed: no successors
   std::uint64_t key = 0;
+  // WorldRemake::kRestore: the world after the node's last action, and the centre of mass's x
+  // at the start pose (advance is measured from it).
+  std::vector<BodyState> bodies;
+  double time = 0.0;
+  double start_x = 0.0;
+  bool head_low = false;
 };
 
 // What a whole action sequence does, replayed from the start pose.
@@ -112,6 +130,9 @@ class CycleMeter final : public EpisodeObserver {
   int changes() const { return changes_; }
   bool head_low() const { return head_low_; }
   double head_high_s() const { return head_high_steps_ * dt_; }
+  // After begin(): goes on from a restored node's measures (WorldRemake::kRestore).
+  void resume(double start_x, int changes, bool head_low);
+  double start_x() const { return start_x_; }
 
  private:
   double dt_;
@@ -158,10 +179,14 @@ class StepCycleProblem {
   class Script;
   // Makes the live world that of `actions` (stepping on, or replaying from a fresh world).
   void reach(const std::vector<std::uint16_t>& actions);
+  // WorldRemake::kRestore: a fresh world started in the node's bodies (the root's: the start pose).
+  void restore(const Node& node);
   void begin_world();
   // Runs one action in the live world; false when the world failed.
   bool run_action(int action);
   Node node_of(std::vector<std::uint16_t> actions) const;
+  // World and measures from `start` (replay) or `node` (restore).
+  void begin_world(const EpisodeStart& start);
   std::uint64_t quantized_key() const;
   // The node reaches the search's goal (the half cycle's when mirrored).
   bool reaches_search_goal(const Node& node) const;
