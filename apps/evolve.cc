@@ -1,6 +1,6 @@
 // evolve: evolves a controller for a robot (evolution/run.h says what the run folder holds).
 //   evolve --robot FILE --backend NAME [--config FILE] --out DIR [--generations N]
-//          [--threads N] [--seed S] [--terrain-amplitude M] [--terrain-seed S]
+//          [--threads N] [--seed S] [--init FILE] [--terrain-amplitude M] [--terrain-seed S]
 //          [--plot-every N] [--gif-seconds T] [--no-report]
 //   evolve --resume DIR [--generations N] [--threads N] [...]   (or --out DIR --resume)
 //   mpirun -np N evolve ...   (the same run spread over N processes: evolution/mpi/)
@@ -99,7 +99,7 @@ class StopOnSignal {
 
 // The command line, as parsed; RunOptions is made from it once it is complete.
 struct Flags {
-  std::string robot, backend, config, out, resume_dir;
+  std::string robot, backend, config, out, resume_dir, init;
   int generations = -1, threads = -1;
   double rank_timeout_s = 600.0;
   std::uint64_t seed = 0;
@@ -110,7 +110,7 @@ struct Flags {
   bool help_config = false;
   CLI::Option *robot_opt = nullptr, *backend_opt = nullptr, *config_opt = nullptr,
               *out_opt = nullptr, *generations_opt = nullptr, *threads_opt = nullptr,
-              *seed_opt = nullptr, *resume_opt = nullptr;
+              *seed_opt = nullptr, *init_opt = nullptr, *resume_opt = nullptr;
 };
 
 void add_run_options(CLI::App& app, Flags& f) {
@@ -131,6 +131,11 @@ void add_run_options(CLI::App& app, Flags& f) {
                                  "config)")
                       ->check(gaitlab::number_in(0, gaitlab::kMaxThreads));
   f.seed_opt = app.add_option("--seed", f.seed, "Run seed (overrides the config)");
+  f.init_opt = app.add_option("--init", f.init,
+                              "Start from this controller file's weights (sets [algorithm] "
+                              "start_from): an evolved, shipped or imitated (search) controller "
+                              "of the config's network")
+                   ->check(CLI::ExistingFile);
   app.add_option("--rank-timeout", f.rank_timeout_s,
                  "Under mpirun: seconds rank 0 waits for a generation's results from the other "
                  "ranks before it ends the run, naming them (default 600)")
@@ -183,6 +188,7 @@ gaitlab::RunOptions run_options(const CLI::App& app, const Flags& f, bool under_
   if (*f.generations_opt) options.generations = f.generations;
   if (*f.threads_opt) options.threads = f.threads;
   if (*f.seed_opt) options.seed = f.seed;
+  if (*f.init_opt) options.init = f.init;
   if (app.count("--terrain-amplitude") > 0) options.terrain_amplitude = f.terrain.amplitude;
   if (app.count("--terrain-seed") > 0) options.terrain_seed = f.terrain.seed;
   for (const std::string& text : f.engine_options) {

@@ -74,8 +74,8 @@ void study(const Options& o, const std::string& backend) {
       if (steps++ == wanted) after = s.bodies;
     });
     for (std::size_t i = 0; i < after.size() && i < b.bodies.size(); ++i) {
-      position_err = std::max(position_err, std::hypot(after[i].x - b.bodies[i].x,
-                                                       after[i].y - b.bodies[i].y));
+      position_err = std::max(position_err,
+                              std::hypot(after[i].x - b.bodies[i].x, after[i].y - b.bodies[i].y));
     }
     std::printf("%-7s %5d %12.3f %12.3f %8.2f %12.2e %12.2e\n", backend.c_str(), d, ta * 1e3,
                 tb * 1e3, ta / tb, std::abs(a.advance - b.advance), position_err);
@@ -86,9 +86,10 @@ void study(const Options& o, const std::string& backend) {
 }  // namespace gaitlab::bench
 
 int main(int argc, char** argv) {
-  CLI::App app("Replay against restore, the step cycle search's two successor functions: cost per "
-               "node and restore's drift, per engine.",
-               "search_study");
+  CLI::App app(
+      "Replay against restore, the step cycle search's two successor functions: cost per "
+      "node and restore's drift, per engine.",
+      "search_study");
   gaitlab::bench::Options o;
   app.add_option("--robot", o.robot, "Robot file")->required()->check(CLI::ExistingFile);
   app.add_option("--config", o.config, "Search config")->required()->check(CLI::ExistingFile);

@@ -117,6 +117,9 @@ struct RunOptions {
   std::optional<int> generations;  // override the config's
   std::optional<int> threads;
   std::optional<std::uint64_t> seed;
+  // Override [algorithm] start_from (with the file's absolute path: the resolved config says
+  // where the start came from, wherever the run folder goes).
+  std::optional<std::filesystem::path> init;
   // Override [terrain] amplitude (the curriculum's maximum; with the default schedule
   // "constant", every generation's) and seed.
   std::optional<double> terrain_amplitude;

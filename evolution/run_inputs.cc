@@ -46,6 +46,7 @@ void apply_options(EvolutionConfig& config, const RunOptions& options) {
     config.terrain.amplitude = *options.terrain_amplitude;
   }
   if (options.terrain_seed) config.terrain.seed = *options.terrain_seed;
+  if (options.init) config.algorithm.start_from = fs::absolute(*options.init).string();
   config.physics.insert(config.physics.end(), options.engine_options.begin(),
                         options.engine_options.end());
   if (config.generations < 0 || config.generations > kMaxGenerations) {
@@ -199,6 +200,7 @@ std::string config_hint(const RunOptions& options) {
   std::vector<std::string> given;
   if (options.config) given.emplace_back("--config");
   if (options.seed) given.emplace_back("--seed");
+  if (options.init) given.emplace_back("--init");
   if (options.terrain_amplitude) given.emplace_back("--terrain-amplitude");
   if (options.terrain_seed) given.emplace_back("--terrain-seed");
   if (!options.engine_options.empty()) given.emplace_back("--engine-option");

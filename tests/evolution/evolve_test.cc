@@ -727,6 +727,25 @@ TEST_F(EvolveProgram, StartsFromAControllerFileRelativeToTheConfig) {
   expect_same_run(root_ / "whole", root_ / "b");
 }
 
+// --init FILE is [algorithm] start_from = FILE's absolute path: the same first generation as the
+// config's key, and the resolved config says where the start came from.
+TEST_F(EvolveProgram, InitStartsFromAControllerFileAsStartFromDoes) {
+  write(config_, tiny_config_with(""));
+  ASSERT_EQ(evolve(args(root_ / "a", {"--generations", "3"}), root_).code, 0);
+  const std::string start_fitness = log_row(root_ / "a" / "log.csv", 2)[2];
+  write(config_, tiny_config_with("init_sigma = 0.0"));
+  const fs::path start = root_ / "a" / "best.controller.toml";
+  const Result r =
+      evolve(args(root_ / "b", {"--generations", "1", "--init", start.string()}), root_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<std::string> first = log_row(root_ / "b" / "log.csv", 0);
+  EXPECT_EQ(std::vector<std::string>(first.begin() + 2, first.begin() + 6),
+            std::vector<std::string>(4, start_fitness));
+  EXPECT_NE(read(root_ / "b" / "config.toml")
+                .find("\nstart_from = \"" + fs::absolute(start).string() + "\"\n"),
+            std::string::npos);
+}
+
 // A start genome made for another robot, or for another network than the config's, is refused
 // with one line naming the file, before anything is written.
 TEST_F(EvolveProgram, AStartGenomeForAnotherRobotOrNetworkIsRefused) {
