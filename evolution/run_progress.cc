@@ -39,15 +39,11 @@ void ProgressLine::show(const GenerationRecord& r, double seconds, int genomes,
     }
   }
   line << " | left " << format_duration(left);
-  if (live_) {
-    out_ << '\r' << line.str() << "\033[K" << std::flush;
-  } else {
-    out_ << line.str() << '\n' << std::flush;
-  }
+  line_.show(line.str());
 }
 
 void ProgressLine::break_line() {
-  if (live_) out_ << '\n';
+  line_.end();
 }
 
 double ProgressLine::seconds_left(const GenerationRecord& r, double seconds) {

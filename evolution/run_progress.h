@@ -8,6 +8,7 @@
 #include <string>
 
 #include "evolution/run_folder.h"
+#include "util/live_line.h"
 
 namespace gaitlab {
 
@@ -16,7 +17,7 @@ std::string short_number(double v);
 
 class ProgressLine {
  public:
-  ProgressLine(std::ostream& out, bool live, int total) : out_(out), live_(live), total_(total) {}
+  ProgressLine(std::ostream& out, bool live, int total) : line_(out, live), total_(total) {}
 
   // What the generation's episodes ran on, when it changes with the generations: ground of
   // `terrain_amplitude` metres (0: flat), anchors that hold at most `anchor_force` newtons
@@ -35,8 +36,7 @@ class ProgressLine {
  private:
   double seconds_left(const GenerationRecord& record, double seconds);
 
-  std::ostream& out_;
-  bool live_;
+  LiveLine line_;
   int total_;
   // Time left from a moving average of recent generations (the stand stage's generations end
   // early and are much cheaper than the walk stage's, so a new stage starts it afresh).

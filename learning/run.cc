@@ -24,6 +24,7 @@
 #include "util/csv_log.h"
 #include "util/format.h"
 #include "util/interrupt.h"
+#include "util/live_line.h"
 #include "util/random.h"
 #include "util/read_file.h"
 
@@ -201,7 +202,7 @@ std::string log_row(int batch, int episodes, const BatchSums& b, std::uint64_t u
 
 class Progress {
  public:
-  Progress(std::ostream& out, bool live, int total) : out_(out), live_(live), total_(total) {}
+  Progress(std::ostream& out, bool live, int total) : line_(out, live), total_(total) {}
 
   void show(int done, const BatchSums& b, const Greedy& greedy, double batch_seconds) {
     const double per_episode = batch_seconds / b.episodes;
@@ -217,19 +218,12 @@ class Progress {
            << std::setprecision(1) << greedy.upright_s << " s";
     }
     if (b.failed > 0) line << " | " << b.failed << " failed";
-    if (live_) {
-      out_ << '\r' << line.str() << "\x1b[K" << std::flush;
-    } else {
-      out_ << line.str() << '\n' << std::flush;
-    }
+    line_.show(line.str());
   }
-  void end() {
-    if (live_) out_ << '\n' << std::flush;
-  }
+  void end() { line_.end(); }
 
  private:
-  std::ostream& out_;
-  bool live_;
+  LiveLine line_;
   int total_;
 };
 

@@ -13,6 +13,7 @@
 #include "search/error.h"
 #include "util/atomic_file.h"
 #include "util/format.h"
+#include "util/live_line.h"
 #include "util/read_file.h"
 
 namespace gaitlab {
@@ -23,10 +24,11 @@ namespace fs = std::filesystem;
 // The live line: at most twice a second, rewritten in place on a terminal.
 class Progress {
  public:
-  Progress(std::ostream& out, bool live) : out_(out), live_(live) {}
+  Progress(std::ostream& out, bool live) : line_(out, live) {}
   void operator()(const SearchProgress& p) {
     const auto now = std::chrono::steady_clock::now();
-    if (now - last_ < (live_ ? std::chrono::milliseconds(500) : std::chrono::milliseconds(10000))) {
+    if (now - last_ <
+        (line_.live() ? std::chrono::milliseconds(500) : std::chrono::milliseconds(10000))) {
       return;
     }
     last_ = now;
@@ -37,19 +39,12 @@ class Progress {
          << static_cast<double>(p.expanded) / std::max(s, 1e-9) << "/s), generated " << p.generated
          << " | best h " << std::setprecision(1) << p.best_h << " | depth " << p.depth << " | "
          << format_duration(s);
-    if (live_) {
-      out_ << '\r' << line.str() << "\x1b[K" << std::flush;
-    } else {
-      out_ << line.str() << '\n' << std::flush;
-    }
+    line_.show(line.str());
   }
-  void end() {
-    if (live_) out_ << '\n' << std::flush;
-  }
+  void end() { line_.end(); }
 
  private:
-  std::ostream& out_;
-  bool live_;
+  LiveLine line_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_ = start_;
 };
