@@ -6,15 +6,11 @@
 
 #include "control/actuation.h"
 #include "physics/simulation.h"
-#include "robots/loader.h"
 #include "search/error.h"
+#include "tests/search/shipped.h"
 
 namespace gaitlab {
 namespace {
-
-RobotDescription robot(const char* name) {
-  return load_robot(std::string(GAITLAB_SOURCE_DIR "/robots/models/") + name + ".toml");
-}
 
 std::vector<SpringCommand> springs_of(const RobotDescription& r, const ActionSet& set, int a) {
   std::vector<SpringCommand> springs(r.joints.size());
@@ -23,7 +19,7 @@ std::vector<SpringCommand> springs_of(const RobotDescription& r, const ActionSet
 }
 
 TEST(ActionSet, TheWheelsAxleTakesOrientationsAQuarterTurnApart) {
-  const RobotDescription wheel = robot("wheel");
+  const RobotDescription wheel = testing::model("wheel");
   ActionSetConfig c;
   c.levels = 4;
   c.stiffness = 0.1;
@@ -43,7 +39,7 @@ TEST(ActionSet, TheWheelsAxleTakesOrientationsAQuarterTurnApart) {
 TEST(ActionSet, EveryJointOfTheHumanoidIsTooManyActions) {
   ActionSetConfig c;  // mode joint, 3 levels
   try {
-    ActionSet set(robot("humanoid"), c);
+    ActionSet set(testing::model("humanoid"), c);
     FAIL() << "no error";
   } catch (const SearchError& e) {
     EXPECT_STREQ(e.what(),
@@ -60,7 +56,7 @@ ActionSetConfig two_poses() {
 }
 
 TEST(ActionSet, PosesPairUpOnePerLegAndMirrorBySwappingThem) {
-  const RobotDescription h = robot("humanoid");
+  const RobotDescription h = testing::model("humanoid");
   const ActionSet set(h, two_poses());
   ASSERT_EQ(set.size(), 4);
   EXPECT_EQ(set.name(1), "left stand, right swing");
@@ -75,7 +71,7 @@ TEST(ActionSet, PosesPairUpOnePerLegAndMirrorBySwappingThem) {
 }
 
 TEST(ActionSet, APoseOfAJointTheRobotLacksOrOutsideItsLimitsIsRefused) {
-  const RobotDescription h = robot("humanoid");
+  const RobotDescription h = testing::model("humanoid");
   ActionSetConfig c = two_poses();
   c.poses[1].rest_deg.push_back({"tail_l", 5.0});
   EXPECT_THROW(
@@ -121,7 +117,7 @@ double rest_of(const JointDesc& joint, double o1) {
 // The map is one to one except where the neutral angle is a limit (the knee's upper: every
 // o1 >= 0.5 gives 0), so the rest angle goes round trip, and o1 wherever the map is one to one.
 TEST(ActionSet, RestOutputInvertsTheActuationsMap) {
-  const RobotDescription h = robot("humanoid");
+  const RobotDescription h = testing::model("humanoid");
   for (const JointDesc& joint : h.joints) {
     for (double o1 : {0.0, 0.1, 0.37, 0.5, 0.8, 1.0}) {
       const double rest = rest_of(joint, o1);
@@ -131,7 +127,7 @@ TEST(ActionSet, RestOutputInvertsTheActuationsMap) {
       }
     }
   }
-  const JointDesc axle = robot("wheel").joints[0];
+  const JointDesc axle = testing::model("wheel").joints[0];
   EXPECT_NEAR(rest_output(axle, 3.0 * std::numbers::pi / 2.0), 0.25, 1e-12);  // = -pi/2
 }
 

@@ -3,34 +3,25 @@
 #include <gtest/gtest.h>
 
 #include "physics/world.h"
-#include "robots/loader.h"
 #include "search/error.h"
 #include "search/step_cycle.h"
+#include "tests/search/shipped.h"
 
 namespace gaitlab {
 namespace {
 
-RobotDescription robot(const char* name) {
-  return load_robot(std::string(GAITLAB_SOURCE_DIR "/robots/models/") + name + ".toml");
-}
-
+// search/configs/wheel.toml's imitation (16 hidden units, the bodies features), without the
+// cycle's clock: examples made here are the network's whole input.
 ImitationConfig wheel_imitation() {
-  ImitationConfig c;
-  c.network.features = FeatureSet::kBodies;
-  c.network.hidden = {16};
-  c.epochs = 3000;
+  ImitationConfig c = testing::shipped_search_config("wheel").imitation;
+  c.cycle_clock = false;
   return c;
 }
 
 // The wheel's found cycle (search/configs/wheel.toml on Box2D: 6 actions, 36 control steps) as
 // examples: the features of each step's State, the outputs of its action.
 ImitationData wheel_cycle_data(const RobotDescription& wheel, const ImitationConfig& c) {
-  StepCycleConfig config;
-  config.actions.levels = 4;
-  config.actions.stiffness = 0.1;
-  config.goal.advance = 0.5;
-  config.goal.foot_changes = 0;
-  config.heuristic.max_acceleration = 9.81;
+  const StepCycleConfig config = testing::shipped_search_config("wheel").cycle;
   StepCycleProblem p(wheel, "box2d", world_for(wheel), config);
   const SearchResult<CycleNode> r = ida_star(p, SearchLimits{});
   EXPECT_EQ(r.status, SearchStatus::kFound);
@@ -48,7 +39,7 @@ ImitationData wheel_cycle_data(const RobotDescription& wheel, const ImitationCon
 
 // Measured: rms 0.0031, largest error 0.014 over the 36 examples.
 TEST(Imitation, FitsTheWheelsFoundCycleToItsStatedError) {
-  const RobotDescription wheel = robot("wheel");
+  const RobotDescription wheel = testing::model("wheel");
   const ImitationConfig c = wheel_imitation();
   const ImitationData data = wheel_cycle_data(wheel, c);
   EXPECT_EQ(data.rows(), 36);
@@ -62,7 +53,7 @@ TEST(Imitation, FitsTheWheelsFoundCycleToItsStatedError) {
 }
 
 TEST(Imitation, TheSameSeedGivesTheSameWeightsBitForBit) {
-  const RobotDescription wheel = robot("wheel");
+  const RobotDescription wheel = testing::model("wheel");
   ImitationConfig c = wheel_imitation();
   c.epochs = 200;
   const ImitationData data = wheel_cycle_data(wheel, c);
@@ -75,7 +66,7 @@ TEST(Imitation, TheSameSeedGivesTheSameWeightsBitForBit) {
 // The gradient is right: on a tanh network too the loss falls from its start, and a fit of
 // more epochs is closer.
 TEST(Imitation, MoreEpochsFitCloserWithEitherActivation) {
-  const RobotDescription wheel = robot("wheel");
+  const RobotDescription wheel = testing::model("wheel");
   for (Activation a : {Activation::kSigmoid, Activation::kTanh}) {
     ImitationConfig c = wheel_imitation();
     c.network.activation = a;
@@ -92,7 +83,7 @@ TEST(Imitation, MoreEpochsFitCloserWithEitherActivation) {
 }
 
 TEST(Imitation, AMirroredNetworkOrDataOfAnotherShapeIsRefused) {
-  const RobotDescription wheel = robot("wheel");
+  const RobotDescription wheel = testing::model("wheel");
   ImitationConfig c = wheel_imitation();
   ImitationData data;
   data.feature_count = 3;

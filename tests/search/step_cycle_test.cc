@@ -4,26 +4,14 @@
 
 #include "physics/registry.h"
 #include "physics/world.h"
-#include "robots/loader.h"
 #include "search/error.h"
+#include "tests/search/shipped.h"
 
 namespace gaitlab {
 namespace {
 
-RobotDescription robot(const char* name) {
-  return load_robot(std::string(GAITLAB_SOURCE_DIR "/robots/models/") + name + ".toml");
-}
-
-// search/configs/wheel.toml's actions and goal.
 StepCycleConfig wheel_config() {
-  StepCycleConfig c;
-  c.actions.levels = 4;
-  c.actions.hold = 0.1;
-  c.actions.stiffness = 0.1;
-  c.goal.advance = 0.5;
-  c.goal.foot_changes = 0;
-  c.heuristic.max_acceleration = 9.81;
-  return c;
+  return testing::shipped_search_config("wheel").cycle;
 }
 
 std::vector<BodyState> final_bodies(StepCycleProblem& p,
@@ -51,7 +39,7 @@ class StepCycleOnEveryBackend : public ::testing::TestWithParam<std::string> {};
 // fresh world, is the same to the last bit; and a node made by stepping on from its parent's
 // live world (the search's first child) is the node replay makes.
 TEST_P(StepCycleOnEveryBackend, ReplayReproducesAWorldBitForBit) {
-  const RobotDescription wheel = robot("wheel");
+  const RobotDescription wheel = testing::model("wheel");
   StepCycleProblem p(wheel, GetParam(), world_for(wheel), wheel_config());
   const std::vector<std::uint16_t> actions = {0, 0, 3, 2, 1, 3, 0};
   const std::vector<BodyState> first = final_bodies(p, actions);
@@ -73,7 +61,7 @@ TEST_P(StepCycleOnEveryBackend, ReplayReproducesAWorldBitForBit) {
 // The wheel's half metre: found by IDA* in at most 100 expansions on every engine (24 to 65
 // measured), the cycle rolling it forward at least the goal.
 TEST_P(StepCycleOnEveryBackend, IdaStarFindsAWheelCycleWithinItsNodeLimit) {
-  const RobotDescription wheel = robot("wheel");
+  const RobotDescription wheel = testing::model("wheel");
   StepCycleProblem p(wheel, GetParam(), world_for(wheel), wheel_config());
   SearchLimits limits;
   limits.nodes = 100;
@@ -91,7 +79,7 @@ INSTANTIATE_TEST_SUITE_P(Backends, StepCycleOnEveryBackend, ::testing::ValuesIn(
 // rest at 9.81 m/s^2 takes sqrt(2 0.5 / 9.81) = 0.319 s, 4 actions of 0.1 s (and at least 1
 // for a node that is not a goal).
 TEST(StepCycle, TheHeuristicIsTheLeastNumberOfActionsAtTheBounds) {
-  const RobotDescription wheel = robot("wheel");
+  const RobotDescription wheel = testing::model("wheel");
   StepCycleProblem p(wheel, "box2d", world_for(wheel), wheel_config());
   CycleNode n;
   EXPECT_EQ(p.heuristic(n), 4.0);
@@ -105,7 +93,7 @@ TEST(StepCycle, TheHeuristicIsTheLeastNumberOfActionsAtTheBounds) {
 }
 
 TEST(StepCycle, AGoalOfFootChangesNeedsFeet) {
-  const RobotDescription wheel = robot("wheel");
+  const RobotDescription wheel = testing::model("wheel");
   StepCycleConfig c = wheel_config();
   c.goal.foot_changes = 2;
   try {
