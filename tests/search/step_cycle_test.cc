@@ -75,6 +75,26 @@ TEST_P(StepCycleOnEveryBackend, IdaStarFindsAWheelCycleWithinItsNodeLimit) {
 INSTANTIATE_TEST_SUITE_P(Backends, StepCycleOnEveryBackend, ::testing::ValuesIn(backend_names()),
                          [](const auto& info) { return info.param; });
 
+// search/configs/humanoid.toml on Box2D: a cycle the humanoid walks twice in a row with its head
+// high, within 1,000 expansions (816 measured, 5 s), judged by exact replay whatever found it.
+TEST(StepCycle, TheHumanoidsShippedSearchFindsACycleItWalksTwice) {
+  const RobotDescription humanoid = testing::model("humanoid");
+  SearchConfig c = testing::shipped_search_config("humanoid");
+  resolve_physics(c, humanoid);
+  StepCycleProblem p(humanoid, "box2d", world_settings(c, humanoid), c.cycle);
+  SearchLimits limits = c.limits;
+  limits.nodes = 1000;
+  const SearchResult<CycleNode> r = ida_star(p, limits);
+  ASSERT_EQ(r.status, SearchStatus::kFound);
+  std::vector<std::uint16_t> twice = p.cycle(r.path.back());
+  twice.insert(twice.end(), twice.begin(), twice.end());
+  const CycleOutcome o = p.replay(twice);
+  EXPECT_TRUE(o.head_high);
+  EXPECT_FALSE(o.failed);
+  EXPECT_GE(o.advance, 2 * c.cycle.goal.advance);
+  EXPECT_GE(o.foot_changes, 2 * c.cycle.goal.foot_changes);
+}
+
 // The heuristic counts the least actions the centre of mass needs at its bounds: 0.5 m from
 // rest at 9.81 m/s^2 takes sqrt(2 0.5 / 9.81) = 0.319 s, 4 actions of 0.1 s (and at least 1
 // for a node that is not a goal).
