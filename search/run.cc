@@ -138,6 +138,10 @@ int run_search(const SearchOptions& o, std::ostream& out) {
   if (c.imitate) check_imitation(robot, c.imitation);  // its errors before the search
 
   fs::create_directories(o.out);
+  // A folder searched before: what this run does not find must not stay from that one.
+  for (const char* stale : {"result.toml", "cycle.csv", "imitation.controller.toml"}) {
+    fs::remove(o.out / stale);
+  }
   write_file_atomically(o.out / "config.toml", to_toml(c));
   write_file_atomically(o.out / "robot.toml", robot_text);
   out << "search: " << problem.actions().size() << " actions of "

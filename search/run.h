@@ -8,7 +8,9 @@
 //   cycle.csv                the found cycle: one row per action (index, its name, the centre of
 //                            mass's advance and the foot changes after it)
 //   imitation.controller.toml  the imitated controller (imitate, and a cycle found)
-// Each written atomically; a search that finds nothing still writes config, robot and result.
+// Each written atomically; a search that finds nothing still writes config, robot and result. A
+// folder searched before is searched again: its result, cycle and imitation are removed first,
+// so that none of them stays from another search.
 #pragma once
 
 #include <cstdint>

@@ -66,11 +66,18 @@ TEST_F(SearchProgram, FindsTheWheelsCycleAndTeachesItToAController) {
 
 TEST_F(SearchProgram, ASearchThatRunsOutOfNodesSaysSoAndExits3) {
   const fs::path out = root_ / "run";
+  // The folder of an earlier search that found its cycle: nothing of it stays.
+  ASSERT_EQ(run_program({kSearch, "--robot", kWheel, "--backend", "box2d", "--config", kWheelConfig,
+                         "--out", out.string()})
+                .exit_code,
+            0);
+  ASSERT_TRUE(fs::exists(out / "imitation.controller.toml"));
   const auto r = run_program({kSearch, "--robot", kWheel, "--backend", "box2d", "--config",
                               kWheelConfig, "--out", out.string(), "--nodes", "3"});
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(read(out / "result.toml").find("status = 'node limit'"), std::string::npos);
   EXPECT_FALSE(fs::exists(out / "imitation.controller.toml"));
+  EXPECT_FALSE(fs::exists(out / "cycle.csv"));
 }
 
 TEST_F(SearchProgram, ABadConfigIsOneLineNamingFileAndKey) {
