@@ -33,7 +33,7 @@ Schema<TopKeys> make_top_schema() {
          "cheapest)");
   s.choice("successor", &TopKeys::successor,
            std::vector<std::pair<std::string, WorldRemake>>{{"replay", WorldRemake::kReplay},
-                                                          {"restore", WorldRemake::kRestore}},
+                                                            {"restore", WorldRemake::kRestore}},
            "how a node's world is made again: replay (its actions from the start, exact) or "
            "restore (a fresh world started in its bodies' states: one action's steps a node, "
            "not exact; search/step_cycle.h)");

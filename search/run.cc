@@ -168,6 +168,9 @@ int run_search(const SearchOptions& o, std::ostream& out) {
       {"best_h", r.best_h},
       {"seconds", r.seconds},
       {"worlds_begun", problem.worlds_begun()},
+      // Half cycles (or cycles) that reached the search's goal, replayed whole: and held.
+      {"cycles_checked", problem.cycles_checked()},
+      {"cycles_held", problem.cycles_held()},
       {"control_steps", problem.control_steps()},
       // Replay's price: control steps simulated per control step of the nodes generated.
       {"replay_factor", r.generated == 0

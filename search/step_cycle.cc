@@ -112,7 +112,9 @@ StepCycleProblem::StepCycleProblem(const RobotDescription& robot, const std::str
 
 StepCycleProblem::~StepCycleProblem() = default;
 
-void StepCycleProblem::begin_world() { begin_world(EpisodeStart{}); }
+void StepCycleProblem::begin_world() {
+  begin_world(EpisodeStart{});
+}
 
 void StepCycleProblem::begin_world(const EpisodeStart& start) {
   ++worlds_;
@@ -242,6 +244,10 @@ bool StepCycleProblem::cycle_holds(const Node& node) {
   holds = holds && !o.failed && o.head_high;
   verified_[h.value()] = holds;
   return holds;
+}
+
+std::int64_t StepCycleProblem::cycles_held() const {
+  return std::count_if(verified_.begin(), verified_.end(), [](const auto& v) { return v.second; });
 }
 
 bool StepCycleProblem::is_goal(const Node& node) {

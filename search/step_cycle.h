@@ -174,6 +174,10 @@ class StepCycleProblem {
   // Simulation work so far: fresh worlds begun, control steps simulated.
   std::int64_t worlds_begun() const { return worlds_; }
   std::int64_t control_steps() const { return steps_; }
+  // Nodes that reached the search's goal and had their cycle replayed (mirrored or repeats > 1),
+  // and how many of those cycles held.
+  std::int64_t cycles_checked() const { return static_cast<std::int64_t>(verified_.size()); }
+  std::int64_t cycles_held() const;
 
  private:
   class Script;
