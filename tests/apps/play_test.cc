@@ -71,15 +71,19 @@ class Play : public ::testing::Test {
     xvfb_.reset();
     if (!HasFailure()) fs::remove_all(dir_);
   }
-  // The id of play's window, once it is mapped; "" if it never is.
+  // The id of play's window, once it is mapped; "" if it never is. Mapped in about a second
+  // here, but once, under ASan in a CI run beside two busy campaigns, not within 30 s: the wait
+  // is an upper bound, so it is generous.
   std::string window() {
     std::string id;
-    eventually([&] {
-      const ProgramResult r =
-          run_program({"/usr/bin/xdotool", "search", "--onlyvisible", "--name", "gaitlab play"});
-      id = trimmed(r.out.substr(0, r.out.find('\n')));
-      return r.exit_code == 0 && !id.empty();
-    });
+    eventually(
+        [&] {
+          const ProgramResult r = run_program(
+              {"/usr/bin/xdotool", "search", "--onlyvisible", "--name", "gaitlab play"});
+          id = trimmed(r.out.substr(0, r.out.find('\n')));
+          return r.exit_code == 0 && !id.empty();
+        },
+        120.0);
     return id;
   }
   std::string title(const std::string& id) {
