@@ -60,19 +60,9 @@ void study(const Options& o, const std::string& backend) {
     a = ca[k].node;
     b = cb[k].node;
     // The exact world of the path (replay's) against restore's bodies.
-    std::vector<BodyState> exact;
-    replay.replay(a.actions, [&](const State& s, int) { exact = s.bodies; });
-    // replay() hands the State before each step: step once more for the one after the last.
+    replay.replay(a.actions);
+    const std::vector<BodyState> after = replay.state().bodies;
     double position_err = 0.0;
-    StepCycleProblem& r = replay;
-    std::vector<BodyState> after;
-    std::vector<std::uint16_t> longer = a.actions;
-    longer.push_back(0);
-    int steps = 0;
-    const int wanted = static_cast<int>(a.actions.size()) * r.hold_steps();
-    r.replay(longer, [&](const State& s, int) {
-      if (steps++ == wanted) after = s.bodies;
-    });
     for (std::size_t i = 0; i < after.size() && i < b.bodies.size(); ++i) {
       position_err = std::max(position_err,
                               std::hypot(after[i].x - b.bodies[i].x, after[i].y - b.bodies[i].y));

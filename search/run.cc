@@ -119,6 +119,81 @@ Imitated imitate_cycle(const RobotDescription& robot, StepCycleProblem& problem,
   return r;
 }
 
+// What the search did: result.toml's top level.
+toml::table search_table(const SearchResult<CycleNode>& r, const StepCycleProblem& problem,
+                         const SearchConfig& c, const std::string& backend) {
+  return toml::table{
+      {"status", std::string(to_string(r.status))},
+      {"algorithm", std::string(to_string(c.algorithm))},
+      {"successor", std::string(c.cycle.successor == WorldRemake::kRestore ? "restore" : "replay")},
+      {"backend", backend},
+      {"actions", problem.actions().size()},
+      {"hold_s", problem.hold_steps() * problem.control_dt()},
+      {"expanded", r.expanded},
+      {"generated", r.generated},
+      {"pruned", r.pruned},
+      {"iterations", r.iterations},
+      {"max_depth", r.max_depth},
+      {"best_h", r.best_h},
+      {"seconds", r.seconds},
+      {"worlds_begun", problem.worlds_begun()},
+      // Half cycles (or cycles) that reached the search's goal, replayed whole: and held.
+      {"cycles_checked", problem.cycles_checked()},
+      {"cycles_held", problem.cycles_held()},
+      {"control_steps", problem.control_steps()},
+      // Replay's price: control steps simulated per control step of the nodes generated.
+      {"replay_factor", r.generated == 0
+                            ? 0.0
+                            : static_cast<double>(problem.control_steps()) /
+                                  (static_cast<double>(r.generated) * problem.hold_steps())},
+  };
+}
+
+// The found cycle, walked `repeats` times by exact replay: result.toml's [cycle], and cycle.csv.
+toml::table record_cycle(StepCycleProblem& problem, const CycleNode& goal, int search_depth,
+                         const SearchConfig& c, const fs::path& dir, std::ostream& out) {
+  const std::vector<std::uint16_t> cycle = problem.cycle(goal);
+  const CycleOutcome whole = problem.replay(problem.walk(goal));
+  toml::table found = outcome_table(whole);
+  found.insert("actions", static_cast<std::int64_t>(cycle.size()));
+  found.insert("search_depth", search_depth);
+  found.insert("repeats", c.cycle.goal.repeats);
+  // What the search saw at its goal node (with restore, not the replay's exact figures).
+  found.insert("search_advance_m", goal.advance);
+  write_file_atomically(dir / "cycle.csv", cycle_csv(problem, cycle));
+  out << "search: the cycle: " << cycle.size() << " actions; walked " << c.cycle.goal.repeats
+      << " times: " << std::setprecision(3) << whole.advance << " m, " << whole.foot_changes
+      << " foot changes in " << whole.seconds << " s\n";
+  return found;
+}
+
+// The imitation of the found cycle: imitation.controller.toml and result.toml's [imitation].
+toml::table record_imitation(const RobotDescription& robot, StepCycleProblem& problem,
+                             const CycleNode& goal, const SearchConfig& c,
+                             const std::string& backend, const WorldSettings& world,
+                             const fs::path& dir, std::ostream& out) {
+  const std::vector<std::uint16_t> walk = problem.walk(goal);
+  const double cycle_seconds =
+      static_cast<double>(problem.cycle(goal).size()) * problem.hold_steps() * world.control_dt;
+  ImitationConfig teach = c.imitation;
+  if (teach.cycle_clock) teach.network.clock_period = cycle_seconds;
+  const Imitated im = imitate_cycle(robot, problem, walk, teach);
+  save_controller(dir / "imitation.controller.toml", im.file);
+  toml::table imitation{{"examples", im.examples},
+                        {"epochs", im.fit.epochs},
+                        {"rms_error", im.fit.rms_error},
+                        {"max_error", im.fit.max_error}};
+  EpisodeSettings walked = c.cycle.episode;
+  walked.seconds = cycle_seconds * c.cycle.goal.repeats;
+  const double head = c.cycle.goal.head_height_fraction;
+  imitation.insert("over_the_cycle", walk_table(robot, backend, world, walked, im.file, head));
+  imitation.insert("episode", walk_table(robot, backend, world, c.cycle.episode, im.file, head));
+  out << "search: imitated in " << im.fit.epochs << " epochs, rms error " << std::setprecision(4)
+      << im.fit.rms_error << " over " << im.examples
+      << " control steps: " << (dir / "imitation.controller.toml").string() << "\n";
+  return imitation;
+}
+
 }  // namespace
 
 int run_search(const SearchOptions& o, std::ostream& out) {
@@ -153,73 +228,17 @@ int run_search(const SearchOptions& o, std::ostream& out) {
   const SearchResult<CycleNode> r = search(problem, c, progress);
   progress.end();
 
-  toml::table result{
-      {"status", std::string(to_string(r.status))},
-      {"algorithm", std::string(to_string(c.algorithm))},
-      {"successor", std::string(c.cycle.successor == WorldRemake::kRestore ? "restore" : "replay")},
-      {"backend", o.backend},
-      {"actions", problem.actions().size()},
-      {"hold_s", problem.hold_steps() * world.control_dt},
-      {"expanded", r.expanded},
-      {"generated", r.generated},
-      {"pruned", r.pruned},
-      {"iterations", r.iterations},
-      {"max_depth", r.max_depth},
-      {"best_h", r.best_h},
-      {"seconds", r.seconds},
-      {"worlds_begun", problem.worlds_begun()},
-      // Half cycles (or cycles) that reached the search's goal, replayed whole: and held.
-      {"cycles_checked", problem.cycles_checked()},
-      {"cycles_held", problem.cycles_held()},
-      {"control_steps", problem.control_steps()},
-      // Replay's price: control steps simulated per control step of the nodes generated.
-      {"replay_factor", r.generated == 0
-                            ? 0.0
-                            : static_cast<double>(problem.control_steps()) /
-                                  (static_cast<double>(r.generated) * problem.hold_steps())},
-  };
+  toml::table result = search_table(r, problem, c, o.backend);
   out << "search: " << to_string(r.status) << " after " << r.expanded << " expansions, "
       << r.generated << " nodes, " << std::fixed << std::setprecision(1) << r.seconds << " s ("
       << problem.control_steps() << " control steps simulated)\n";
   if (r.status == SearchStatus::kFound) {
-    const std::vector<std::uint16_t> cycle = problem.cycle(r.path.back());
-    std::vector<std::uint16_t> walk;
-    for (int k = 0; k < c.cycle.goal.repeats; ++k)
-      walk.insert(walk.end(), cycle.begin(), cycle.end());
-    const CycleOutcome whole = problem.replay(walk);
-    toml::table found = outcome_table(whole);
-    found.insert("actions", static_cast<std::int64_t>(cycle.size()));
-    found.insert("search_depth", static_cast<std::int64_t>(r.path.size() - 1));
-    found.insert("repeats", c.cycle.goal.repeats);
-    // What the search saw at its goal node (with restore, not the replay's exact figures).
-    found.insert("search_advance_m", r.path.back().advance);
-    result.insert("cycle", std::move(found));
-    write_file_atomically(o.out / "cycle.csv", cycle_csv(problem, cycle));
-    out << "search: the cycle: " << cycle.size() << " actions; walked " << c.cycle.goal.repeats
-        << " times: " << std::setprecision(3) << whole.advance << " m, " << whole.foot_changes
-        << " foot changes in " << whole.seconds << " s\n";
+    const CycleNode& goal = r.path.back();
+    const int depth = static_cast<int>(r.path.size()) - 1;
+    result.insert("cycle", record_cycle(problem, goal, depth, c, o.out, out));
     if (c.imitate) {
-      ImitationConfig teach = c.imitation;
-      if (teach.cycle_clock) {
-        teach.network.clock_period =
-            static_cast<double>(cycle.size()) * problem.hold_steps() * world.control_dt;
-      }
-      const Imitated im = imitate_cycle(robot, problem, walk, teach);
-      save_controller(o.out / "imitation.controller.toml", im.file);
-      toml::table imitation{{"examples", im.examples},
-                            {"epochs", im.fit.epochs},
-                            {"rms_error", im.fit.rms_error},
-                            {"max_error", im.fit.max_error}};
-      EpisodeSettings cycle_episode = c.cycle.episode;
-      cycle_episode.seconds = whole.seconds;
-      imitation.insert("over_the_cycle", walk_table(robot, o.backend, world, cycle_episode, im.file,
-                                                    c.cycle.goal.head_height_fraction));
-      imitation.insert("episode", walk_table(robot, o.backend, world, c.cycle.episode, im.file,
-                                             c.cycle.goal.head_height_fraction));
-      result.insert("imitation", std::move(imitation));
-      out << "search: imitated in " << im.fit.epochs << " epochs, rms error "
-          << std::setprecision(4) << im.fit.rms_error << " over " << im.examples
-          << " control steps: " << (o.out / "imitation.controller.toml").string() << "\n";
+      result.insert("imitation",
+                    record_imitation(robot, problem, goal, c, o.backend, world, o.out, out));
     }
   }
   std::ostringstream text;

@@ -221,11 +221,9 @@ bool StepCycleProblem::cycle_holds(const Node& node) {
   for (std::uint16_t a : node.actions) h.u64(a);
   const auto known = verified_.find(h.value());
   if (known != verified_.end()) return known->second;
-  const std::vector<std::uint16_t> one = cycle(node);
-  std::vector<std::uint16_t> walk;
-  for (int r = 0; r < config_.goal.repeats; ++r) walk.insert(walk.end(), one.begin(), one.end());
+  const std::size_t cycle_actions = cycle(node).size();
   // Each repeat's advance and foot changes, read where the next begins and at the end.
-  const int period = static_cast<int>(one.size()) * hold_;
+  const int period = static_cast<int>(cycle_actions) * hold_;
   bool holds = true;
   int k = 0;
   double before = 0.0;
@@ -236,7 +234,7 @@ bool StepCycleProblem::cycle_holds(const Node& node) {
     before = advance;
     changes_before = changes;
   };
-  const CycleOutcome o = replay(walk, [&](const State&, int) {
+  const CycleOutcome o = replay(walk(node), [&](const State&, int) {
     if (k > 0 && k % period == 0) check(tracker_->advance(), tracker_->changes());
     ++k;
   });
@@ -280,6 +278,13 @@ std::vector<std::uint16_t> StepCycleProblem::cycle(const Node& goal) const {
       c.push_back(static_cast<std::uint16_t>(actions_.mirror(a)));
   }
   return c;
+}
+
+std::vector<std::uint16_t> StepCycleProblem::walk(const Node& goal) const {
+  const std::vector<std::uint16_t> one = cycle(goal);
+  std::vector<std::uint16_t> w;
+  for (int r = 0; r < config_.goal.repeats; ++r) w.insert(w.end(), one.begin(), one.end());
+  return w;
 }
 
 CycleOutcome StepCycleProblem::replay(const std::vector<std::uint16_t>& actions,

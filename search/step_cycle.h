@@ -166,10 +166,15 @@ class StepCycleProblem {
 
   // The cycle a found path stands for: its actions, followed by their mirror when mirrored.
   std::vector<std::uint16_t> cycle(const Node& goal) const;
+  // That cycle `repeats` times in a row: what the goal test walks.
+  std::vector<std::uint16_t> walk(const Node& goal) const;
   // Replays `actions` from the start pose in a fresh world; `each_step`, when given, is called
   // before each control step with the State the actions see and the action held.
   CycleOutcome replay(const std::vector<std::uint16_t>& actions,
                       const std::function<void(const State&, int action)>& each_step = {});
+
+  // The world after the last node made or the last replay.
+  const State& state() const { return episode_.simulation().state(); }
 
   // Simulation work so far: fresh worlds begun, control steps simulated.
   std::int64_t worlds_begun() const { return worlds_; }

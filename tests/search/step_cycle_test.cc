@@ -73,7 +73,7 @@ TEST_P(StepCycleOnEveryBackend, IdaStarFindsAWheelCycleWithinItsNodeLimit) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, StepCycleOnEveryBackend, ::testing::ValuesIn(backend_names()),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& test) { return test.param; });
 
 // search/configs/humanoid.toml on Box2D: a cycle the humanoid walks twice in a row with its head
 // high, within 1,000 expansions (816 measured, 5 s), judged by exact replay whatever found it.
