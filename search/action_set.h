@@ -62,6 +62,11 @@ class ActionSet {
   int output_count() const { return static_cast<int>(width_); }
 
  private:
+  // The actions of each mode, from `base` (every joint at the stiffness, rest output 0.5).
+  void add_joint_levels(const RobotDescription& robot, const ActionSetConfig& config,
+                        const std::vector<double>& base);
+  void add_poses(const RobotDescription& robot, const ActionSetConfig& config,
+                 const std::vector<double>& base);
   void add(std::vector<double> outputs, std::string name);
   void find_mirrors(const RobotDescription& robot);
 
