@@ -89,8 +89,8 @@ class Play : public ::testing::Test {
   std::string title(const std::string& id) {
     return trimmed(run_program({"/usr/bin/xdotool", "getwindowname", id}).out);
   }
-  // Sends a key to the window, retried until xdotool succeeds: under load it has failed (exit
-  // 1) on a window it had just found, once in a CI run.
+  // Sends a key that leaves the window open, retried until xdotool succeeds: under load it has
+  // failed (exit 1) on a window it had just found, once in a CI run.
   void key(const std::string& id, const std::string& name) {
     ProgramResult r;
     EXPECT_TRUE(eventually(
@@ -154,8 +154,14 @@ TEST_F(Play, AKeyHandsOverAScreenshotShowsTheRobotAndEscQuits) {
   const fs::path png = dir_ / "play-1.png";
   EXPECT_NE(out().find("screenshot: " + png.string() + "\n"), std::string::npos) << out();
   EXPECT_GT(body_pixels(png), 500);  // the robot, drawn: not a blank window
-  key(id, "Escape");
-  ASSERT_TRUE(eventually([&] { return play.has_ended(); }, 10.0));
+  // Play quits on Esc's press, so xdotool's release can find the window gone (BadWindow, exit
+  // 1, seen once in CI): the key has landed when play has ended, not when xdotool says so.
+  ASSERT_TRUE(eventually(
+      [&] {
+        if (!play.has_ended()) run_program({"/usr/bin/xdotool", "key", "--window", id, "Escape"});
+        return play.has_ended();
+      },
+      10.0));
   const ProgramResult r = play.finish();
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
