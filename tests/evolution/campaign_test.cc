@@ -471,5 +471,92 @@ TEST_F(WalkerScripts, BadArgumentsAreOneLineAndExit2) {
   EXPECT_TRUE(fs::is_empty(dir_));
 }
 
+// scripts/recipe: the walkers' whole chain from nothing, seed by seed; here its first stage's
+// attempts (the later stages are the scripts tested above) and its table.
+class RecipeScript : public CampaignScript {
+ protected:
+  testing::ProgramResult recipe(std::vector<std::string> extra) const {
+    std::vector<std::string> argv = {
+        "/bin/bash", std::string(GAITLAB_SOURCE_DIR) + "/scripts/recipe",
+        "--build",   kBuild,
+        "--out",     (dir_ / "recipe").string()};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return run_program(argv);
+  }
+};
+
+TEST_F(RecipeScript, AnAttemptWithoutAGaitIsFollowedByAFreshOneUntilTheLast) {
+  // One generation of stage 1 finds no gait: each attempt runs from nothing with its own seed,
+  // and after the last one the seed ends without the later stages.
+  const std::vector<std::string> args = {"--seeds",    "2", "--from-seed",   "2",
+                                         "--attempts", "2", "--generations", "1 1 1 1",
+                                         "--threads",  "1"};
+  const auto r = recipe(args);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const fs::path seed = dir_ / "recipe" / "seed-2";
+  EXPECT_NE(read(seed / "1-robust" / "attempt-1" / "config.toml").find("\nseed = 2\n"),
+            std::string::npos);
+  EXPECT_NE(read(seed / "1-robust" / "attempt-2" / "config.toml").find("\nseed = 1002\n"),
+            std::string::npos);
+  for (const char* attempt : {"attempt-1", "attempt-2"}) {
+    EXPECT_EQ(read(seed / "1-robust" / attempt / "gait.txt"), "none\n") << attempt;
+  }
+  EXPECT_FALSE(fs::exists(seed / "1-robust" / "gait-attempt"));
+  EXPECT_FALSE(fs::exists(seed / "2-two-engines"));
+  EXPECT_FALSE(fs::exists(dir_ / "recipe" / "seed-1"));
+  EXPECT_NE(r.out.find("recipe: seed 2: no gait in 2 attempts of stage 1\n"), std::string::npos)
+      << r.out;
+  const std::vector<std::string> times = split(read(seed / "times.csv"), '\n');
+  ASSERT_EQ(times.size(), 2u);
+  EXPECT_EQ(times[0].rfind("1-robust/attempt-1,", 0), 0u);
+  EXPECT_EQ(times[1].rfind("1-robust/attempt-2,", 0), 0u);
+  const std::vector<std::string> rows = split(read(dir_ / "recipe" / "recipe.csv"), '\n');
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0], "seed,gait_attempt,walker,found,hours");
+  EXPECT_EQ(rows[1], "1,,not run yet,,");
+  EXPECT_EQ(rows[2], "2,,no gait in 2 attempts,,0.0");  // seconds, not hours, of evolving
+
+  // Again: the seed is done, nothing is evolved, the table is the same.
+  const std::string log = read(seed / "1-robust" / "attempt-2" / "log.csv");
+  const auto again = recipe(args);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.out.find("recipe: seed"), std::string::npos) << again.out;
+  EXPECT_EQ(read(seed / "1-robust" / "attempt-2" / "log.csv"), log);
+  EXPECT_NE(
+      read(dir_ / "recipe" / "recipe.md").find("\n| 2 |  | no gait in 2 attempts |  | 0.0 |\n"),
+      std::string::npos);
+}
+
+TEST_F(RecipeScript, TheGaitIsTheWalkerCheckWithoutTheSlide) {
+  // evaluate's rows: a walk that slides half its distance, one that does not, one step short.
+  const fs::path rows = dir_ / "rows.json";
+  std::ofstream(rows) << R"([
+    {"foot_changes": 30, "distance_m": 12, "head_high_s": 40, "foot_slip_m": 6, "failed": false},
+    {"foot_changes": 30, "distance_m": 12, "head_high_s": 40, "foot_slip_m": 0.5, "failed": false},
+    {"foot_changes": 19, "distance_m": 12, "head_high_s": 40, "foot_slip_m": 0.5, "failed": false}
+  ])";
+  const auto r =
+      run_program({"/usr/bin/jq", "-c", "-L", std::string(GAITLAB_SOURCE_DIR) + "/scripts/lib",
+                   "include \"walker\"; [.[] | [gait, walker]]", rows.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "[[true,false],[true,true],[false,false]]\n");
+}
+
+TEST_F(RecipeScript, BadArgumentsAreOneLineAndExit2) {
+  auto r = recipe({"--seeds", "2", "--from-seed", "3"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "recipe: --from-seed 3 is past --seeds 2\n");
+  r = recipe({"--attempts", "0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "recipe: --attempts wants a whole number from 1 to 999999, not '0'\n");
+  r = recipe({"--generations", "300 60 30"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "recipe: --generations wants four whole numbers >= 1, not '300 60 30'\n");
+  r = recipe({"--walkers"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "recipe: unknown argument '--walkers' (see --help)\n");
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
 }  // namespace
 }  // namespace gaitlab
