@@ -448,6 +448,47 @@ TEST_F(WalkerScripts, NoWalkerInTheGenerationsGivenIsExit1WithEachCheckKept) {
   EXPECT_FALSE(fs::exists(dest));
 }
 
+TEST_F(WalkerScripts, ARecipesWalkersAreShippedFromItsLastStageWithItsReasonsForTheRest) {
+  // A folder as scripts/recipe lays it out: seed 1's slip stage found a walker (here a hair's
+  // breadth around a shipped one), seed 2 had no gait, seed 3 is under way.
+  const fs::path from = dir_ / "recipe";
+  const auto r = script("evolve-until-walker",
+                        {"--start", kShipped, "--config", tiny_config().string(), "--generations",
+                         "1", "--threads", "1", "--out", (from / "seed-1" / "4-slip").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  fs::create_directories(from / "seed-1" / "1-robust");
+  std::ofstream(from / "seed-1" / "1-robust" / "gait-attempt") << "2\n";
+  std::ofstream(from / "recipe.csv") << "seed,gait_attempt,walker,found,hours\n"
+                                        "1,2,yes,generation 0 best,0.1\n"
+                                        "2,,no gait in 5 attempts,,0.9\n"
+                                        "3,,under way,,0.2\n";
+  std::ofstream(from / "recipe.md")
+      << "The walkers' recipe from nothing (scripts/recipe --generations \"300 60 30 60\" "
+         "--attempts 5): 1 of 3 seeds end in a walker.\n";
+  const fs::path dest = dir_ / "dest";
+  auto ship = script("ship-walkers", {from.string(), "--seeds", "3", "--dest", dest.string()});
+  EXPECT_EQ(ship.exit_code, 1);
+  EXPECT_EQ(ship.err, "ship-walkers: " + (from / "seed-3").string() +
+                          ": under way (scripts/recipe makes it)\n");
+  EXPECT_FALSE(fs::exists(dest));
+
+  ship = script("ship-walkers", {from.string(), "--seeds", "2", "--dest", dest.string()});
+  ASSERT_EQ(ship.exit_code, 0) << ship.err;
+  EXPECT_EQ(read(dest / "walker-1.controller.toml"),
+            read(from / "seed-1" / "4-slip" / "walker.controller.toml"));
+  const std::string readme = read(dest / "README.md");
+  EXPECT_NE(readme.find("Made by seed 1 of `scripts/recipe --generations \"300 60 30 60\" "
+                        "--attempts 5`\n(stage 1's gait at attempt 2), whose last stage was:\n\n"
+                        "```sh\n" +
+                        read(from / "seed-1" / "4-slip" / "recipe.txt")),
+            std::string::npos)
+      << readme;
+  EXPECT_NE(readme.find("## seed 2: no walker\n\nIts first stage found no gait in 5 attempts (" +
+                        (from / "seed-2" / "1-robust").string() + ").\n"),
+            std::string::npos)
+      << readme;
+}
+
 TEST_F(WalkerScripts, BadArgumentsAreOneLineAndExit2) {
   auto r = script("evolve-until-walker", {"--out", dir_.string()});
   EXPECT_EQ(r.exit_code, 2);
