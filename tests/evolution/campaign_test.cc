@@ -213,9 +213,14 @@ TEST_F(HardenAnchorsScript, EachStageStartsFromTheLastBestWithItsAnchorsAndIsSco
   EXPECT_NE(read(dir_ / "30" / "config.toml").find("anchor_max_force = 30.0"), std::string::npos);
   std::vector<std::string> rows = split(read(dir_ / "stages.csv"), '\n');
   ASSERT_EQ(rows.size(), 3u);
-  EXPECT_EQ(rows[0], "force_n,generations,best_fitness,anchored_at_force,anchored_firm");
-  EXPECT_EQ(rows[1].rfind("30,1,", 0), 0u) << rows[1];
-  EXPECT_EQ(rows[2].rfind("inf,1,", 0), 0u) << rows[2];
+  EXPECT_EQ(rows[0],
+            "stage,force_n,generations,best_fitness,anchored_at_force,anchored_firm,"
+            "walks_at_force");
+  EXPECT_EQ(rows[1].rfind("30,30,1,", 0), 0u) << rows[1];
+  EXPECT_EQ(rows[2].rfind("inf,inf,1,", 0), 0u) << rows[2];
+  EXPECT_EQ(read(dir_ / "hardened.controller.toml"),
+            read(dir_ / (rows[2].back() == '1' || rows[1].back() == '0' ? "inf" : "30") /
+                 "best.controller.toml"));
   EXPECT_NE(r.out.find("harden-anchors: done; the last stage's best: " + dir_.string() +
                        "/inf/best.controller.toml"),
             std::string::npos)
@@ -226,6 +231,46 @@ TEST_F(HardenAnchorsScript, EachStageStartsFromTheLastBestWithItsAnchorsAndIsSco
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(read(dir_ / "inf" / "log.csv"), log);
   EXPECT_EQ(split(read(dir_ / "stages.csv"), '\n').size(), 3u);
+}
+
+TEST_F(HardenAnchorsScript, AStageThatLosesTheWalkIsRetriedFromHalfWayAfterTheLastThatWalked) {
+  // A walker on anchors of 80 N that falls on firm ones (evolution/pilots/README.md), in pools a
+  // hair's breadth around it: the firm stage loses the walk, so a stage at twice 80 N starts from
+  // the 80 N stage's best, and then the firm stage again from that one's (the one retry used).
+  const fs::path config = dir_ / "tiny.toml";
+  std::ofstream(config)
+      << "seed = 1\ngenerations = 1\n[algorithm]\nname = \"simple\"\npool = 3\n"
+         "elite = 1\nmutated = 2\ninit_sigma = 1e-12\n[network]\nmirrored = true\n"
+         "clock_period = 1.0\n[fitness]\nstand_generations = 0\n[episode]\n"
+         "seconds = 0.5\n";
+  const fs::path out = dir_ / "run";
+  const auto r = harden(
+      {"--start",
+       std::string(GAITLAB_SOURCE_DIR) + "/evolution/pilots/four-engine-walker.controller.toml",
+       "--out", out.string(), "--forces", "80 inf", "--generations", "1", "--retries", "1",
+       "--config", config.string(), "--threads", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> rows = split(read(out / "stages.csv"), '\n');
+  ASSERT_EQ(rows.size(), 5u) << read(out / "stages.csv");
+  EXPECT_EQ(rows[1].rfind("80,80,1,", 0), 0u) << rows[1];
+  ASSERT_EQ(rows[1].back(), '1') << "the 80 N stage walks: " << rows[1];
+  EXPECT_EQ(rows[2].rfind("inf,inf,1,", 0), 0u) << rows[2];
+  ASSERT_EQ(rows[2].back(), '0') << "the firm stage falls: " << rows[2];
+  EXPECT_EQ(rows[3].rfind("160,160,1,", 0), 0u) << rows[3];
+  EXPECT_EQ(rows[4].rfind("inf-try2,inf,1,", 0), 0u) << rows[4];
+  EXPECT_NE(read(out / "160.config.toml").find("start_from = \"80/best.controller.toml\""),
+            std::string::npos);
+  EXPECT_NE(read(out / "160.config.toml").find("anchor_max_force = 160.0"), std::string::npos);
+  EXPECT_NE(read(out / "inf-try2.config.toml").find("start_from = \"160/best.controller.toml\""),
+            std::string::npos);
+  // What to go on from: the best of the last stage that walked.
+  const std::string kept = rows[4].back() == '1'   ? "inf-try2"
+                           : rows[3].back() == '1' ? "160"
+                                                   : "80";
+  EXPECT_EQ(read(out / "hardened.controller.toml"), read(out / kept / "best.controller.toml"));
+  EXPECT_NE(r.out.find("hardened.controller.toml is stage " + kept + "'s best\n"),
+            std::string::npos)
+      << r.out;
 }
 
 TEST_F(HardenAnchorsScript, BadArgumentsAreOneLineAndExit2) {
@@ -240,6 +285,9 @@ TEST_F(HardenAnchorsScript, BadArgumentsAreOneLineAndExit2) {
   r = harden({"--start", start, "--out", dir_.string(), "--forces", "30 lots"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "harden-anchors: --forces: 'lots' is not a number of newtons or inf\n");
+  r = harden({"--start", start, "--out", dir_.string(), "--retries", "-1"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "harden-anchors: --retries wants a whole number from 0 to 999, not '-1'\n");
   EXPECT_FALSE(fs::exists(dir_ / "stages.csv"));
 }
 
