@@ -263,6 +263,9 @@ TEST_F(HardenAnchorsScript, AStageThatLosesTheWalkIsRetriedFromHalfWayAfterTheLa
   EXPECT_NE(read(out / "160.config.toml").find("anchor_max_force = 160.0"), std::string::npos);
   EXPECT_NE(read(out / "inf-try2.config.toml").find("start_from = \"160/best.controller.toml\""),
             std::string::npos);
+  // A second try has a seed of its own (its start may be the first try's, bit for bit).
+  EXPECT_NE(read(out / "inf" / "config.toml").find("\nseed = 1\n"), std::string::npos);
+  EXPECT_NE(read(out / "inf-try2" / "config.toml").find("\nseed = 1001\n"), std::string::npos);
   // What to go on from: the best of the last stage that walked.
   const std::string kept = rows[4].back() == '1'   ? "inf-try2"
                            : rows[3].back() == '1' ? "160"
