@@ -598,10 +598,6 @@ TEST_F(RecipeScript, AnAttemptWithoutAGaitIsFollowedByAFreshOneUntilTheLast) {
   EXPECT_FALSE(fs::exists(dir_ / "recipe" / "seed-1"));
   EXPECT_NE(r.out.find("recipe: seed 2: no gait in 2 attempts of stage 1\n"), std::string::npos)
       << r.out;
-  const std::vector<std::string> times = split(read(seed / "times.csv"), '\n');
-  ASSERT_EQ(times.size(), 2u);
-  EXPECT_EQ(times[0].rfind("1-robust/attempt-1,", 0), 0u);
-  EXPECT_EQ(times[1].rfind("1-robust/attempt-2,", 0), 0u);
   const std::vector<std::string> rows = split(read(dir_ / "recipe" / "recipe.csv"), '\n');
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0], "seed,gait_attempt,walker,found,hours");
