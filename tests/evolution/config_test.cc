@@ -385,8 +385,8 @@ TEST(Config, EveryShippedConfigParses) {
     SCOPED_TRACE(entry.path().string());
     configs[entry.path().stem().string()] = load_config(entry.path());
   }
-  for (const char* name : {"paper", "paper-anchored", "walk", "walk-anchoring", "walk-sep-cmaes",
-                           "walk-openai-es", "walk-box2d-bullet", "walk-oscillators"}) {
+  for (const char* name : {"paper", "paper-anchored", "walk", "walk-sep-cmaes", "walk-openai-es",
+                           "walk-box2d-bullet"}) {
     EXPECT_EQ(configs.count(name), 1u) << name << ": a default variant of scripts/campaign";
   }
   for (const char* name : {"walk-oscillators", "walk-oscillators-anchoring",
