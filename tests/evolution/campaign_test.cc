@@ -72,6 +72,16 @@ class CampaignScript : public ::testing::Test {
     argv.insert(argv.end(), extra.begin(), extra.end());
     return run_program(argv);
   }
+  // A run of a few short episodes in pools a hair's breadth around the start genome (a mirrored
+  // network with a clock, as the walkers have): what costs is the scoring after it.
+  fs::path tiny_config() const {
+    const fs::path p = dir_ / "tiny.toml";
+    std::ofstream(p) << "seed = 1\ngenerations = 1\n[algorithm]\nname = \"simple\"\npool = 3\n"
+                        "elite = 1\nmutated = 2\ninit_sigma = 1e-12\n[network]\nmirrored = true\n"
+                        "clock_period = 1.0\n[fitness]\nstand_generations = 0\n[episode]\n"
+                        "seconds = 0.5\n";
+    return p;
+  }
   fs::path dir_;
 };
 
@@ -237,18 +247,12 @@ TEST_F(HardenAnchorsScript, AStageThatLosesTheWalkIsRetriedFromHalfWayAfterTheLa
   // A walker on anchors of 80 N that falls on firm ones (evolution/pilots/README.md), in pools a
   // hair's breadth around it: the firm stage loses the walk, so a stage at twice 80 N starts from
   // the 80 N stage's best, and then the firm stage again from that one's (the one retry used).
-  const fs::path config = dir_ / "tiny.toml";
-  std::ofstream(config)
-      << "seed = 1\ngenerations = 1\n[algorithm]\nname = \"simple\"\npool = 3\n"
-         "elite = 1\nmutated = 2\ninit_sigma = 1e-12\n[network]\nmirrored = true\n"
-         "clock_period = 1.0\n[fitness]\nstand_generations = 0\n[episode]\n"
-         "seconds = 0.5\n";
   const fs::path out = dir_ / "run";
   const auto r = harden(
       {"--start",
        std::string(GAITLAB_SOURCE_DIR) + "/evolution/pilots/four-engine-walker.controller.toml",
        "--out", out.string(), "--forces", "80 inf", "--generations", "1", "--retries", "1",
-       "--config", config.string(), "--threads", "1"});
+       "--config", tiny_config().string(), "--threads", "1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<std::string> rows = split(read(out / "stages.csv"), '\n');
   ASSERT_EQ(rows.size(), 5u) << read(out / "stages.csv");
@@ -376,15 +380,6 @@ class WalkerScripts : public CampaignScript {
         "/bin/bash", std::string(GAITLAB_SOURCE_DIR) + "/scripts/" + name, "--build", kBuild};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return run_program(argv);
-  }
-  // A run of a few short episodes: what costs is the check (40 s on every engine, twice).
-  fs::path tiny_config() const {
-    const fs::path p = dir_ / "tiny.toml";
-    std::ofstream(p) << "seed = 1\ngenerations = 1\n[algorithm]\nname = \"simple\"\npool = 3\n"
-                        "elite = 1\nmutated = 2\ninit_sigma = 1e-12\n[network]\nmirrored = true\n"
-                        "clock_period = 1.0\n[fitness]\nstand_generations = 0\n[episode]\n"
-                        "seconds = 0.5\n";
-    return p;
   }
   static inline const std::string kShipped =
       std::string(GAITLAB_SOURCE_DIR) + "/robots/controllers/humanoid/walker-1.controller.toml";
