@@ -13,10 +13,11 @@ score_controller() {
   mv "$5.tmp" "$5"
 }
 
-# evaluate_rows BUILD ROBOT CONTROLLER CONFIG on|off: evaluate's JSON rows on every engine.
+# evaluate_rows BUILD ROBOT CONTROLLER CONFIG on|off [BACKEND]: evaluate's JSON rows, one 40 s
+# episode on BACKEND (default all: every engine).
 evaluate_rows() {
   local rows status=0
-  rows=$("$1/apps/evaluate" --robot "$2" --backend all --anchoring "$5" --seconds 40 \
+  rows=$("$1/apps/evaluate" --robot "$2" --backend "${6:-all}" --anchoring "$5" --seconds 40 \
     --controller "$3" --config "$4" --json) || status=$?
   if ((status != 0)) && ! jq -e 'type == "array"' <<< "$rows" > /dev/null 2>&1; then
     return "$status"
