@@ -191,6 +191,23 @@ TEST_F(CampaignScript, BadArgumentsAreOneLineAndExit2) {
   r = campaign({"--bogus"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "campaign: unknown argument '--bogus' (see --help)\n");
+  r = campaign({"--variants", "paper+recipe"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "campaign: the recipe is a variant of its own, not a stage of 'paper+recipe'\n");
+  r = campaign({"--recipe-generations", "300 60 30"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err,
+            "campaign: --recipe-generations wants four whole numbers >= 1, not '300 60 30'\n");
+  for (const std::string& engine : backend_names()) {
+    if (engine == "box2d") continue;
+    r = campaign({"--backend", engine, "--variants", "paper recipe"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err,
+              "campaign: the recipe evolves on box2d; leave it out of --variants with "
+              "--backend " +
+                  engine + "\n");
+  }
+  EXPECT_TRUE(fs::is_empty(dir_));
 }
 
 // scripts/harden-anchors: a walk evolved on against anchors that harden stage by stage.
@@ -623,6 +640,72 @@ TEST_F(RecipeScript, TheGaitIsTheWalkerCheckWithoutTheSlide) {
                    "include \"walker\"; [.[] | [gait, walker]]", rows.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "[[true,false],[true,true],[false,false]]\n");
+}
+
+TEST_F(RecipeScript, ACampaignRunsTheRecipeSeedBySeedAndScoresItsFurthestStage) {
+  // The recipe as a campaign variant (Box2D its home engine): one generation a stage finds no
+  // gait in any of the 5 attempts; the seed is scored at the last attempt's best, its
+  // generations those of all 5.
+  const auto r = run_program({"/bin/bash", kCampaign, "--build", kBuild, "--out", dir_.string(),
+                              "--seeds", "1", "--variants", "recipe", "--recipe-generations",
+                              "1 1 1 1", "--threads", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const fs::path seed = dir_ / "recipe" / "seed-1";
+  EXPECT_EQ(split(read(dir_ / "recipe" / "recipe.csv"), '\n').back(),
+            "1,,no gait in 5 attempts,,0.0");
+  EXPECT_NE(r.out.find("campaign: scoring " + seed.string() +
+                       " (1-robust/attempt-5/best.controller.toml)\n"),
+            std::string::npos)
+      << r.out;
+  const nlohmann::json score = nlohmann::json::parse(read(seed / "score.json"));
+  EXPECT_EQ(score.size(), 2 * backend_names().size());
+  const std::vector<std::string> lines = split(read(dir_ / "summary.csv"), '\n');
+  ASSERT_EQ(lines.size(), 2u);
+  const std::vector<std::string> row = split(lines[1], ',');
+  ASSERT_EQ(row.size(), 5 + 10 * backend_names().size()) << lines[1];
+  EXPECT_EQ(row[0], "recipe");
+  EXPECT_EQ(row[2], "5");
+  EXPECT_EQ(row[3],
+            split(split(read(seed / "1-robust" / "attempt-5" / "log.csv"), '\n').back(), ',')[2]);
+}
+
+TEST_F(RecipeScript, TheFurthestStageOfASeedIsItsWalkerOrItsLatestBest) {
+  // scripts/lib/recipe.sh on a seed's folder as it fills, stage by stage, under the scripts' set
+  // -e (a missing stage is no error).
+  const fs::path seed = dir_ / "seed-1";
+  const auto latest = [&] {
+    const auto r =
+        run_program({"/bin/bash", "-c",
+                     "source " + std::string(GAITLAB_SOURCE_DIR) +
+                         "/scripts/lib/recipe.sh && set -euo pipefail && recipe_latest \"$0\"",
+                     seed.string()});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.out;
+  };
+  const auto touch = [&](const fs::path& file, const std::string& text = "") {
+    fs::create_directories((seed / file).parent_path());
+    std::ofstream(seed / file) << text;
+  };
+  const auto at = [&](const std::string& run, const std::string& controller) {
+    return (seed / run).string() + "\n" + (seed / controller).string() + "\n";
+  };
+  EXPECT_EQ(latest(), "");
+  touch("1-robust/attempt-2/best.controller.toml");
+  touch("1-robust/attempt-10/best.controller.toml");  // by number, not by name
+  EXPECT_EQ(latest(), at("1-robust/attempt-10", "1-robust/attempt-10/best.controller.toml"));
+  touch("2-two-engines/best.controller.toml");
+  EXPECT_EQ(latest(), at("2-two-engines", "2-two-engines/best.controller.toml"));
+  touch("3-anchors/stages.csv", "stage,force_n\n");  // no stage finished yet
+  touch("3-anchors/80/best.controller.toml");
+  EXPECT_EQ(latest(), at("2-two-engines", "2-two-engines/best.controller.toml"));
+  touch("3-anchors/stages.csv", "stage,force_n\n80,80\n120,120\n100,100\n");
+  touch("3-anchors/120/best.controller.toml");
+  touch("3-anchors/100/best.controller.toml");
+  EXPECT_EQ(latest(), at("3-anchors/100", "3-anchors/100/best.controller.toml"));
+  touch("4-slip/run/best.controller.toml");
+  EXPECT_EQ(latest(), at("4-slip/run", "4-slip/run/best.controller.toml"));
+  touch("4-slip/walker.controller.toml");
+  EXPECT_EQ(latest(), at("4-slip/run", "4-slip/walker.controller.toml"));
 }
 
 TEST_F(RecipeScript, BadArgumentsAreOneLineAndExit2) {

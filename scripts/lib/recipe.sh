@@ -1,0 +1,33 @@
+# How a seed's folder of scripts/recipe is laid out, for the scripts that read one
+# (scripts/campaign scores a recipe seed as far as it got):  source scripts/lib/recipe.sh
+
+# recipe_latest SEED_DIR: the furthest stage the seed has reached, as two lines: the run folder
+# (its config.toml and log.csv), then the controller of it to score. In order: the slip
+# stage's walker; the slip stage's best so far; the best of stage 3's last finished anchor stage
+# (stages.csv's last row); stage 2's best; the best of stage 1's last attempt. Nothing when no
+# stage has a best controller yet.
+recipe_latest() {
+  local dir=$1 stage attempt i
+  # (either may be missing: nothing, not an error under set -e)
+  stage=$(tail -n +2 "$dir/3-anchors/stages.csv" 2> /dev/null | tail -n 1 | cut -d, -f1) || true
+  attempt=$(find "$dir/1-robust" -path '*/attempt-*/best.controller.toml' 2> /dev/null |
+    sed 's|.*/attempt-\([0-9]*\)/.*|\1|' | sort -n | tail -n 1) || true
+  local -a runs=(
+    "$dir/4-slip/run" "$dir/4-slip/walker.controller.toml"
+    "$dir/4-slip/run" "$dir/4-slip/run/best.controller.toml"
+    "$dir/3-anchors/$stage" "$dir/3-anchors/$stage/best.controller.toml"
+    "$dir/2-two-engines" "$dir/2-two-engines/best.controller.toml"
+    "$dir/1-robust/attempt-$attempt" "$dir/1-robust/attempt-$attempt/best.controller.toml")
+  for ((i = 0; i < ${#runs[@]}; i += 2)); do
+    if [[ -f "${runs[i + 1]}" ]]; then
+      printf '%s\n' "${runs[@]:i:2}"
+      return
+    fi
+  done
+}
+
+# recipe_generations SEED_DIR: the generations the seed's runs have evolved, every stage and
+# attempt summed (each log.csv's rows).
+recipe_generations() {
+  find "$1" -name log.csv -exec tail -q -n +2 {} + | wc -l
+}
