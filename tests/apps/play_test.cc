@@ -58,17 +58,21 @@ class Play : public ::testing::Test {
     dir_ = fs::temp_directory_path() / ("gaitlab_play_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "x");
-    display_ = ":" + std::to_string(100 + ::getpid() % 800);
+    // Xvfb picks a free display itself and writes its number (to stdout here) once it listens:
+    // a number of our own choosing once met the socket a killed server had left behind, which
+    // "existed" before this server listened, and play found no display.
     xvfb_ = std::make_unique<StartedProgram>(
-        std::vector<std::string>{"/usr/bin/Xvfb", display_, "-screen", "0", "1024x768x24",
+        std::vector<std::string>{"/usr/bin/Xvfb", "-displayfd", "1", "-screen", "0", "1024x768x24",
                                  "-nolisten", "tcp"},
         dir_ / "x");
-    const fs::path socket = "/tmp/.X11-unix/X" + display_.substr(1);
-    ASSERT_TRUE(eventually([&] { return fs::exists(socket); })) << read(dir_ / "x" / "stderr");
-    ::setenv("DISPLAY", display_.c_str(), 1);
+    ASSERT_TRUE(eventually([&] { return read(dir_ / "x" / "stdout").ends_with('\n'); }))
+        << read(dir_ / "x" / "stderr");
+    const std::string display = ":" + trimmed(read(dir_ / "x" / "stdout"));
+    ::setenv("DISPLAY", display.c_str(), 1);
   }
   void TearDown() override {
-    xvfb_.reset();
+    // SIGTERM: the server removes its socket and lock file (SIGKILL leaves them behind).
+    if (xvfb_) xvfb_->terminate();
     if (!HasFailure()) fs::remove_all(dir_);
   }
   // The id of play's window, once it is mapped; "" if it never is. Mapped in about a second
@@ -104,7 +108,6 @@ class Play : public ::testing::Test {
   std::string out() { return read(dir_ / "stdout"); }
 
   fs::path dir_;
-  std::string display_;
   std::unique_ptr<StartedProgram> xvfb_;
 };
 

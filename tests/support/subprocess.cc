@@ -85,6 +85,11 @@ bool StartedProgram::has_ended() const {
          info.si_pid == pid_;
 }
 
+ProgramResult StartedProgram::terminate() {
+  if (!finished_) ::kill(pid_, SIGTERM);
+  return finish();
+}
+
 ProgramResult StartedProgram::finish() {
   int status = 0;
   waitpid(pid_, &status, 0);
