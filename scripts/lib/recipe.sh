@@ -1,5 +1,6 @@
-# How a seed's folder of scripts/recipe is laid out, for the scripts that read one
-# (scripts/campaign scores a recipe seed as far as it got):  source scripts/lib/recipe.sh
+# How a seed's folder of scripts/recipe is laid out, for the scripts that read one (scripts/recipe
+# for its table, scripts/campaign to score a recipe seed as far as it got):
+#   source scripts/lib/recipe.sh
 
 # recipe_latest SEED_DIR: the furthest stage the seed has reached, as two lines: the run folder
 # (its config.toml and log.csv), then the controller of it to score. In order: the slip
@@ -30,4 +31,13 @@ recipe_latest() {
 # attempt summed (each log.csv's rows).
 recipe_generations() {
   find "$1" -name log.csv -exec tail -q -n +2 {} + | wc -l
+}
+
+# recipe_hours SEED_DIR: the hours the seed's runs spent evolving: the last wall_s of every
+# log.csv (a run's wall time so far, every sitting summed, the checkpoint carrying it), summed;
+# the checks' episodes aside.
+recipe_hours() {
+  find "$1" -name log.csv -exec awk -F, '
+    FNR == 1 { s += last; last = 0; for (i = 1; i <= NF; ++i) if ($i == "wall_s") c = i; next }
+    { last = $c } END { printf "%.1f\n", (s + last) / 3600 }' {} +
 }

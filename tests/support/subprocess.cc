@@ -85,9 +85,10 @@ bool StartedProgram::has_ended() const {
          info.si_pid == pid_;
 }
 
-ProgramResult StartedProgram::terminate() {
-  if (!finished_) ::kill(pid_, SIGTERM);
-  return finish();
+void StartedProgram::terminate() {
+  if (finished_) return;
+  ::kill(pid_, SIGTERM);
+  finish();
 }
 
 ProgramResult StartedProgram::finish() {

@@ -32,9 +32,9 @@ class StartedProgram {
   bool has_ended() const;
   // Waits for it to end and returns what it did.
   ProgramResult finish();
-  // Asks it to end (SIGTERM) and waits: a server then cleans up after itself, which the
-  // destructor's SIGKILL does not let it do.
-  ProgramResult terminate();
+  // Asks it to end (SIGTERM) and reaps it, unless finish() was called: a server then cleans up
+  // after itself, which the destructor's SIGKILL does not let it do.
+  void terminate();
 
  private:
   int pid_ = -1;
