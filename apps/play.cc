@@ -64,24 +64,34 @@ enum class Ending { kNone, kReset, kNextBackend, kQuit };
 
 // The window: an SDL window showing a Cairo image surface, and its title.
 class Window {
-  static inline const std::string kNoDisplay =
-      "no display (DISPLAY is not set): set it, or run simulate --switch and render instead";
-  static bool has_display() {
+  static inline const std::string kRenderInstead = "run simulate --switch and render instead";
+  // The display the environment names ("DISPLAY=:1"), or "" if none.
+  static std::string display() {
     for (const char* v : {"DISPLAY", "WAYLAND_DISPLAY"}) {
       const char* value = std::getenv(v);
-      if (value != nullptr && *value != '\0') return true;
+      if (value != nullptr && *value != '\0') return std::string(v) + "=" + value;
     }
-    return false;
+    return "";
   }
 
  public:
   Window(int width, int height) {
-    // Without a display SDL falls back to drivers that draw nowhere (offscreen): a window no
-    // one sees is an error, unless the user chose the driver (SDL_VIDEODRIVER).
     const bool chosen = std::getenv("SDL_VIDEODRIVER") != nullptr;
-    if (!chosen && !has_display()) throw Error("cannot open a window: " + kNoDisplay);
+    const std::string named = display();
+    if (!chosen && named.empty()) {
+      throw Error("cannot open a window: no display (DISPLAY is not set): set it, or " +
+                  kRenderInstead);
+    }
+    // Only the named display's driver, unless the user chose one (SDL_VIDEODRIVER): failing to
+    // reach it, SDL would try the others (Wayland's says so on stderr) and end on one that
+    // draws nowhere (offscreen), a window no one sees.
+    if (!chosen) {
+      SDL_SetHint(SDL_HINT_VIDEODRIVER, named.starts_with("DISPLAY=") ? "x11" : "wayland");
+    }
     if (SDL_Init(SDL_INIT_VIDEO) != 0) {
-      throw Error(std::string("cannot open a window: ") + SDL_GetError() + " (" + kNoDisplay + ")");
+      if (chosen) throw Error(std::string("cannot open a window: ") + SDL_GetError());
+      throw Error("cannot open a window: cannot reach the display (" + named + ": " +
+                  SDL_GetError() + "): start it or name one that runs, or " + kRenderInstead);
     }
     window_ = SDL_CreateWindow("gaitlab play", SDL_WINDOWPOS_UNDEFINED, SDL_WINDOWPOS_UNDEFINED,
                                width, height, 0);

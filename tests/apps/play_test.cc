@@ -67,8 +67,16 @@ class Play : public ::testing::Test {
         dir_ / "x");
     ASSERT_TRUE(eventually([&] { return read(dir_ / "x" / "stdout").ends_with('\n'); }))
         << read(dir_ / "x" / "stderr");
-    const std::string display = ":" + trimmed(read(dir_ / "x" / "stdout"));
+    std::string display = trimmed(read(dir_ / "x" / "stdout"));
+    display.insert(display.begin(), ':');  // (not ":" + ...: GCC 12 warns, -Wrestrict, wrongly)
     ::setenv("DISPLAY", display.c_str(), 1);
+    // The server a client reaches at that name is this one: its screen's size.
+    ProgramResult geometry;
+    ASSERT_TRUE(eventually([&] {
+      geometry = run_program({"/usr/bin/xdotool", "getdisplaygeometry"});
+      return geometry.out == "1024 768\n";
+    })) << display
+        << ": " << geometry.out << geometry.err << read(dir_ / "x" / "stderr");
   }
   void TearDown() override {
     // SIGTERM: the server removes its socket and lock file (SIGKILL leaves them behind).
@@ -142,7 +150,8 @@ TEST_F(Play, AKeyHandsOverAScreenshotShowsTheRobotAndEscQuits) {
                        "--screenshots", dir_.string(), "--width", "640", "--height", "360"},
                       dir_);
   const std::string id = window();
-  ASSERT_FALSE(id.empty()) << read(dir_ / "stderr");
+  ASSERT_FALSE(id.empty()) << "play: " << read(dir_ / "stderr")
+                           << "Xvfb: " << read(dir_ / "x" / "stderr");
   EXPECT_TRUE(eventually([&] {
     return title(id).starts_with("gaitlab play: walk in control (1/2) on box2d, ");
   })) << title(id);
@@ -170,6 +179,23 @@ TEST_F(Play, AKeyHandsOverAScreenshotShowsTheRobotAndEscQuits) {
   EXPECT_EQ(r.err, "");
   // One line per hand-over: exactly one here.
   EXPECT_EQ(r.out.find("control: "), r.out.rfind("control: "));
+}
+
+// A display that does not answer is one line too, not a window drawn nowhere (SDL's offscreen
+// driver, its fallback) that play would run forever.
+TEST(PlayWithoutDisplay, AnUnreachableDisplayIsOneLine) {
+  ::setenv("DISPLAY", ":4095", 1);
+  ::unsetenv("WAYLAND_DISPLAY");
+  ::unsetenv("SDL_VIDEODRIVER");
+  const ProgramResult r =
+      run_program({kPlay, "--robot", kSource + "/robots/models/humanoid.toml", "--backend", "box2d",
+                   "--controller", kWalkers + "walker-1.controller.toml"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err,
+            "play: cannot open a window: cannot reach the display (DISPLAY=:4095: x11 not "
+            "available): start it or name one that runs, or run simulate --switch and render "
+            "instead\n");
+  EXPECT_EQ(r.out, "");
 }
 
 TEST(PlayWithoutDisplay, IsOneLine) {
