@@ -2,23 +2,32 @@
 # for its table, scripts/campaign to score a recipe seed as far as it got):
 #   source scripts/lib/recipe.sh
 
+# recipe_try K: the suffix of try K's folders of stages 2 and 3 (2-two-engines-tryK; none for
+# the first).
+recipe_try() { (($1 == 1)) || echo "-try$1"; }
+
 # recipe_latest SEED_DIR: the furthest stage the seed has reached, as two lines: the run folder
 # (its config.toml and log.csv), then the controller of it to score. In order: the slip
-# stage's walker; the slip stage's best so far; the best of stage 3's last finished anchor stage
-# (stages.csv's last row); stage 2's best; the best of stage 1's last attempt. Nothing when no
-# stage has a best controller yet.
+# stage's walker; the slip stage's best so far; then, latest try first, the best of stage 3's
+# last finished anchor stage (stages.csv's last row) and stage 2's best; the best of stage 1's
+# last attempt. Nothing when no stage has a best controller yet.
 recipe_latest() {
-  local dir=$1 stage attempt i
-  # (either may be missing: nothing, not an error under set -e)
-  stage=$(tail -n +2 "$dir/3-anchors/stages.csv" 2> /dev/null | tail -n 1 | cut -d, -f1) || true
-  attempt=$(find "$dir/1-robust" -path '*/attempt-*/best.controller.toml' 2> /dev/null |
-    sed 's|.*/attempt-\([0-9]*\)/.*|\1|' | sort -n | tail -n 1) || true
+  local dir=$1 stage attempt i k try
   local -a runs=(
     "$dir/4-slip/run" "$dir/4-slip/walker.controller.toml"
-    "$dir/4-slip/run" "$dir/4-slip/run/best.controller.toml"
-    "$dir/3-anchors/$stage" "$dir/3-anchors/$stage/best.controller.toml"
-    "$dir/2-two-engines" "$dir/2-two-engines/best.controller.toml"
-    "$dir/1-robust/attempt-$attempt" "$dir/1-robust/attempt-$attempt/best.controller.toml")
+    "$dir/4-slip/run" "$dir/4-slip/run/best.controller.toml")
+  # (any may be missing: nothing, not an error under set -e)
+  k=$(find "$dir" -maxdepth 1 -name '2-two-engines-try*' 2> /dev/null |
+    sed 's|.*-try||' | sort -n | tail -n 1) || true
+  for ((k = ${k:-1}; k >= 1; --k)); do
+    try=$(recipe_try "$k")
+    stage=$(tail -n +2 "$dir/3-anchors$try/stages.csv" 2> /dev/null | tail -n 1 | cut -d, -f1) || true
+    runs+=("$dir/3-anchors$try/$stage" "$dir/3-anchors$try/$stage/best.controller.toml"
+      "$dir/2-two-engines$try" "$dir/2-two-engines$try/best.controller.toml")
+  done
+  attempt=$(find "$dir/1-robust" -path '*/attempt-*/best.controller.toml' 2> /dev/null |
+    sed 's|.*/attempt-\([0-9]*\)/.*|\1|' | sort -n | tail -n 1) || true
+  runs+=("$dir/1-robust/attempt-$attempt" "$dir/1-robust/attempt-$attempt/best.controller.toml")
   for ((i = 0; i < ${#runs[@]}; i += 2)); do
     if [[ -f "${runs[i + 1]}" ]]; then
       printf '%s\n' "${runs[@]:i:2}"

@@ -297,6 +297,48 @@ TEST_F(HardenAnchorsScript, AStageThatLosesTheWalkIsRetriedFromHalfWayAfterTheLa
       << r.out;
 }
 
+TEST_F(HardenAnchorsScript, GivingUpAStageThatLosesTheWalkEndsTheLadderAsStuck) {
+  // The walker of the test above, with no retries and --give-up: the firm stage falls, and the
+  // ladder ends there; the 80 N stage's best is what it leaves.
+  const fs::path out = dir_ / "run";
+  const std::vector<std::string> args = {
+      "--start",
+      std::string(GAITLAB_SOURCE_DIR) + "/evolution/pilots/four-engine-walker.controller.toml",
+      "--out",
+      out.string(),
+      "--forces",
+      "80 inf 80",
+      "--generations",
+      "1",
+      "--give-up",
+      "--config",
+      tiny_config().string(),
+      "--threads",
+      "1"};
+  const auto r = harden(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> rows = split(read(out / "stages.csv"), '\n');
+  ASSERT_EQ(rows.size(), 3u) << read(out / "stages.csv");
+  ASSERT_EQ(rows[1].back(), '1') << "the 80 N stage walks: " << rows[1];
+  EXPECT_EQ(rows[2].rfind("inf,inf,1,", 0), 0u) << rows[2];
+  ASSERT_EQ(rows[2].back(), '0') << "the firm stage falls: " << rows[2];
+  EXPECT_FALSE(fs::exists(out / "80-try2"));  // the stage after the stuck one is not run
+  EXPECT_EQ(read(out / "stuck"), "inf\n");
+  EXPECT_EQ(read(out / "hardened.controller.toml"), read(out / "80" / "best.controller.toml"));
+  EXPECT_NE(r.out.find("harden-anchors: stuck at stage inf, its retries spent; the last stage's "
+                       "best: " +
+                       (out / "inf" / "best.controller.toml").string() +
+                       "; hardened.controller.toml is stage 80's best\n"),
+            std::string::npos)
+      << r.out;
+  // Again: the same ending, nothing evolved.
+  const std::string log = read(out / "inf" / "log.csv");
+  const auto again = harden(args);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(read(out / "inf" / "log.csv"), log);
+  EXPECT_EQ(read(out / "stuck"), "inf\n");
+}
+
 TEST_F(HardenAnchorsScript, BadArgumentsAreOneLineAndExit2) {
   auto r = harden({"--out", dir_.string()});
   EXPECT_EQ(r.exit_code, 2);
@@ -627,6 +669,43 @@ TEST_F(RecipeScript, AnAttemptWithoutAGaitIsFollowedByAFreshOneUntilTheLast) {
       std::string::npos);
 }
 
+TEST_F(RecipeScript, AStuckStageThreeIsTriedAgainFromStageTwoWithASeedOfItsOwnUntilTheLast) {
+  // Stage 1's one attempt of one generation, taken for a gait (a controller that falls, so that
+  // the stages from it are quick), and stage 3 stuck in both tries (as harden-anchors --give-up
+  // leaves it): stage 2 runs once a try, each with its own seed, and the seed ends there.
+  std::vector<std::string> args = {"--seeds",   "2", "--from-seed",   "2",      "--attempts", "1",
+                                   "--threads", "1", "--generations", "1 1 1 1"};
+  ASSERT_EQ(recipe(args).exit_code, 0);
+  const fs::path seed = dir_ / "recipe" / "seed-2";
+  std::ofstream(seed / "1-robust" / "gait-attempt") << "1\n";
+  for (const char* stage : {"3-anchors", "3-anchors-try2"}) {
+    fs::create_directories(seed / stage);
+    std::ofstream(seed / stage / "stuck") << "134\n";
+  }
+  args.insert(args.end(), {"--tries", "2"});
+  const auto r = recipe(args);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(read(seed / "2-start.controller.toml"),
+            read(seed / "1-robust" / "attempt-1" / "best.controller.toml"));
+  EXPECT_NE(read(seed / "2-two-engines" / "config.toml").find("\nseed = 2\n"), std::string::npos);
+  EXPECT_NE(read(seed / "2-two-engines-try2" / "config.toml").find("\nseed = 1002\n"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(seed / "2-two-engines-try3"));
+  EXPECT_FALSE(fs::exists(seed / "4-slip"));
+  EXPECT_NE(r.out.find("recipe: seed 2: stuck in stage 3 in 2 tries\n"), std::string::npos)
+      << r.out;
+  const std::vector<std::string> rows = split(read(dir_ / "recipe" / "recipe.csv"), '\n');
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[2], "2,1,stuck in stage 3 in 2 tries,,0.0");
+
+  // Again: the seed is done, nothing is evolved.
+  const std::string log = read(seed / "2-two-engines-try2" / "log.csv");
+  const auto again = recipe(args);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.out.find("recipe: seed"), std::string::npos) << again.out;
+  EXPECT_EQ(read(seed / "2-two-engines-try2" / "log.csv"), log);
+}
+
 TEST_F(RecipeScript, TheGaitIsTheWalkerCheckWithoutTheSlide) {
   // evaluate's rows: a walk that slides half its distance, one that does not, one step short.
   const fs::path rows = dir_ / "rows.json";
@@ -702,6 +781,14 @@ TEST_F(RecipeScript, TheFurthestStageOfASeedIsItsWalkerOrItsLatestBest) {
   touch("3-anchors/120/best.controller.toml");
   touch("3-anchors/100/best.controller.toml");
   EXPECT_EQ(latest(), at("3-anchors/100", "3-anchors/100/best.controller.toml"));
+  // Stage 3 stuck: stages 2 and 3 again, in a second try's folders.
+  fs::create_directories(seed / "2-two-engines-try2");  // under way, no best yet
+  EXPECT_EQ(latest(), at("3-anchors/100", "3-anchors/100/best.controller.toml"));
+  touch("2-two-engines-try2/best.controller.toml");
+  EXPECT_EQ(latest(), at("2-two-engines-try2", "2-two-engines-try2/best.controller.toml"));
+  touch("3-anchors-try2/stages.csv", "stage,force_n\n80,80\n");
+  touch("3-anchors-try2/80/best.controller.toml");
+  EXPECT_EQ(latest(), at("3-anchors-try2/80", "3-anchors-try2/80/best.controller.toml"));
   touch("4-slip/run/best.controller.toml");
   EXPECT_EQ(latest(), at("4-slip/run", "4-slip/run/best.controller.toml"));
   touch("4-slip/walker.controller.toml");
@@ -715,6 +802,9 @@ TEST_F(RecipeScript, BadArgumentsAreOneLineAndExit2) {
   r = recipe({"--attempts", "0"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "recipe: --attempts wants a whole number from 1 to 999999, not '0'\n");
+  r = recipe({"--tries", "x"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "recipe: --tries wants a whole number from 1 to 999999, not 'x'\n");
   r = recipe({"--generations", "300 60 30"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "recipe: --generations wants four whole numbers >= 1, not '300 60 30'\n");
