@@ -181,34 +181,37 @@ TEST_F(Play, AKeyHandsOverAScreenshotShowsTheRobotAndEscQuits) {
   EXPECT_EQ(r.out.find("control: "), r.out.rfind("control: "));
 }
 
+// play with DISPLAY set to `display` (unset if null), no Wayland, SDL's driver not chosen.
+ProgramResult play_on(const char* display) {
+  if (display != nullptr) {
+    ::setenv("DISPLAY", display, 1);
+  } else {
+    ::unsetenv("DISPLAY");
+  }
+  ::unsetenv("WAYLAND_DISPLAY");
+  ::unsetenv("SDL_VIDEODRIVER");
+  return run_program({kPlay, "--robot", kSource + "/robots/models/humanoid.toml", "--backend",
+                      "box2d", "--controller", kWalkers + "walker-1.controller.toml"});
+}
+
+TEST(PlayWithoutDisplay, IsOneLine) {
+  const ProgramResult r = play_on(nullptr);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err,
+            "play: cannot open a window: no display (DISPLAY is not set): set it, or run "
+            "simulate --switch and render instead\n");
+  EXPECT_EQ(r.out, "");
+}
+
 // A display that does not answer is one line too, not a window drawn nowhere (SDL's offscreen
 // driver, its fallback) that play would run forever.
 TEST(PlayWithoutDisplay, AnUnreachableDisplayIsOneLine) {
-  ::setenv("DISPLAY", ":4095", 1);
-  ::unsetenv("WAYLAND_DISPLAY");
-  ::unsetenv("SDL_VIDEODRIVER");
-  const ProgramResult r =
-      run_program({kPlay, "--robot", kSource + "/robots/models/humanoid.toml", "--backend", "box2d",
-                   "--controller", kWalkers + "walker-1.controller.toml"});
+  const ProgramResult r = play_on(":4095");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err,
             "play: cannot open a window: cannot reach the display (DISPLAY=:4095: x11 not "
             "available): start it or name one that runs, or run simulate --switch and render "
             "instead\n");
-  EXPECT_EQ(r.out, "");
-}
-
-TEST(PlayWithoutDisplay, IsOneLine) {
-  ::unsetenv("DISPLAY");
-  ::unsetenv("WAYLAND_DISPLAY");
-  ::unsetenv("SDL_VIDEODRIVER");
-  const ProgramResult r =
-      run_program({kPlay, "--robot", kSource + "/robots/models/humanoid.toml", "--backend", "box2d",
-                   "--controller", kWalkers + "walker-1.controller.toml"});
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err,
-            "play: cannot open a window: no display (DISPLAY is not set): set it, or run "
-            "simulate --switch and render instead\n");
   EXPECT_EQ(r.out, "");
 }
 
