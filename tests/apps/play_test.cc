@@ -83,20 +83,32 @@ class Play : public ::testing::Test {
     if (xvfb_) xvfb_->terminate();
     if (!HasFailure()) fs::remove_all(dir_);
   }
-  // The id of play's window, once it is mapped; "" if it never is. Mapped in about a second
-  // here, but once, under ASan in a CI run beside two busy campaigns, not within 30 s: the wait
-  // is an upper bound, so it is generous.
-  std::string window() {
-    std::string id;
-    eventually(
-        [&] {
-          const ProgramResult r = run_program(
-              {"/usr/bin/xdotool", "search", "--onlyvisible", "--name", "gaitlab play"});
-          id = trimmed(r.out.substr(0, r.out.find('\n')));
-          return r.exit_code == 0 && !id.empty();
-        },
-        120.0);
-    return id;
+  // Starts play with `args` and returns the id of its window, once it is mapped; "" if it never
+  // is, with why in `why`. Mapped in about a second here, but once, under ASan in a CI run
+  // beside two busy campaigns, not within 30 s: the wait is an upper bound, so it is generous.
+  // Twice in CI runs under ASan, play (then its SDL) could not reach a display that answered
+  // this test: a play that says so is started again, up to 3 times in all.
+  std::string start_play(std::unique_ptr<StartedProgram>& play,
+                         const std::vector<std::string>& args, std::string& why) {
+    for (int start = 1; start <= 3; ++start) {
+      play = std::make_unique<StartedProgram>(args, dir_);
+      std::string id;
+      eventually(
+          [&] {
+            if (play->has_ended()) return true;
+            const ProgramResult r = run_program(
+                {"/usr/bin/xdotool", "search", "--onlyvisible", "--name", "gaitlab play"});
+            id = trimmed(r.out.substr(0, r.out.find('\n')));
+            return r.exit_code == 0 && !id.empty();
+          },
+          120.0);
+      if (!id.empty()) return id;
+      const std::string err = play->has_ended() ? play->finish().err : read(dir_ / "stderr");
+      why += "play, start " + std::to_string(start) + ": " + err;
+      if (err.find("cannot reach the display") == std::string::npos) break;
+    }
+    why += "Xvfb: " + read(dir_ / "x" / "stderr");
+    return "";
   }
   std::string title(const std::string& id) {
     return trimmed(run_program({"/usr/bin/xdotool", "getwindowname", id}).out);
@@ -144,14 +156,16 @@ int body_pixels(const fs::path& png) {
 }
 
 TEST_F(Play, AKeyHandsOverAScreenshotShowsTheRobotAndEscQuits) {
-  StartedProgram play({kPlay, "--robot", kSource + "/robots/models/humanoid.toml", "--backend",
-                       "box2d", "--controller", "walk=" + kWalkers + "walker-1.controller.toml",
-                       "--controller", "other=" + kWalkers + "walker-4.controller.toml",
-                       "--screenshots", dir_.string(), "--width", "640", "--height", "360"},
-                      dir_);
-  const std::string id = window();
-  ASSERT_FALSE(id.empty()) << "play: " << read(dir_ / "stderr")
-                           << "Xvfb: " << read(dir_ / "x" / "stderr");
+  std::unique_ptr<StartedProgram> play;
+  std::string why;
+  const std::string id =
+      start_play(play,
+                 {kPlay, "--robot", kSource + "/robots/models/humanoid.toml", "--backend", "box2d",
+                  "--controller", "walk=" + kWalkers + "walker-1.controller.toml", "--controller",
+                  "other=" + kWalkers + "walker-4.controller.toml", "--screenshots", dir_.string(),
+                  "--width", "640", "--height", "360"},
+                 why);
+  ASSERT_FALSE(id.empty()) << why;
   EXPECT_TRUE(eventually([&] {
     return title(id).starts_with("gaitlab play: walk in control (1/2) on box2d, ");
   })) << title(id);
@@ -170,11 +184,11 @@ TEST_F(Play, AKeyHandsOverAScreenshotShowsTheRobotAndEscQuits) {
   // 1, seen once in CI): the key has landed when play has ended, not when xdotool says so.
   ASSERT_TRUE(eventually(
       [&] {
-        if (!play.has_ended()) run_program({"/usr/bin/xdotool", "key", "--window", id, "Escape"});
-        return play.has_ended();
+        if (!play->has_ended()) run_program({"/usr/bin/xdotool", "key", "--window", id, "Escape"});
+        return play->has_ended();
       },
       10.0));
-  const ProgramResult r = play.finish();
+  const ProgramResult r = play->finish();
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   // One line per hand-over: exactly one here.
