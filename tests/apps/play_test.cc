@@ -44,17 +44,21 @@ std::string trimmed(std::string s) {
   return s;
 }
 
+// SDL 2.26 opens libdbus itself (dlopen) at SDL_Init and closes it at SDL_Quit with its
+// allocations alive, in a module gone by exit that no suppression can name: the sanitizer build
+// checks play for memory errors here, not leaks (as mpi_evolve_test does for Open MPI).
+void without_leak_checks() {
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  ::setenv("ASAN_OPTIONS", (std::string(asan ? asan : "") + ":detect_leaks=0").c_str(), 1);
+}
+
 class Play : public ::testing::Test {
  protected:
   void SetUp() override {
     for (const char* tool : {"/usr/bin/Xvfb", "/usr/bin/xdotool"}) {
       ASSERT_TRUE(fs::exists(tool)) << tool << " is missing: scripts/setup installs it";
     }
-    // SDL 2.26 opens libdbus itself (dlopen) and closes it at SDL_Quit with its allocations
-    // alive, in a module gone by exit that no suppression can name: the sanitizer build checks
-    // play for memory errors here, not leaks (as mpi_evolve_test does for Open MPI).
-    const char* asan = std::getenv("ASAN_OPTIONS");
-    ::setenv("ASAN_OPTIONS", (std::string(asan ? asan : "") + ":detect_leaks=0").c_str(), 1);
+    without_leak_checks();
     dir_ = fs::temp_directory_path() / ("gaitlab_play_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "x");
@@ -197,6 +201,7 @@ TEST_F(Play, AKeyHandsOverAScreenshotShowsTheRobotAndEscQuits) {
 
 // play with DISPLAY set to `display` (unset if null), no Wayland, SDL's driver not chosen.
 ProgramResult play_on(const char* display) {
+  without_leak_checks();
   if (display != nullptr) {
     ::setenv("DISPLAY", display, 1);
   } else {
