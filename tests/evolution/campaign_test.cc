@@ -198,6 +198,9 @@ TEST_F(CampaignScript, BadArgumentsAreOneLineAndExit2) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err,
             "campaign: --recipe-generations wants four whole numbers >= 1, not '300 60 30'\n");
+  r = campaign({"--recipe-attempts", "0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "campaign: --recipe-attempts wants a whole number >= 1, not '0'\n");
   for (const std::string& engine : backend_names()) {
     if (engine == "box2d") continue;
     r = campaign({"--backend", engine, "--variants", "paper recipe"});
@@ -723,17 +726,17 @@ TEST_F(RecipeScript, TheGaitIsTheWalkerCheckWithoutTheSlide) {
 
 TEST_F(RecipeScript, ACampaignRunsTheRecipeSeedBySeedAndScoresItsFurthestStage) {
   // The recipe as a campaign variant (Box2D its home engine): one generation a stage finds no
-  // gait in any of the 5 attempts; the seed is scored at the last attempt's best, its
-  // generations those of all 5.
+  // gait in any of the 3 attempts; the seed is scored at the last attempt's best, its
+  // generations those of all 3.
   const auto r = run_program({"/bin/bash", kCampaign, "--build", kBuild, "--out", dir_.string(),
                               "--seeds", "1", "--variants", "recipe", "--recipe-generations",
-                              "1 1 1 1", "--threads", "1"});
+                              "1 1 1 1", "--recipe-attempts", "3", "--threads", "1"});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const fs::path seed = dir_ / "recipe" / "seed-1";
   EXPECT_EQ(split(read(dir_ / "recipe" / "recipe.csv"), '\n').back(),
-            "1,,no gait in 5 attempts,,0.0");
+            "1,,no gait in 3 attempts,,0.0");
   EXPECT_NE(r.out.find("campaign: scoring " + seed.string() +
-                       " (1-robust/attempt-5/best.controller.toml)\n"),
+                       " (1-robust/attempt-3/best.controller.toml)\n"),
             std::string::npos)
       << r.out;
   const nlohmann::json score = nlohmann::json::parse(read(seed / "score.json"));
@@ -743,9 +746,9 @@ TEST_F(RecipeScript, ACampaignRunsTheRecipeSeedBySeedAndScoresItsFurthestStage) 
   const std::vector<std::string> row = split(lines[1], ',');
   ASSERT_EQ(row.size(), 5 + 10 * backend_names().size()) << lines[1];
   EXPECT_EQ(row[0], "recipe");
-  EXPECT_EQ(row[2], "5");
+  EXPECT_EQ(row[2], "3");
   EXPECT_EQ(row[3],
-            split(split(read(seed / "1-robust" / "attempt-5" / "log.csv"), '\n').back(), ',')[2]);
+            split(split(read(seed / "1-robust" / "attempt-3" / "log.csv"), '\n').back(), ',')[2]);
 }
 
 TEST_F(RecipeScript, TheFurthestStageOfASeedIsItsWalkerOrItsLatestBest) {
