@@ -221,6 +221,32 @@ class HardenAnchorsScript : public CampaignScript {
     argv.insert(argv.end(), extra.begin(), extra.end());
     return run_program(argv);
   }
+  // The arguments of a ladder into `out` from a walker on anchors of 80 N that falls on firm
+  // ones (evolution/pilots/README.md), one generation a stage in tiny pools, then `extra`.
+  std::vector<std::string> from_walker(const fs::path& out, std::vector<std::string> extra) const {
+    std::vector<std::string> args = {
+        "--start",
+        std::string(GAITLAB_SOURCE_DIR) + "/evolution/pilots/four-engine-walker.controller.toml",
+        "--out",
+        out.string(),
+        "--generations",
+        "1",
+        "--config",
+        tiny_config().string(),
+        "--threads",
+        "1"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  }
+  // harden-anchors run again with `args` once it has ended: no error, and `run` (a stage's
+  // folder) evolved no further.
+  void expect_again_evolves_nothing(const std::vector<std::string>& args,
+                                    const fs::path& run) const {
+    const std::string log = read(run / "log.csv");
+    const auto again = harden(args);
+    ASSERT_EQ(again.exit_code, 0) << again.err;
+    EXPECT_EQ(read(run / "log.csv"), log);
+  }
   static inline const std::string kHarden =
       std::string(GAITLAB_SOURCE_DIR) + "/scripts/harden-anchors";
 };
@@ -256,10 +282,7 @@ TEST_F(HardenAnchorsScript, EachStageStartsFromTheLastBestWithItsAnchorsAndIsSco
             std::string::npos)
       << r.out;
   // Again: every stage is done, nothing is evolved or scored twice.
-  const std::string log = read(dir_ / "inf" / "log.csv");
-  const auto again = harden(args);
-  ASSERT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_EQ(read(dir_ / "inf" / "log.csv"), log);
+  expect_again_evolves_nothing(args, dir_ / "inf");
   EXPECT_EQ(split(read(dir_ / "stages.csv"), '\n').size(), 3u);
 }
 
@@ -268,11 +291,7 @@ TEST_F(HardenAnchorsScript, AStageThatLosesTheWalkIsRetriedFromHalfWayAfterTheLa
   // hair's breadth around it: the firm stage loses the walk, so a stage at twice 80 N starts from
   // the 80 N stage's best, and then the firm stage again from that one's (the one retry used).
   const fs::path out = dir_ / "run";
-  const auto r = harden(
-      {"--start",
-       std::string(GAITLAB_SOURCE_DIR) + "/evolution/pilots/four-engine-walker.controller.toml",
-       "--out", out.string(), "--forces", "80 inf", "--generations", "1", "--retries", "1",
-       "--config", tiny_config().string(), "--threads", "1"});
+  const auto r = harden(from_walker(out, {"--forces", "80 inf", "--retries", "1"}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<std::string> rows = split(read(out / "stages.csv"), '\n');
   ASSERT_EQ(rows.size(), 5u) << read(out / "stages.csv");
@@ -304,20 +323,7 @@ TEST_F(HardenAnchorsScript, GivingUpAStageThatLosesTheWalkEndsTheLadderAsStuck) 
   // The walker of the test above, with no retries and --give-up: the firm stage falls, and the
   // ladder ends there; the 80 N stage's best is what it leaves.
   const fs::path out = dir_ / "run";
-  const std::vector<std::string> args = {
-      "--start",
-      std::string(GAITLAB_SOURCE_DIR) + "/evolution/pilots/four-engine-walker.controller.toml",
-      "--out",
-      out.string(),
-      "--forces",
-      "80 inf 80",
-      "--generations",
-      "1",
-      "--give-up",
-      "--config",
-      tiny_config().string(),
-      "--threads",
-      "1"};
+  const std::vector<std::string> args = from_walker(out, {"--forces", "80 inf 80", "--give-up"});
   const auto r = harden(args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<std::string> rows = split(read(out / "stages.csv"), '\n');
@@ -335,10 +341,7 @@ TEST_F(HardenAnchorsScript, GivingUpAStageThatLosesTheWalkEndsTheLadderAsStuck) 
             std::string::npos)
       << r.out;
   // Again: the same ending, nothing evolved.
-  const std::string log = read(out / "inf" / "log.csv");
-  const auto again = harden(args);
-  ASSERT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_EQ(read(out / "inf" / "log.csv"), log);
+  expect_again_evolves_nothing(args, out / "inf");
   EXPECT_EQ(read(out / "stuck"), "inf\n");
 }
 
